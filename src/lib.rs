@@ -1,0 +1,6 @@
+//! dtcheck: certifies a derivation of a surface-tension time-step limiter
+//! with exact arithmetic, and evaluates the criterion at any precision.
+
+#![warn(missing_docs)]
+
+pub mod syntax;
