@@ -3,4 +3,6 @@
 
 #![warn(missing_docs)]
 
+pub mod algebra;
+pub mod check;
 pub mod syntax;

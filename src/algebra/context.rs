@@ -1,0 +1,727 @@
+//! The algebra context: what each variable means, and exact arithmetic on
+//! rational functions that respects it.
+//!
+//! Variables are either symbols of the derivation (with a declared sign) or
+//! atoms created on demand: `√P` (an `s` with `s ≥ 0` and `s² = P`) and `|Q|`
+//! (an `a` with `a ≥ 0` and `a² = Q²`). Every product is reduced with these
+//! rules, so a polynomial that reduces to zero is zero for every admissible
+//! value: a zero test here is a proof. (The converse need not hold: two atoms
+//! can be related in ways the rules do not see, so a nonzero result is only
+//! "not proved equal", and refutation needs a counterexample.)
+//!
+//! Sign certification is structural, in the spirit of Lean's `positivity`:
+//! the sign of a monomial from the signs of its variables, of a sum from its
+//! terms, of `a + b·√R` by comparing `b²R` with `a²`.
+
+use super::poly::{Monomial, Poly, Var};
+use super::sign::SignSet;
+use rug::{Integer, Rational};
+use std::collections::HashMap;
+
+/// A quotient of two polynomials.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RatFun {
+    /// Numerator.
+    pub num: Poly,
+    /// Denominator (never zero).
+    pub den: Poly,
+}
+
+impl RatFun {
+    /// A polynomial as a rational function.
+    pub fn poly(p: Poly) -> Self {
+        RatFun {
+            num: p,
+            den: Poly::one(),
+        }
+    }
+
+    /// A rational constant.
+    pub fn constant(q: Rational) -> Self {
+        RatFun::poly(Poly::constant(q))
+    }
+
+    /// Whether the numerator is zero.
+    pub fn is_zero(&self) -> bool {
+        self.num.is_zero()
+    }
+
+    /// The value if this is a constant.
+    pub fn as_constant(&self) -> Option<Rational> {
+        Some(self.num.as_constant()? / self.den.as_constant()?)
+    }
+}
+
+/// What a variable stands for.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum VarKind {
+    /// A symbol of the derivation.
+    Symbol {
+        /// Its name in expressions.
+        name: String,
+    },
+    /// `√radicand`, radicand certified nonnegative.
+    Sqrt {
+        /// The radicand (only variables of lower index occur in it).
+        radicand: Poly,
+    },
+    /// `|inner|`.
+    Abs {
+        /// The argument (only variables of lower index occur in it).
+        inner: Poly,
+    },
+}
+
+/// Expressions grow too large to expand (a bound on the work, not a bug).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TooLarge;
+
+/// Largest number of terms a product may have before expansion is refused.
+const TERM_BUDGET: usize = 50_000;
+
+/// Variables, their meaning and their signs.
+#[derive(Clone, Debug, Default)]
+pub struct Context {
+    kinds: Vec<VarKind>,
+    symbol_signs: HashMap<Var, SignSet>,
+    atoms: HashMap<(bool, Poly), Var>,
+    assumptions: Vec<(Poly, SignSet)>,
+}
+
+impl Context {
+    /// An empty context.
+    pub fn new() -> Self {
+        Context::default()
+    }
+
+    /// Declare a symbol with the signs it may take; returns its variable.
+    pub fn add_symbol(&mut self, name: &str, sign: SignSet) -> Var {
+        let v = self.kinds.len() as Var;
+        self.kinds.push(VarKind::Symbol {
+            name: name.to_string(),
+        });
+        self.symbol_signs.insert(v, sign);
+        v
+    }
+
+    /// Change the signs a symbol may take (used to ask "does this step still
+    /// hold if only what the note states is assumed?").
+    pub fn set_symbol_sign(&mut self, v: Var, sign: SignSet) {
+        self.symbol_signs.insert(v, sign);
+    }
+
+    /// The signs a symbol may take.
+    pub fn symbol_sign(&self, v: Var) -> SignSet {
+        self.symbol_signs.get(&v).copied().unwrap_or(SignSet::ALL)
+    }
+
+    /// Record the fact `p ∈ sign`.
+    pub fn add_assumption(&mut self, p: &Poly, sign: SignSet) {
+        if let Some((q, flip)) = normal_form(p) {
+            self.assumptions
+                .push((q, if flip { sign.neg() } else { sign }));
+        }
+    }
+
+    /// What variable `v` stands for.
+    pub fn kind(&self, v: Var) -> &VarKind {
+        &self.kinds[v as usize]
+    }
+
+    /// Number of variables (symbols and atoms).
+    pub fn var_count(&self) -> usize {
+        self.kinds.len()
+    }
+
+    // ----- arithmetic ---------------------------------------------------
+
+    /// Apply the atom rules `s² → P`, `|Q|² → Q²` until no atom occurs with
+    /// exponent 2 or more.
+    pub fn reduce(&self, p: &Poly) -> Result<Poly, TooLarge> {
+        let mut p = p.clone();
+        let mut atoms: Vec<Var> = p
+            .vars()
+            .into_iter()
+            .filter(|v| !matches!(self.kind(*v), VarKind::Symbol { .. }))
+            .collect();
+        // Highest first: an atom's rule mentions only lower variables, so
+        // once an atom is reduced, later steps never reintroduce it.
+        while let Some(a) = atoms.pop() {
+            if p.degree_in(a) < 2 {
+                continue;
+            }
+            let square = match self.kind(a) {
+                VarKind::Sqrt { radicand } => radicand.clone(),
+                VarKind::Abs { inner } => self.mul_poly(inner, inner)?,
+                VarKind::Symbol { .. } => unreachable!("filtered above"),
+            };
+            let coefficients = p.coefficients_in(a);
+            let mut out = Poly::zero();
+            let mut power = Poly::one(); // square^(k/2)
+            for (k, c) in coefficients.iter().enumerate() {
+                if k >= 2 && k % 2 == 0 {
+                    power = self.mul_poly(&power, &square)?;
+                }
+                if c.is_zero() {
+                    continue;
+                }
+                let mut term = self.mul_poly(c, &power)?;
+                if k % 2 == 1 {
+                    term = term.mul_monomial(&Monomial::var(a, 1));
+                }
+                out = out.add(&term);
+            }
+            p = out;
+            for v in p.vars() {
+                if v < a && !atoms.contains(&v) && !matches!(self.kind(v), VarKind::Symbol { .. })
+                {
+                    atoms.push(v);
+                    atoms.sort_unstable();
+                }
+            }
+        }
+        Ok(p)
+    }
+
+    fn mul_poly(&self, a: &Poly, b: &Poly) -> Result<Poly, TooLarge> {
+        if a.len().saturating_mul(b.len()) > TERM_BUDGET {
+            return Err(TooLarge);
+        }
+        Ok(a.mul(b))
+    }
+
+    /// `a · b`, reduced.
+    pub fn mul_reduced(&self, a: &Poly, b: &Poly) -> Result<Poly, TooLarge> {
+        self.reduce(&self.mul_poly(a, b)?)
+    }
+
+    /// `a + b`.
+    pub fn add(&self, a: &RatFun, b: &RatFun) -> Result<RatFun, TooLarge> {
+        if a.den == b.den {
+            return self.normalize(RatFun {
+                num: a.num.add(&b.num),
+                den: a.den.clone(),
+            });
+        }
+        // Use the larger denominator when one divides the other, to keep
+        // expressions such as x/(2y) + z/y small.
+        if let Some(q) = b.den.div_exact(&a.den) {
+            let num = self.mul_reduced(&a.num, &q)?.add(&b.num);
+            return self.normalize(RatFun {
+                num,
+                den: b.den.clone(),
+            });
+        }
+        if let Some(q) = a.den.div_exact(&b.den) {
+            let num = a.num.add(&self.mul_reduced(&b.num, &q)?);
+            return self.normalize(RatFun {
+                num,
+                den: a.den.clone(),
+            });
+        }
+        let num = self
+            .mul_reduced(&a.num, &b.den)?
+            .add(&self.mul_reduced(&b.num, &a.den)?);
+        let den = self.mul_reduced(&a.den, &b.den)?;
+        self.normalize(RatFun { num, den })
+    }
+
+    /// `-a`.
+    pub fn neg(&self, a: &RatFun) -> RatFun {
+        RatFun {
+            num: a.num.neg(),
+            den: a.den.clone(),
+        }
+    }
+
+    /// `a - b`.
+    pub fn sub(&self, a: &RatFun, b: &RatFun) -> Result<RatFun, TooLarge> {
+        self.add(a, &self.neg(b))
+    }
+
+    /// `a · b`.
+    pub fn mul(&self, a: &RatFun, b: &RatFun) -> Result<RatFun, TooLarge> {
+        let num = self.mul_reduced(&a.num, &b.num)?;
+        let den = self.mul_reduced(&a.den, &b.den)?;
+        self.normalize(RatFun { num, den })
+    }
+
+    /// `1 / a`; the caller has certified `a ≠ 0`.
+    pub fn inv(&self, a: &RatFun) -> Result<RatFun, TooLarge> {
+        self.normalize(RatFun {
+            num: a.den.clone(),
+            den: a.num.clone(),
+        })
+    }
+
+    /// `a / b`; the caller has certified `b ≠ 0`.
+    pub fn div(&self, a: &RatFun, b: &RatFun) -> Result<RatFun, TooLarge> {
+        self.mul(a, &self.inv(b)?)
+    }
+
+    /// `a^n` for any integer `n` (`a ≠ 0` certified by the caller if `n < 0`).
+    pub fn pow(&self, a: &RatFun, n: i64) -> Result<RatFun, TooLarge> {
+        let base = if n < 0 { self.inv(a)? } else { a.clone() };
+        let mut result = RatFun::constant(Rational::from(1));
+        let mut square = base;
+        let mut k = n.unsigned_abs();
+        while k > 0 {
+            if k & 1 == 1 {
+                result = self.mul(&result, &square)?;
+            }
+            k >>= 1;
+            if k > 0 {
+                square = self.mul(&square, &square)?;
+            }
+        }
+        Ok(result)
+    }
+
+    /// Whether `a = b` is proved by the atom rules (cross-multiplied).
+    pub fn equal(&self, a: &RatFun, b: &RatFun) -> Result<bool, TooLarge> {
+        let lhs = self.mul_reduced(&a.num, &b.den)?;
+        let rhs = self.mul_reduced(&b.num, &a.den)?;
+        Ok(lhs.sub(&rhs).is_zero())
+    }
+
+    /// Bring a quotient to a tidy form: no square-root or absolute-value atom
+    /// in the denominator, common monomials and constants cancelled, and the
+    /// denominator primitive with a positive leading coefficient.
+    pub fn normalize(&self, r: RatFun) -> Result<RatFun, TooLarge> {
+        let RatFun { mut num, mut den } = r;
+        if num.is_zero() {
+            return Ok(RatFun::constant(Rational::new()));
+        }
+        // Rationalise: (n)/(a + b·t) = n·(a − b·t)/(a² − b²·t²).
+        for _ in 0..8 {
+            let Some(atom) = den
+                .vars()
+                .into_iter()
+                .rev()
+                .find(|v| !matches!(self.kind(*v), VarKind::Symbol { .. }))
+            else {
+                break;
+            };
+            let cs = den.coefficients_in(atom);
+            if cs.len() != 2 {
+                break;
+            }
+            let t = Poly::var(atom);
+            let conjugate = cs[0].sub(&cs[1].mul(&t));
+            num = self.mul_reduced(&num, &conjugate)?;
+            den = self.mul_reduced(&den, &conjugate)?;
+        }
+        if let Some(c) = den.as_constant() {
+            return Ok(RatFun::poly(num.scale(&Rational::from(1 / c))));
+        }
+        let g = num.monomial_content().gcd(&den.monomial_content());
+        if !g.is_one() {
+            num = num.div_monomial(&g);
+            den = den.div_monomial(&g);
+        }
+        if let Some(q) = num.div_exact(&den) {
+            return Ok(RatFun::poly(q));
+        }
+        let lead_negative = den.leading().is_some_and(|(_, c)| *c < 0);
+        let mut content = den.content();
+        if lead_negative {
+            content = -content;
+        }
+        let inverse = Rational::from(1 / content);
+        Ok(RatFun {
+            num: num.scale(&inverse),
+            den: den.scale(&inverse),
+        })
+    }
+
+    // ----- atoms ----------------------------------------------------------
+
+    fn atom(&mut self, is_sqrt: bool, p: Poly) -> Var {
+        if let Some(&v) = self.atoms.get(&(is_sqrt, p.clone())) {
+            return v;
+        }
+        let v = self.kinds.len() as Var;
+        self.kinds.push(if is_sqrt {
+            VarKind::Sqrt {
+                radicand: p.clone(),
+            }
+        } else {
+            VarKind::Abs { inner: p.clone() }
+        });
+        self.atoms.insert((is_sqrt, p), v);
+        v
+    }
+
+    /// `|a|` with every factor whose sign is certified taken out of the
+    /// absolute value.
+    pub fn abs(&mut self, a: &RatFun) -> Result<RatFun, TooLarge> {
+        let num = RatFun::poly(self.abs_poly(&a.num)?);
+        let den = RatFun::poly(self.abs_poly(&a.den)?);
+        self.div(&num, &den)
+    }
+
+    fn abs_poly(&mut self, p: &Poly) -> Result<Poly, TooLarge> {
+        let s = self.sign_poly(p);
+        if s.within(SignSet::NONNEG) {
+            return Ok(p.clone());
+        }
+        if s.within(SignSet::NONPOS) {
+            return Ok(p.neg());
+        }
+        let content = p.content();
+        let m = p.monomial_content();
+        let rest = p.div_monomial(&m).scale(&Rational::from(1 / &content));
+        let mut out = Poly::constant(content);
+        for &(v, e) in m.factors() {
+            let sv = self.var_sign(v);
+            let factor = if e % 2 == 0 || sv.within(SignSet::NONNEG) {
+                Poly::monomial(Monomial::var(v, e), Rational::from(1))
+            } else if sv.within(SignSet::NONPOS) {
+                Poly::monomial(Monomial::var(v, e), Rational::from(-1))
+            } else {
+                let a = self.atom(false, Poly::var(v));
+                Poly::monomial(Monomial::var(v, e - 1).mul(&Monomial::var(a, 1)), Rational::from(1))
+            };
+            out = self.mul_reduced(&out, &factor)?;
+        }
+        let rest_sign = self.sign_poly(&rest);
+        let rest_abs = if rest_sign.within(SignSet::NONNEG) {
+            rest
+        } else if rest_sign.within(SignSet::NONPOS) {
+            rest.neg()
+        } else {
+            let oriented = if rest.leading().is_some_and(|(_, c)| *c < 0) {
+                rest.neg()
+            } else {
+                rest
+            };
+            if oriented.as_constant().is_some() {
+                oriented
+            } else {
+                Poly::var(self.atom(false, oriented))
+            }
+        };
+        self.mul_reduced(&out, &rest_abs)
+    }
+
+    /// `√a`; the caller has certified `a ≥ 0`. Square factors that can be
+    /// seen (rational squares, even powers of variables) are taken out.
+    pub fn sqrt(&mut self, a: &RatFun) -> Result<RatFun, TooLarge> {
+        if a.is_zero() {
+            return Ok(a.clone());
+        }
+        // √(n/d) = √(n·d) / |d|
+        let nd = self.mul_reduced(&a.num, &a.den)?;
+        let abs_den = RatFun::poly(self.abs_poly(&a.den)?);
+        let content = nd.content();
+        let m = nd.monomial_content();
+        let rest = nd.div_monomial(&m).scale(&Rational::from(1 / &content));
+        // content = p/q ⇒ √content = √(p·q)/q = k·√f / q with p·q = k²·f.
+        let (k, f) = square_part(&(content.numer().clone() * content.denom()));
+        let mut outside = Poly::constant(Rational::from((k, content.denom().clone())));
+        let mut inside = rest.scale(&Rational::from(f));
+        for &(v, e) in m.factors() {
+            let half = e / 2;
+            if half > 0 {
+                let sv = self.var_sign(v);
+                let factor = if half % 2 == 0 || sv.within(SignSet::NONNEG) {
+                    Poly::monomial(Monomial::var(v, half), Rational::from(1))
+                } else if sv.within(SignSet::NONPOS) {
+                    Poly::monomial(Monomial::var(v, half), Rational::from(-1))
+                } else {
+                    let a = self.atom(false, Poly::var(v));
+                    Poly::monomial(
+                        Monomial::var(v, half - 1).mul(&Monomial::var(a, 1)),
+                        Rational::from(1),
+                    )
+                };
+                outside = self.mul_reduced(&outside, &factor)?;
+            }
+            if e % 2 == 1 {
+                inside = inside.mul_monomial(&Monomial::var(v, 1));
+            }
+        }
+        let root = match inside.as_constant() {
+            Some(c) if c == 1 => Poly::one(),
+            _ => Poly::var(self.atom(true, inside)),
+        };
+        let num = self.mul_reduced(&outside, &root)?;
+        let num = RatFun::poly(num);
+        self.div(&num, &abs_den)
+    }
+
+    // ----- signs ------------------------------------------------------------
+
+    /// The signs variable `v` may take.
+    pub fn var_sign(&self, v: Var) -> SignSet {
+        match self.kind(v) {
+            VarKind::Symbol { .. } => self.symbol_sign(v),
+            VarKind::Sqrt { radicand } => {
+                let s = self.sign_poly(radicand);
+                if s == SignSet::POS {
+                    SignSet::POS
+                } else {
+                    SignSet::NONNEG
+                }
+            }
+            VarKind::Abs { inner } => {
+                if self.sign_poly(inner).may_be_zero() {
+                    SignSet::NONNEG
+                } else {
+                    SignSet::POS
+                }
+            }
+        }
+    }
+
+    fn monomial_sign(&self, m: &Monomial, c: &Rational) -> SignSet {
+        m.factors()
+            .iter()
+            .fold(SignSet::of_rational(c), |acc, &(v, e)| {
+                acc.mul(self.var_sign(v).pow(e))
+            })
+    }
+
+    /// The signs a polynomial may take under the assumptions.
+    pub fn sign_poly(&self, p: &Poly) -> SignSet {
+        self.sign_poly_depth(p, 0)
+    }
+
+    fn sign_poly_depth(&self, p: &Poly, depth: u32) -> SignSet {
+        if p.is_zero() {
+            return SignSet::ZERO;
+        }
+        let mut best = p
+            .terms()
+            .fold(SignSet::ZERO, |acc, (m, c)| acc.add(self.monomial_sign(m, c)));
+        if is_decided(best) {
+            return best;
+        }
+        if let Some(s) = self.assumed_sign(p) {
+            best = best.intersect(s);
+            if is_decided(best) {
+                return best;
+            }
+        }
+        if depth >= 6 {
+            return best;
+        }
+        best = best.intersect(self.sqrt_rule(p, depth));
+        if is_decided(best) {
+            return best;
+        }
+        // Take out the terms of definite sign and try the rest on its own:
+        // Δt·(…) > 0 plus (√R − b) ≥ 0 is positive although neither rule
+        // sees it for the whole sum.
+        for wanted in [SignSet::NONNEG, SignSet::NONPOS] {
+            let mut definite = Poly::zero();
+            let mut rest = Poly::zero();
+            for (m, c) in p.terms() {
+                let target = if self.monomial_sign(m, c).within(wanted) {
+                    &mut definite
+                } else {
+                    &mut rest
+                };
+                target.add_term(m.clone(), c.clone());
+            }
+            if definite.is_zero() || rest.is_zero() {
+                continue;
+            }
+            let d = self.sign_poly_depth(&definite, depth + 1);
+            let r = self.sign_poly_depth(&rest, depth + 1);
+            best = best.intersect(d.add(r));
+            if is_decided(best) {
+                return best;
+            }
+        }
+        best
+    }
+
+    fn assumed_sign(&self, p: &Poly) -> Option<SignSet> {
+        let (q, flip) = normal_form(p)?;
+        self.assumptions
+            .iter()
+            .find(|(a, _)| *a == q)
+            .map(|(_, s)| if flip { s.neg() } else { *s })
+    }
+
+    /// `a + b·√R`: the sign follows from the signs of `a` and `b`, or, when
+    /// they differ, from the sign of `b²R − a²`.
+    fn sqrt_rule(&self, p: &Poly, depth: u32) -> SignSet {
+        let mut best = SignSet::ALL;
+        for s in p.vars().into_iter().rev() {
+            let VarKind::Sqrt { radicand } = self.kind(s) else {
+                continue;
+            };
+            let cs = p.coefficients_in(s);
+            if cs.len() != 2 {
+                continue;
+            }
+            let (a, b) = (&cs[0], &cs[1]);
+            let sa = self.sign_poly_depth(a, depth + 1);
+            let sbs = self.sign_poly_depth(b, depth + 1).mul(self.var_sign(s));
+            let simple = sa.add(sbs);
+            best = best.intersect(simple);
+            if is_decided(best) {
+                return best;
+            }
+            let Ok(b2r) = self.mul_reduced(b, b).and_then(|b2| self.mul_reduced(&b2, radicand))
+            else {
+                continue;
+            };
+            let Ok(a2) = self.mul_reduced(a, a) else {
+                continue;
+            };
+            let t = self.sign_poly_depth(&b2r.sub(&a2), depth + 1);
+            let from_squares = if sa.within(SignSet::NONPOS) && sbs.within(SignSet::NONNEG) {
+                t
+            } else if sa.within(SignSet::NONNEG) && sbs.within(SignSet::NONPOS) {
+                t.neg()
+            } else {
+                SignSet::ALL
+            };
+            best = best.intersect(from_squares);
+            if is_decided(best) {
+                return best;
+            }
+        }
+        best
+    }
+
+    /// The signs a rational function may take.
+    pub fn sign(&self, r: &RatFun) -> SignSet {
+        let d = self.sign_poly(&r.den);
+        self.sign_poly(&r.num).mul(d.intersect(SignSet::NONZERO))
+    }
+}
+
+fn is_decided(s: SignSet) -> bool {
+    matches!(s, SignSet::POS | SignSet::NEG | SignSet::ZERO | SignSet::EMPTY)
+}
+
+/// `p` scaled to coprime integer coefficients with a positive leading
+/// coefficient, and whether that flipped its sign.
+fn normal_form(p: &Poly) -> Option<(Poly, bool)> {
+    let (_, lead) = p.leading()?;
+    let flip = *lead < 0;
+    let mut c = p.content();
+    if flip {
+        c = -c;
+    }
+    Some((p.scale(&Rational::from(1 / c)), flip))
+}
+
+/// Split `n > 0` as `k² · f` with small prime squares taken out of `f`
+/// (trial division up to 10⁴, then a perfect-square test of the rest).
+fn square_part(n: &Integer) -> (Integer, Integer) {
+    let mut k = Integer::from(1);
+    let mut f = Integer::from(1);
+    let mut rest = n.clone().abs();
+    let mut p = 2u32;
+    while p < 10_000 && rest > 1 {
+        let pp = Integer::from(p) * p;
+        while rest.is_divisible_u(p) {
+            if rest.is_divisible(&pp) {
+                rest /= &pp;
+                k *= p;
+            } else {
+                rest /= p;
+                f *= p;
+            }
+        }
+        p += if p == 2 { 1 } else { 2 };
+    }
+    if rest.is_perfect_square() {
+        k *= rest.sqrt();
+    } else {
+        f *= rest;
+    }
+    (k, f)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn q(n: i64) -> RatFun {
+        RatFun::constant(Rational::from(n))
+    }
+
+    #[test]
+    fn square_root_atom_reduces() {
+        let mut cx = Context::new();
+        let x = cx.add_symbol("x", SignSet::POS);
+        let one_plus_x = cx.add(&RatFun::poly(Poly::var(x)), &q(1)).unwrap();
+        let s = cx.sqrt(&one_plus_x).unwrap();
+        let s2 = cx.mul(&s, &s).unwrap();
+        assert!(cx.equal(&s2, &one_plus_x).unwrap());
+        assert_eq!(cx.sign(&s), SignSet::POS);
+    }
+
+    #[test]
+    fn sqrt_takes_out_squares() {
+        let mut cx = Context::new();
+        let x = cx.add_symbol("x", SignSet::POS);
+        let y = cx.add_symbol("y", SignSet::ALL);
+        // √(4x²) = 2x for x > 0
+        let x2 = cx.pow(&RatFun::poly(Poly::var(x)), 2).unwrap();
+        let r = cx.sqrt(&cx.mul(&q(4), &x2).unwrap()).unwrap();
+        assert_eq!(r, RatFun::poly(Poly::var(x).scale(&Rational::from(2))));
+        // √(y²) = |y|
+        let y2 = cx.pow(&RatFun::poly(Poly::var(y)), 2).unwrap();
+        let r = cx.sqrt(&y2).unwrap();
+        let a = cx.abs(&RatFun::poly(Poly::var(y))).unwrap();
+        assert!(cx.equal(&r, &a).unwrap());
+        // √(1/x) · √x = 1
+        let inv = cx.inv(&RatFun::poly(Poly::var(x))).unwrap();
+        let r1 = cx.sqrt(&inv).unwrap();
+        let r2 = cx.sqrt(&RatFun::poly(Poly::var(x))).unwrap();
+        let p = cx.mul(&r1, &r2).unwrap();
+        assert!(cx.equal(&p, &q(1)).unwrap());
+    }
+
+    #[test]
+    fn abs_takes_out_certified_factors() {
+        let mut cx = Context::new();
+        let t = cx.add_symbol("t", SignSet::POS);
+        let d = cx.add_symbol("d", SignSet::NONZERO);
+        let e = RatFun::poly(Poly::var(t).mul(&Poly::var(d)).neg());
+        let a = cx.abs(&e).unwrap();
+        let expected = cx
+            .mul(
+                &RatFun::poly(Poly::var(t)),
+                &cx.clone().abs(&RatFun::poly(Poly::var(d))).unwrap(),
+            )
+            .unwrap();
+        assert!(cx.equal(&a, &expected).unwrap());
+        assert_eq!(cx.sign(&a), SignSet::POS);
+    }
+
+    #[test]
+    fn sign_of_root_minus_half_b() {
+        // √(b² + c) − b ≥ 0 for b ≥ 0, c > 0: decided by squaring.
+        let mut cx = Context::new();
+        let b = cx.add_symbol("b", SignSet::NONNEG);
+        let c = cx.add_symbol("c", SignSet::POS);
+        let bp = RatFun::poly(Poly::var(b));
+        let radicand = cx
+            .add(&cx.mul(&bp, &bp).unwrap(), &RatFun::poly(Poly::var(c)))
+            .unwrap();
+        let root = cx.sqrt(&radicand).unwrap();
+        let diff = cx.sub(&root, &bp).unwrap();
+        assert_eq!(cx.sign(&diff), SignSet::POS);
+        let diff = cx.sub(&bp, &root).unwrap();
+        assert_eq!(cx.sign(&diff), SignSet::NEG);
+        // Without c > 0 the difference may vanish.
+        cx.set_symbol_sign(c, SignSet::NONNEG);
+        assert_eq!(cx.sign(&cx.sub(&root, &bp).unwrap()), SignSet::NONNEG);
+    }
+
+    #[test]
+    fn rational_square_parts() {
+        assert_eq!(square_part(&Integer::from(72)), (Integer::from(6), Integer::from(2)));
+        assert_eq!(square_part(&Integer::from(1)), (Integer::from(1), Integer::from(1)));
+        let big = Integer::from(1_000_003u32) * 1_000_003u32 * 5u32;
+        assert_eq!(square_part(&big), (Integer::from(1_000_003u32), Integer::from(5)));
+    }
+}

@@ -1,0 +1,236 @@
+//! Exact rational intervals, for evaluating expressions with square roots at
+//! a rational point without any floating point.
+//!
+//! Used to certify counterexamples: if the interval of `lhs − rhs` at a point
+//! lies entirely on the wrong side of zero, the relation is false there, and
+//! that is a proof. Square roots are enclosed by integer square roots at a
+//! scale of about 2⁻²⁰⁰ relative to the value.
+
+use super::context::{Context, RatFun, VarKind};
+use super::poly::{Poly, Var};
+use rug::{Integer, Rational};
+use std::cmp::Ordering;
+use std::collections::HashMap;
+
+/// A closed interval `[lo, hi]` of rationals.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Interval {
+    /// Lower end.
+    pub lo: Rational,
+    /// Upper end.
+    pub hi: Rational,
+}
+
+/// Bits of relative accuracy for enclosed square roots.
+const SQRT_BITS: u32 = 200;
+
+impl Interval {
+    /// The point interval `[q, q]`.
+    pub fn point(q: Rational) -> Self {
+        Interval { lo: q.clone(), hi: q }
+    }
+
+    fn add(&self, o: &Interval) -> Interval {
+        Interval {
+            lo: Rational::from(&self.lo + &o.lo),
+            hi: Rational::from(&self.hi + &o.hi),
+        }
+    }
+
+    fn mul(&self, o: &Interval) -> Interval {
+        let products = [
+            Rational::from(&self.lo * &o.lo),
+            Rational::from(&self.lo * &o.hi),
+            Rational::from(&self.hi * &o.lo),
+            Rational::from(&self.hi * &o.hi),
+        ];
+        let lo = products.iter().min().cloned().unwrap_or_default();
+        let hi = products.iter().max().cloned().unwrap_or_default();
+        Interval { lo, hi }
+    }
+
+    fn scale(&self, c: &Rational) -> Interval {
+        self.mul(&Interval::point(c.clone()))
+    }
+
+    /// `1/x`, or `None` if the interval contains zero.
+    pub fn inv(&self) -> Option<Interval> {
+        if self.lo.cmp0() != Ordering::Greater && self.hi.cmp0() != Ordering::Less {
+            return None;
+        }
+        Some(Interval {
+            lo: Rational::from(1 / &self.hi),
+            hi: Rational::from(1 / &self.lo),
+        })
+    }
+
+    fn abs(&self) -> Interval {
+        if self.lo.cmp0() != Ordering::Less {
+            self.clone()
+        } else if self.hi.cmp0() != Ordering::Greater {
+            Interval {
+                lo: Rational::from(-&self.hi),
+                hi: Rational::from(-&self.lo),
+            }
+        } else {
+            let hi = Rational::from(-&self.lo).max(self.hi.clone());
+            Interval {
+                lo: Rational::new(),
+                hi,
+            }
+        }
+    }
+
+    fn sqrt(&self) -> Option<Interval> {
+        if self.hi.cmp0() == Ordering::Less {
+            return None;
+        }
+        let lo = if self.lo.cmp0() == Ordering::Greater {
+            sqrt_bound(&self.lo, false)
+        } else {
+            Rational::new()
+        };
+        Some(Interval {
+            lo,
+            hi: sqrt_bound(&self.hi, true),
+        })
+    }
+
+    /// `-1`, `0` or `1` if every value has that sign; `None` otherwise.
+    pub fn sign(&self) -> Option<i8> {
+        if self.lo.cmp0() == Ordering::Greater {
+            Some(1)
+        } else if self.hi.cmp0() == Ordering::Less {
+            Some(-1)
+        } else if self.lo.cmp0() == Ordering::Equal && self.hi.cmp0() == Ordering::Equal {
+            Some(0)
+        } else {
+            None
+        }
+    }
+
+    /// The midpoint, as a float for display.
+    pub fn midpoint_f64(&self) -> f64 {
+        Rational::from(&self.lo + &self.hi).to_f64() / 2.0
+    }
+}
+
+/// A lower (`up == false`) or upper bound of `√q`, `q > 0`.
+fn sqrt_bound(q: &Rational, up: bool) -> Rational {
+    // Choose a scale 2^k so that √(q·4^k) has about SQRT_BITS bits.
+    let magnitude = q.numer().significant_bits() as i64 - q.denom().significant_bits() as i64;
+    let k = (SQRT_BITS as i64 - magnitude / 2).max(0) as u32;
+    let scaled = Rational::from(q << (2 * k));
+    let n = if up {
+        scaled.ceil().into_numer_denom().0
+    } else {
+        scaled.floor().into_numer_denom().0
+    };
+    let mut r = n.clone().sqrt();
+    if up && Integer::from(&r * &r) < n {
+        r += 1;
+    }
+    Rational::from((r, Integer::from(1) << k))
+}
+
+/// Evaluates polynomials of a [`Context`] at a point given for its symbols.
+pub struct PointEvaluator<'a> {
+    cx: &'a Context,
+    values: HashMap<Var, Option<Interval>>,
+}
+
+impl<'a> PointEvaluator<'a> {
+    /// An evaluator with the symbols' values (points or enclosures).
+    pub fn new(cx: &'a Context, point: &HashMap<Var, Interval>) -> Self {
+        PointEvaluator {
+            cx,
+            values: point.iter().map(|(v, x)| (*v, Some(x.clone()))).collect(),
+        }
+    }
+
+    fn var(&mut self, v: Var) -> Option<Interval> {
+        if let Some(x) = self.values.get(&v) {
+            return x.clone();
+        }
+        let value = match self.cx.kind(v) {
+            VarKind::Symbol { .. } => None,
+            VarKind::Sqrt { radicand } => {
+                let r = radicand.clone();
+                self.poly(&r)?.sqrt()
+            }
+            VarKind::Abs { inner } => {
+                let i = inner.clone();
+                Some(self.poly(&i)?.abs())
+            }
+        };
+        self.values.insert(v, value.clone());
+        value
+    }
+
+    /// An enclosure of `p` at the point (`None` if a symbol has no value or
+    /// an atom is undefined there).
+    pub fn poly(&mut self, p: &Poly) -> Option<Interval> {
+        let mut sum = Interval::point(Rational::new());
+        for (m, c) in p.terms() {
+            let mut term = Interval::point(c.clone());
+            for &(v, e) in m.factors() {
+                let x = self.var(v)?;
+                for _ in 0..e {
+                    term = term.mul(&x);
+                }
+            }
+            sum = sum.add(&term);
+        }
+        Some(sum)
+    }
+
+    /// An enclosure of `r` at the point (`None` where the denominator may
+    /// vanish).
+    pub fn ratfun(&mut self, r: &RatFun) -> Option<Interval> {
+        let n = self.poly(&r.num)?;
+        let d = self.poly(&r.den)?;
+        Some(n.mul(&d.inv()?))
+    }
+
+    /// `c · x`, exposed for callers that scale enclosures.
+    pub fn scaled(x: &Interval, c: &Rational) -> Interval {
+        x.scale(c)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::algebra::sign::SignSet;
+
+    #[test]
+    fn sqrt_enclosure_is_tight_and_correct() {
+        let two = Interval::point(Rational::from(2));
+        let r = two.sqrt().unwrap();
+        assert!(Rational::from(&r.lo * &r.lo) <= 2);
+        assert!(Rational::from(&r.hi * &r.hi) >= 2);
+        let width = Rational::from(&r.hi - &r.lo);
+        assert!(width < Rational::from((1, Integer::from(1) << 190)));
+        let tiny = Interval::point(Rational::from((1, Integer::from(Integer::u_pow_u(10, 300)))));
+        let r = tiny.sqrt().unwrap();
+        assert!(Rational::from(&r.lo * &r.lo) <= tiny.lo);
+        assert!(Rational::from(&r.hi * &r.hi) >= tiny.lo);
+        assert!(r.lo > 0);
+    }
+
+    #[test]
+    fn evaluates_atoms() {
+        let mut cx = Context::new();
+        let x = cx.add_symbol("x", SignSet::POS);
+        let s = cx.sqrt(&RatFun::poly(Poly::var(x))).unwrap();
+        // √x − 3 at x = 9 is 0 (the enclosure contains 0); at x = 10 it is > 0
+        let e = cx.sub(&s, &RatFun::constant(Rational::from(3))).unwrap();
+        let at = |q: i64| {
+            let point = HashMap::from([(x, Interval::point(Rational::from(q)))]);
+            PointEvaluator::new(&cx, &point).ratfun(&e).unwrap()
+        };
+        assert_eq!(at(9).sign(), Some(0));
+        assert_eq!(at(10).sign(), Some(1));
+        assert_eq!(at(8).sign(), Some(-1));
+    }
+}

@@ -1,0 +1,7 @@
+//! The exact algebra engine.
+pub mod poly;
+pub mod context;
+pub mod sign;
+pub mod lower;
+pub mod dimension;
+pub mod interval;

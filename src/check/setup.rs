@@ -1,0 +1,177 @@
+//! The checker's working state for one derivation: the algebra context with a
+//! variable per symbol, the symbols' dimensions and names, and relations in
+//! normal form.
+
+use crate::algebra::context::{Context, RatFun, VarKind};
+use crate::algebra::dimension::Dimension;
+use crate::algebra::lower::{LowerError, Lowerer};
+use crate::algebra::poly::Var;
+use crate::algebra::sign::SignSet;
+use crate::syntax::ast::{Derivation, Domain, RelOp, Relation, SignClass, Step, SymbolDecl};
+use std::collections::{BTreeSet, HashMap};
+
+/// The relation of a normal form `d ⋈ 0`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// `d = 0`
+    Eq,
+    /// `d < 0`
+    Lt,
+    /// `d ≤ 0`
+    Le,
+}
+
+impl Kind {
+    /// The signs of `d` that make the relation true.
+    pub fn true_signs(self) -> SignSet {
+        match self {
+            Kind::Eq => SignSet::ZERO,
+            Kind::Lt => SignSet::NEG,
+            Kind::Le => SignSet::NONPOS,
+        }
+    }
+}
+
+/// A relation as `d ⋈ 0` with `d = lhs − rhs` (or `rhs − lhs` for `>`, `≥`).
+#[derive(Clone, Debug)]
+pub struct Normal {
+    /// The difference.
+    pub d: RatFun,
+    /// The relation to zero.
+    pub kind: Kind,
+}
+
+/// Working state shared by all checks of one derivation.
+pub struct Setup<'d> {
+    /// The derivation.
+    pub derivation: &'d Derivation,
+    /// The algebra context (symbols first, atoms as they are met).
+    pub cx: Context,
+    /// Symbol name → variable.
+    pub vars: HashMap<String, Var>,
+    /// Symbol name → SI dimension.
+    pub dims: HashMap<String, Dimension>,
+    /// Step id → step.
+    pub steps: HashMap<&'d str, &'d Step>,
+    /// Variable → its declaration.
+    pub decls: HashMap<Var, &'d SymbolDecl>,
+}
+
+impl<'d> Setup<'d> {
+    /// Build the context for `derivation` with the declared domains.
+    pub fn new(derivation: &'d Derivation) -> Self {
+        let mut cx = Context::new();
+        let mut vars = HashMap::new();
+        let mut dims = HashMap::new();
+        let mut decls = HashMap::new();
+        for s in &derivation.symbols {
+            let v = cx.add_symbol(&s.name.value, SignSet::of_class(s.domain.value.sign));
+            vars.insert(s.name.value.clone(), v);
+            decls.insert(v, s);
+            dims.insert(
+                s.name.value.clone(),
+                Dimension::from_units(&s.dimension).unwrap_or_default(),
+            );
+        }
+        let steps = derivation
+            .steps
+            .iter()
+            .map(|s| (s.id.value.as_str(), s))
+            .collect();
+        let mut setup = Setup {
+            derivation,
+            cx,
+            vars,
+            dims,
+            steps,
+            decls,
+        };
+        for a in &derivation.assumptions {
+            if let Ok(n) = setup.normal(&a.relation) {
+                let sign = n.kind.true_signs();
+                setup.cx.add_assumption(&n.d.num, sign.mul(setup.cx.sign_poly(&n.d.den)));
+            }
+        }
+        setup
+    }
+
+    /// A lowerer over this setup's context.
+    pub fn lowerer(&mut self) -> Lowerer<'_> {
+        Lowerer::new(&mut self.cx, &self.vars)
+    }
+
+    /// A relation in normal form (side conditions discarded).
+    pub fn normal(&mut self, r: &Relation) -> Result<Normal, LowerError> {
+        let mut l = self.lowerer();
+        normal_with(&mut l, r)
+    }
+
+    /// The typeset name of a symbol variable.
+    pub fn display(&self, v: Var) -> String {
+        self.decls
+            .get(&v)
+            .map(|d| display_name(d))
+            .unwrap_or_else(|| format!("x{v}"))
+    }
+
+    /// The symbol assumptions `expr`'s sign rests on: every symbol occurring
+    /// in it (atoms included) with its assumed domain, if not merely real.
+    pub fn because(&self, r: &RatFun) -> Vec<String> {
+        let mut seen = BTreeSet::new();
+        let mut stack: Vec<Var> = r.num.vars();
+        stack.extend(r.den.vars());
+        while let Some(v) = stack.pop() {
+            match self.cx.kind(v) {
+                VarKind::Symbol { .. } => {
+                    seen.insert(v);
+                }
+                VarKind::Sqrt { radicand } => stack.extend(radicand.vars()),
+                VarKind::Abs { inner } => stack.extend(inner.vars()),
+            }
+        }
+        seen.into_iter()
+            .filter_map(|v| {
+                let sign = self.cx.symbol_sign(v);
+                (sign != SignSet::ALL).then(|| format!("{} {}", self.display(v), sign))
+            })
+            .collect()
+    }
+}
+
+/// The typeset name of a declared symbol.
+pub fn display_name(d: &SymbolDecl) -> String {
+    d.display
+        .as_ref()
+        .map_or_else(|| d.name.value.clone(), |s| s.value.clone())
+}
+
+/// A domain in words: `> 0`, `≥ 0, integer`.
+pub fn domain_words(d: &Domain) -> String {
+    let sign = match d.sign {
+        SignClass::Real => "real".to_string(),
+        other => SignSet::of_class(other).relation().to_string(),
+    };
+    if d.integer {
+        format!("{sign}, integer")
+    } else {
+        sign
+    }
+}
+
+/// Lower a relation to normal form with `lowerer`, keeping its conditions.
+pub fn normal_with(l: &mut Lowerer<'_>, r: &Relation) -> Result<Normal, LowerError> {
+    let lhs = l.lower(&r.lhs)?;
+    let rhs = l.lower(&r.rhs)?;
+    let (a, b, kind) = match r.op.value {
+        RelOp::Eq => (lhs, rhs, Kind::Eq),
+        RelOp::Lt => (lhs, rhs, Kind::Lt),
+        RelOp::Le => (lhs, rhs, Kind::Le),
+        RelOp::Gt => (rhs, lhs, Kind::Lt),
+        RelOp::Ge => (rhs, lhs, Kind::Le),
+    };
+    let d = l
+        .context()
+        .sub(&a, &b)
+        .map_err(|_| LowerError::TooLarge(r.span))?;
+    Ok(Normal { d, kind })
+}

@@ -1,0 +1,602 @@
+//! The exact check of one derived step.
+//!
+//! Every rule comes down to one identity between normal forms: the step's
+//! `d_S` must equal `k · m · d_P`, where `d_P` is the premise's normal form
+//! (after substitution, for `substitute`), `m` is the multiplier the rule
+//! names (`X` for `multiply by X`, `1/X` for `divide by X`, `1` for
+//! rearrangements, `den/coefficient` for `solve for`), and `k = ±1` accounts
+//! for swapped sides. The identity is decided exactly by cross-multiplication
+//! in the algebra context. What remains is a sign: an inequality survives only
+//! a multiplier `k·m` certified positive; an equation any multiplier, and is
+//! reversible when `m ≠ 0`. `take square roots` and `identity` have their own
+//! shapes, described where they are checked.
+
+use super::counterexample;
+use super::report::{
+    Certificate, ConditionReport, Counterexample, Implication, SignFact, Verdict,
+};
+use super::setup::{normal_with, Kind, Normal, Setup};
+use crate::algebra::context::RatFun;
+use crate::algebra::lower::{Condition, LowerError, Requirement};
+use crate::algebra::sign::SignSet;
+use crate::syntax::ast::{ExprKind, Func, Justification, RelOp, Rule, RuleKind, Step};
+use rug::Rational;
+
+/// The exact outcome of checking one step.
+#[derive(Clone, Debug)]
+pub struct Outcome {
+    /// The verdict.
+    pub verdict: Verdict,
+    /// ⇔ or ⇒ when certified.
+    pub implication: Option<Implication>,
+    /// The checked identity and multiplier.
+    pub certificate: Option<Certificate>,
+    /// Side conditions met.
+    pub conditions: Vec<ConditionReport>,
+    /// Why not certified.
+    pub reason: Option<String>,
+    /// A refuting point.
+    pub counterexample: Option<Counterexample>,
+    /// Remarks.
+    pub notes: Vec<String>,
+    /// The sign `k` of the identity `d_S = k·m·d_P`, when it holds (used by
+    /// the numeric cross-check).
+    pub orientation: Option<i8>,
+}
+
+impl Outcome {
+    fn new(verdict: Verdict) -> Self {
+        Outcome {
+            verdict,
+            implication: None,
+            certificate: None,
+            conditions: Vec::new(),
+            reason: None,
+            counterexample: None,
+            notes: Vec::new(),
+            orientation: None,
+        }
+    }
+
+    fn unproved(reason: impl Into<String>) -> Self {
+        let mut o = Outcome::new(Verdict::Unproved);
+        o.reason = Some(reason.into());
+        o
+    }
+}
+
+/// The rule in words, as the report shows it.
+pub fn rule_words(rule: &Rule) -> String {
+    match &rule.kind {
+        RuleKind::Substitute(names) => format!(
+            "substitute {}",
+            names.iter().map(|n| n.value.as_str()).collect::<Vec<_>>().join(", ")
+        ),
+        RuleKind::Multiply(e) => format!("multiply by {e}"),
+        RuleKind::Divide(e) => format!("divide by {e}"),
+        RuleKind::Add(e) => format!("add {e}"),
+        RuleKind::Subtract(e) => format!("subtract {e}"),
+        RuleKind::Rearrange => "rearrange".into(),
+        RuleKind::CompleteSquare => "complete the square".into(),
+        RuleKind::Solve(v) => format!("solve for {}", v.value),
+        RuleKind::TakeSquareRoots => "take square roots".into(),
+        RuleKind::Identity => "identity".into(),
+    }
+}
+
+fn lower_failed(e: LowerError) -> Outcome {
+    match e {
+        LowerError::UnknownSymbol(s, _) => Outcome::unproved(format!("unknown symbol `{s}`")),
+        LowerError::TooLarge(_) => {
+            Outcome::unproved("the expressions grow too large to expand exactly")
+        }
+    }
+}
+
+fn condition_reports(setup: &Setup<'_>, conditions: &[Condition]) -> Vec<ConditionReport> {
+    let mut out: Vec<ConditionReport> = Vec::new();
+    for c in conditions {
+        let report = ConditionReport {
+            requirement: match c.requirement {
+                Requirement::Nonzero => "≠ 0".into(),
+                Requirement::Nonnegative => "≥ 0".into(),
+            },
+            expression: c.text.clone(),
+            holds: c.holds(),
+            because: setup.because(&c.value),
+        };
+        if !out
+            .iter()
+            .any(|o| o.expression == report.expression && o.requirement == report.requirement)
+        {
+            out.push(report);
+        }
+    }
+    out
+}
+
+/// Check one derived step exactly.
+pub fn check_step(setup: &mut Setup<'_>, step: &Step) -> Outcome {
+    let Justification::Derived { premises, rule } = &step.justification else {
+        return Outcome::new(Verdict::Given);
+    };
+    let premise_steps: Vec<&Step> = premises
+        .iter()
+        .filter_map(|p| setup.steps.get(p.value.as_str()).copied())
+        .collect();
+    if premise_steps.len() != premises.len() {
+        return Outcome::unproved("a premise is missing");
+    }
+    let mut outcome = match &rule.kind {
+        RuleKind::TakeSquareRoots => square_roots(setup, step, premise_steps[0]),
+        RuleKind::Identity => identity(setup, step),
+        _ => by_multiplier(setup, step, &premise_steps, rule),
+    };
+    if outcome.verdict == Verdict::Certified {
+        if let Some(c) = outcome.conditions.iter().find(|c| !c.holds) {
+            let reason = format!(
+                "cannot show that {} {} from the assumptions",
+                c.expression, c.requirement
+            );
+            outcome.verdict = Verdict::Unproved;
+            outcome.implication = None;
+            outcome.reason = Some(reason);
+        }
+    }
+    outcome
+}
+
+/// The multiplier a rule names, lowered; `None` for rules that have none.
+fn rule_multiplier(
+    setup: &mut Setup<'_>,
+    rule: &Rule,
+    conditions: &mut Vec<Condition>,
+) -> Result<(RatFun, String), LowerError> {
+    let one = || RatFun::constant(Rational::from(1));
+    Ok(match &rule.kind {
+        RuleKind::Multiply(e) => {
+            let mut l = setup.lowerer();
+            let m = l.lower(e)?;
+            conditions.extend(l.take_conditions());
+            (m, e.to_string())
+        }
+        RuleKind::Divide(e) => {
+            let mut l = setup.lowerer();
+            let x = l.lower(e)?;
+            let mut cs = l.take_conditions();
+            let certified = l.context().sign(&x);
+            cs.push(Condition {
+                requirement: Requirement::Nonzero,
+                text: e.to_string(),
+                span: e.span,
+                certified,
+                value: x.clone(),
+            });
+            conditions.extend(cs);
+            if x.is_zero() {
+                return Ok((one(), format!("1/({e})")));
+            }
+            let m = l.context().inv(&x).map_err(|_| LowerError::TooLarge(e.span))?;
+            (m, format!("1/({e})"))
+        }
+        _ => (one(), "1".into()),
+    })
+}
+
+fn by_multiplier(setup: &mut Setup<'_>, step: &Step, premises: &[&Step], rule: &Rule) -> Outcome {
+    let mut conditions = Vec::new();
+    // The premise in normal form, after substitution when asked.
+    let premise = match premise_normal(setup, premises, rule, &mut conditions) {
+        Ok(Ok(p)) => p,
+        Ok(Err(outcome)) => return outcome,
+        Err(e) => return lower_failed(e),
+    };
+    let conclusion = {
+        let mut l = setup.lowerer();
+        match normal_with(&mut l, &step.relation) {
+            Ok(n) => {
+                conditions.extend(l.take_conditions());
+                n
+            }
+            Err(e) => return lower_failed(e),
+        }
+    };
+    let (multiplier, multiplier_text) = match &rule.kind {
+        RuleKind::Solve(v) => match solve_multiplier(setup, step, &premise, &v.value) {
+            Ok(Ok(m)) => m,
+            Ok(Err(outcome)) => return outcome,
+            Err(e) => return lower_failed(e),
+        },
+        _ => match rule_multiplier(setup, rule, &mut conditions) {
+            Ok(m) => m,
+            Err(e) => return lower_failed(e),
+        },
+    };
+    let mut outcome = decide(setup, &premise, &conclusion, &multiplier, &multiplier_text);
+    outcome.conditions = condition_reports(setup, &conditions);
+    if outcome.verdict != Verdict::Certified {
+        let search_premises = premises_for_search(setup, premises);
+        outcome.counterexample =
+            counterexample::search(setup, &search_premises, &conclusion, step);
+        if outcome.counterexample.is_some() {
+            outcome.verdict = Verdict::Refuted;
+        }
+    }
+    outcome
+}
+
+/// The premises as the counterexample search needs them: every premise's
+/// own normal form (definitions included, so substituted symbols get values).
+fn premises_for_search(setup: &mut Setup<'_>, premises: &[&Step]) -> Vec<Normal> {
+    premises
+        .iter()
+        .filter_map(|p| setup.normal(&p.relation).ok())
+        .collect()
+}
+
+/// The premise's normal form; for `substitute`, the first premise with the
+/// named symbols replaced by what the other premises say they equal.
+fn premise_normal(
+    setup: &mut Setup<'_>,
+    premises: &[&Step],
+    rule: &Rule,
+    conditions: &mut Vec<Condition>,
+) -> Result<Result<Normal, Outcome>, LowerError> {
+    let RuleKind::Substitute(names) = &rule.kind else {
+        let mut l = setup.lowerer();
+        let n = normal_with(&mut l, &premises[0].relation)?;
+        conditions.extend(l.take_conditions());
+        return Ok(Ok(n));
+    };
+    let mut values = Vec::new();
+    for name in names {
+        let Some(&var) = setup.vars.get(&name.value) else {
+            return Ok(Err(Outcome::unproved(format!("unknown symbol `{}`", name.value))));
+        };
+        let mut found = None;
+        for def in &premises[1..] {
+            if def.relation.op.value != RelOp::Eq {
+                continue;
+            }
+            let n = setup.normal(&def.relation)?;
+            if n.d.den.contains(var) || n.d.num.degree_in(var) != 1 {
+                continue;
+            }
+            let cs = n.d.num.coefficients_in(var);
+            let value = RatFun {
+                num: cs[0].neg(),
+                den: cs[1].clone(),
+            };
+            let coefficient = RatFun::poly(cs[1].clone());
+            let certified = setup.cx.sign(&coefficient);
+            conditions.push(Condition {
+                requirement: Requirement::Nonzero,
+                text: format!("the coefficient of {} in ({})", name.value, def.id.value),
+                span: def.relation.span,
+                certified,
+                value: coefficient,
+            });
+            let value = setup
+                .cx
+                .normalize(value)
+                .map_err(|_| LowerError::TooLarge(def.relation.span))?;
+            found = Some(value);
+            break;
+        }
+        let Some(value) = found else {
+            return Ok(Err(Outcome::unproved(format!(
+                "no premise after the first is an equation that can be solved for `{}`",
+                name.value
+            ))));
+        };
+        values.push((name.value.clone(), value));
+    }
+    let mut l = setup.lowerer();
+    for (name, value) in values {
+        l.set_override(&name, value);
+    }
+    let n = normal_with(&mut l, &premises[0].relation)?;
+    conditions.extend(l.take_conditions());
+    Ok(Ok(n))
+}
+
+/// `solve for v`: the premise must be an equation linear in `v`, the step
+/// `v = e` with `e` free of `v`; the multiplier is `den / coefficient`.
+fn solve_multiplier(
+    setup: &mut Setup<'_>,
+    step: &Step,
+    premise: &Normal,
+    name: &str,
+) -> Result<Result<(RatFun, String), Outcome>, LowerError> {
+    let Some(&var) = setup.vars.get(name) else {
+        return Ok(Err(Outcome::unproved(format!("unknown symbol `{name}`"))));
+    };
+    let r = &step.relation;
+    let is_var = |e: &crate::syntax::ast::Expr| matches!(&e.kind, ExprKind::Symbol(s) if s == name);
+    let other = if is_var(&r.lhs) {
+        &r.rhs
+    } else if is_var(&r.rhs) {
+        &r.lhs
+    } else {
+        return Ok(Err(Outcome::unproved(format!(
+            "`solve for {name}` needs the step to read `{name} = …`"
+        ))));
+    };
+    let other_value = setup.lowerer().lower(other)?;
+    if other_value.num.contains(var) || other_value.den.contains(var) {
+        return Ok(Err(Outcome::unproved(format!(
+            "the right-hand side still contains {name}: not solved"
+        ))));
+    }
+    if premise.kind != Kind::Eq || premise.d.den.contains(var) || premise.d.num.degree_in(var) != 1
+    {
+        return Ok(Err(Outcome::unproved(format!(
+            "the premise is not an equation linear in {name}"
+        ))));
+    }
+    let coefficient = premise.d.num.coefficients_in(var)[1].clone();
+    let m = setup
+        .cx
+        .normalize(RatFun {
+            num: premise.d.den.clone(),
+            den: coefficient,
+        })
+        .map_err(|_| LowerError::TooLarge(r.span))?;
+    Ok(Ok((m, format!("1/(the coefficient of {name})"))))
+}
+
+/// Decide `d_S = k·m·d_P` and the sign conditions for the relation kinds.
+fn decide(
+    setup: &mut Setup<'_>,
+    premise: &Normal,
+    conclusion: &Normal,
+    m: &RatFun,
+    m_text: &str,
+) -> Outcome {
+    let product = match setup.cx.mul(m, &premise.d) {
+        Ok(p) => p,
+        Err(_) => return lower_failed(LowerError::TooLarge(Default::default())),
+    };
+    let mut orientation = None;
+    for k in [1i8, -1] {
+        let candidate = if k == 1 {
+            product.clone()
+        } else {
+            setup.cx.neg(&product)
+        };
+        match setup.cx.equal(&conclusion.d, &candidate) {
+            Ok(true) => {
+                orientation = Some(k);
+                break;
+            }
+            Ok(false) => {}
+            Err(_) => return lower_failed(LowerError::TooLarge(Default::default())),
+        }
+    }
+    let Some(k) = orientation else {
+        return Outcome::unproved(
+            "the rule does not give this relation: after the rule, the two sides differ \
+             from the step's by more than a rearrangement",
+        );
+    };
+    let km = if k == 1 { m.clone() } else { setup.cx.neg(m) };
+    let sign = setup.cx.sign(&km);
+    let mut outcome = Outcome::new(Verdict::Certified);
+    outcome.orientation = Some(k);
+    let certificate = |sign: SignSet, setup: &Setup<'_>| Certificate {
+        identity: format!(
+            "(step) = {}{} · (premise), both as lhs − rhs ⋈ 0",
+            if k == 1 { "" } else { "−" },
+            if m_text == "1" { "1".to_string() } else { format!("({m_text})") }
+        ),
+        multiplier: SignFact {
+            expression: m_text.to_string(),
+            sign: sign.relation().to_string(),
+            because: setup.because(&km),
+        },
+    };
+    match (premise.kind, conclusion.kind) {
+        (Kind::Eq, Kind::Eq) => {
+            let m_sign = setup.cx.sign(m);
+            outcome.implication = Some(if m_sign.may_be_zero() {
+                Implication::Implies
+            } else {
+                Implication::Equivalent
+            });
+            outcome.certificate = Some(certificate(m_sign, setup));
+        }
+        (Kind::Eq, _) | (_, Kind::Eq) => {
+            return Outcome::unproved(
+                "the rule cannot turn an equation into an inequality or back",
+            );
+        }
+        (p, c) => {
+            outcome.certificate = Some(certificate(sign, setup));
+            if sign == SignSet::POS {
+                outcome.implication = Some(if p == c {
+                    Implication::Equivalent
+                } else if p == Kind::Lt && c == Kind::Le {
+                    Implication::Implies
+                } else {
+                    return Outcome::unproved("a non-strict relation cannot give a strict one");
+                });
+            } else if sign.within(SignSet::NONPOS) {
+                let mut o = Outcome::unproved(format!(
+                    "the multiplier {} is {} here: the relation must be reversed",
+                    if k == 1 { m_text.to_string() } else { format!("−({m_text})") },
+                    sign
+                ));
+                o.certificate = outcome.certificate;
+                return o;
+            } else {
+                let mut o = Outcome::unproved(format!(
+                    "cannot certify the sign of the multiplier {m_text} (it is {sign} under the assumptions)"
+                ));
+                o.certificate = outcome.certificate;
+                return o;
+            }
+        }
+    }
+    outcome
+}
+
+/// `take square roots`: the step reads `x < √y` (or `≤`), the premise must be
+/// `c·(x² − y) < 0` with `c > 0` certified and `y ≥ 0`. That gives
+/// `|x| < √y`, so the step follows (⇒). The dropped side `−√y < x` is then
+/// examined: when it is certified from the assumptions, nothing was lost.
+fn square_roots(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outcome {
+    let r = &step.relation;
+    let (x, y, strict) = match (r.op.value, &r.lhs.kind, &r.rhs.kind) {
+        (RelOp::Lt | RelOp::Le, _, ExprKind::Call(f, y)) if f.value == Func::Sqrt => {
+            (&r.lhs, &**y, r.op.value == RelOp::Lt)
+        }
+        (RelOp::Gt | RelOp::Ge, ExprKind::Call(f, y), _) if f.value == Func::Sqrt => {
+            (&r.rhs, &**y, r.op.value == RelOp::Gt)
+        }
+        _ => {
+            return Outcome::unproved(
+                "`take square roots` needs a step of the form `x < sqrt(y)` or `x <= sqrt(y)`",
+            )
+        }
+    };
+    let mut conditions = Vec::new();
+    let lowered = (|| {
+        let mut l = setup.lowerer();
+        let premise = normal_with(&mut l, &premise_step.relation)?;
+        let conclusion = normal_with(&mut l, r)?;
+        let xv = l.lower(x)?;
+        let yv = l.lower(y)?;
+        conditions.extend(l.take_conditions());
+        Ok::<_, LowerError>((premise, conclusion, xv, yv))
+    })();
+    let (premise, conclusion, xv, yv) = match lowered {
+        Ok(v) => v,
+        Err(e) => return lower_failed(e),
+    };
+    let squared = setup
+        .cx
+        .mul(&xv, &xv)
+        .and_then(|x2| setup.cx.sub(&x2, &yv));
+    let Ok(squared) = squared else {
+        return lower_failed(LowerError::TooLarge(r.span));
+    };
+    // c = d_P / (x² − y) must be a positive quantity for which the identity
+    // holds; try the ratio itself.
+    let ratio = setup.cx.div(&premise.d, &squared);
+    let ratio_ok = match &ratio {
+        Ok(c) => {
+            let back = setup.cx.mul(c, &squared);
+            matches!(back.map(|b| setup.cx.equal(&b, &premise.d)), Ok(Ok(true)))
+        }
+        Err(_) => false,
+    };
+    let mut outcome = Outcome::new(Verdict::Certified);
+    outcome.conditions = condition_reports(setup, &conditions);
+    let c = match (ratio, ratio_ok) {
+        (Ok(c), true) => c,
+        _ => {
+            let mut o = Outcome::unproved("the premise is not of the form c·(x² − y) ⋈ 0");
+            o.conditions = outcome.conditions;
+            o.counterexample =
+                counterexample::search(setup, &[premise.clone()], &conclusion, step);
+            if o.counterexample.is_some() {
+                o.verdict = Verdict::Refuted;
+            }
+            return o;
+        }
+    };
+    let c_sign = setup.cx.sign(&c);
+    if c_sign != SignSet::POS {
+        return Outcome::unproved(format!(
+            "cannot certify that the premise is a positive multiple of x² − y (multiple {c_sign})"
+        ));
+    }
+    let premise_strict = premise.kind == Kind::Lt;
+    if strict && !premise_strict {
+        return Outcome::unproved("a non-strict premise cannot give a strict root bound");
+    }
+    outcome.orientation = Some(1);
+    outcome.implication = Some(Implication::Implies);
+    outcome.certificate = Some(Certificate {
+        identity: format!("(premise) = c · (({x})^2 − ({y})), and x² < y ⇔ |x| < √y"),
+        multiplier: SignFact {
+            expression: "c".into(),
+            sign: c_sign.relation().into(),
+            because: setup.because(&c),
+        },
+    });
+    // The dropped side: x + √y > 0.
+    let dropped = setup
+        .lowerer()
+        .lower(&crate::syntax::ast::Expr {
+            kind: ExprKind::Call(
+                crate::syntax::span::Spanned::new(Func::Sqrt, y.span),
+                Box::new(y.clone()),
+            ),
+            span: y.span,
+        })
+        .ok()
+        .and_then(|root| setup.cx.add(&xv, &root).ok());
+    match dropped {
+        Some(sum) if setup.cx.sign(&sum) == SignSet::POS => {
+            outcome.notes.push(format!(
+                "keeps only x < √y of |x| < √y (x = {x}); the dropped side −√y < x holds \
+                 anyway, since x + √y > 0 because {}: the other root of the quadratic is \
+                 below every admissible value, so nothing is lost under the assumptions",
+                setup.because(&sum).join(", ")
+            ));
+        }
+        _ => outcome.notes.push(format!(
+            "keeps only x < √y of |x| < √y (x = {x}); the dropped side −√y < x is not \
+             certified: the step is one-way"
+        )),
+    }
+    outcome
+}
+
+/// `identity`: the step's `lhs − rhs` must vanish identically.
+fn identity(setup: &mut Setup<'_>, step: &Step) -> Outcome {
+    let mut l = setup.lowerer();
+    let n = match normal_with(&mut l, &step.relation) {
+        Ok(n) => n,
+        Err(e) => return lower_failed(e),
+    };
+    let conditions = l.take_conditions();
+    let mut outcome = if n.kind == Kind::Eq && n.d.is_zero() {
+        let mut o = Outcome::new(Verdict::Certified);
+        o.implication = Some(Implication::Equivalent);
+        o.orientation = Some(1);
+        o.certificate = Some(Certificate {
+            identity: "lhs − rhs reduces to 0 with √u·√u = u and |u|·|u| = u²".into(),
+            multiplier: SignFact {
+                expression: "1".into(),
+                sign: "> 0".into(),
+                because: Vec::new(),
+            },
+        });
+        o
+    } else if n.kind != Kind::Eq && setup.cx.sign(&n.d).within(n.kind.true_signs()) {
+        let mut o = Outcome::new(Verdict::Certified);
+        o.implication = Some(Implication::Equivalent);
+        o.orientation = Some(1);
+        let sign = setup.cx.sign(&n.d);
+        o.certificate = Some(Certificate {
+            identity: "lhs − rhs has a certified sign".into(),
+            multiplier: SignFact {
+                expression: "lhs − rhs".into(),
+                sign: sign.relation().into(),
+                because: setup.because(&n.d),
+            },
+        });
+        o
+    } else {
+        let mut o = Outcome::unproved("lhs − rhs does not reduce to 0");
+        o.counterexample = counterexample::search(setup, &[], &n, step);
+        if o.counterexample.is_some() {
+            o.verdict = Verdict::Refuted;
+        }
+        o
+    };
+    outcome.conditions = condition_reports(setup, &conditions);
+    outcome
+}
