@@ -3,4 +3,5 @@
 
 #![warn(missing_docs)]
 
+pub mod render;
 pub mod syntax;

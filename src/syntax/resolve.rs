@@ -1,0 +1,405 @@
+//! Name resolution and structural checks on a parsed derivation.
+//!
+//! This pass is responsible for everything that needs the whole file: every
+//! name used in an expression, a rule or a limit must be a declared symbol;
+//! symbols and steps are declared once; premises name existing steps and do
+//! not form a cycle; each rule has the number of premises it needs. It
+//! collects all errors and knows no algebra: whether a step actually follows
+//! from its premises is the checker's business.
+
+use super::ast::*;
+use super::diagnostic::Diagnostic;
+use super::parser::{edit_distance, nearest, Parsed, RULE_WORDS, STATEMENT_KEYWORDS};
+use super::span::Span;
+use std::collections::{HashMap, HashSet};
+
+/// Words of the grammar that cannot name a symbol: a symbol so named would be
+/// read as the keyword in some position, or as a function.
+const RESERVED: [&str; 28] = [
+    "sqrt",
+    "abs",
+    "display",
+    "sign",
+    "stated",
+    "dim",
+    "constant",
+    "given",
+    "from",
+    "by",
+    "the",
+    "square",
+    "for",
+    "roots",
+    "lhs",
+    "rhs",
+    "of",
+    "as",
+    "inf",
+    "order",
+    "title",
+    "symbol",
+    "assume",
+    "step",
+    "limit",
+    "multiply",
+    "divide",
+    "substitute",
+];
+
+/// How many further uses of an unknown symbol to point at.
+const MAX_RELATED_USES: usize = 4;
+
+/// Check `parsed`, returning every error found (none when it is sound).
+pub(crate) fn resolve(parsed: &Parsed) -> Vec<Diagnostic> {
+    let mut errors = Vec::new();
+    let derivation = &parsed.derivation;
+    let symbols = check_symbols(derivation, &mut errors);
+    check_uses(derivation, &symbols, &parsed.broken_symbols, &mut errors);
+    check_steps(derivation, &parsed.broken_steps, &mut errors);
+    errors
+}
+
+fn is_reserved(name: &str) -> bool {
+    RESERVED.contains(&name) || STATEMENT_KEYWORDS.contains(&name) || RULE_WORDS.contains(&name)
+}
+
+/// Declared symbols by name (first declaration); duplicates and reserved
+/// names reported.
+fn check_symbols<'d>(
+    derivation: &'d Derivation,
+    errors: &mut Vec<Diagnostic>,
+) -> HashMap<&'d str, &'d SymbolDecl> {
+    let mut symbols: HashMap<&str, &SymbolDecl> = HashMap::new();
+    for decl in &derivation.symbols {
+        let name = decl.name.value.as_str();
+        if is_reserved(name) {
+            errors.push(
+                Diagnostic::error(
+                    "reserved-name",
+                    decl.name.span,
+                    format!("`{name}` is a keyword or function and cannot name a symbol"),
+                )
+                .with_label("reserved word")
+                .with_hint(format!(
+                    "choose another name and keep the typeset form with `display \"{name}\"`"
+                )),
+            );
+        }
+        match symbols.get(name) {
+            Some(first) => errors.push(
+                Diagnostic::error(
+                    "duplicate-symbol",
+                    decl.name.span,
+                    format!("symbol `{name}` is declared twice"),
+                )
+                .with_label("declared again here")
+                .with_related(first.name.span, "first declared here")
+                .with_hint("remove one declaration, or rename one of the symbols"),
+            ),
+            None => {
+                symbols.insert(name, decl);
+            }
+        }
+    }
+    symbols
+}
+
+/// Every use of a name, in file order.
+fn collect_uses(derivation: &Derivation) -> Vec<(&str, Span)> {
+    let mut uses = Vec::new();
+    for assumption in &derivation.assumptions {
+        relation_uses(&assumption.relation, &mut uses);
+    }
+    for step in &derivation.steps {
+        relation_uses(&step.relation, &mut uses);
+        if let Justification::Derived { rule, .. } = &step.justification {
+            match &rule.kind {
+                RuleKind::Substitute(names) => {
+                    uses.extend(names.iter().map(|n| (n.value.as_str(), n.span)));
+                }
+                RuleKind::Multiply(e)
+                | RuleKind::Divide(e)
+                | RuleKind::Add(e)
+                | RuleKind::Subtract(e) => expr_uses(e, &mut uses),
+                RuleKind::Solve(x) => uses.push((x.value.as_str(), x.span)),
+                RuleKind::Rearrange
+                | RuleKind::CompleteSquare
+                | RuleKind::TakeSquareRoots
+                | RuleKind::Identity => {}
+            }
+        }
+    }
+    for limit in &derivation.limits {
+        uses.push((limit.variable.value.as_str(), limit.variable.span));
+        expr_uses(&limit.expected, &mut uses);
+    }
+    uses.sort_by_key(|(_, span)| *span);
+    uses
+}
+
+fn relation_uses<'e>(relation: &'e Relation, uses: &mut Vec<(&'e str, Span)>) {
+    expr_uses(&relation.lhs, uses);
+    expr_uses(&relation.rhs, uses);
+}
+
+/// The parser bounds the height of expression trees, so recursion is safe.
+fn expr_uses<'e>(expr: &'e Expr, uses: &mut Vec<(&'e str, Span)>) {
+    match &expr.kind {
+        ExprKind::Number(_) => {}
+        ExprKind::Symbol(name) => uses.push((name, expr.span)),
+        ExprKind::Neg(a) | ExprKind::Pow(a, _) | ExprKind::Call(_, a) => expr_uses(a, uses),
+        ExprKind::Add(a, b) | ExprKind::Sub(a, b) | ExprKind::Mul(a, b) | ExprKind::Div(a, b) => {
+            expr_uses(a, uses);
+            expr_uses(b, uses);
+        }
+    }
+}
+
+/// One `unknown-symbol` error per undeclared name, at its first use.
+fn check_uses(
+    derivation: &Derivation,
+    symbols: &HashMap<&str, &SymbolDecl>,
+    broken: &HashSet<String>,
+    errors: &mut Vec<Diagnostic>,
+) {
+    let mut unknown: Vec<(&str, Vec<Span>)> = Vec::new();
+    for (name, span) in collect_uses(derivation) {
+        if symbols.contains_key(name) || broken.contains(name) {
+            continue;
+        }
+        match unknown.iter_mut().find(|(n, _)| *n == name) {
+            Some((_, spans)) => spans.push(span),
+            None => unknown.push((name, vec![span])),
+        }
+    }
+    let mut declared: Vec<&str> = symbols.keys().copied().collect();
+    declared.sort_unstable();
+    for (name, spans) in unknown {
+        let mut d = Diagnostic::error(
+            "unknown-symbol",
+            spans[0],
+            format!("unknown symbol `{name}`"),
+        )
+        .with_label("not declared");
+        for span in spans.iter().skip(1).take(MAX_RELATED_USES) {
+            d = d.with_related(*span, "also used here");
+        }
+        if let Some(near) = nearest(name, declared.iter().copied()) {
+            d = d.with_hint(format!("did you mean `{near}`?"));
+        }
+        d = d.with_hint(format!(
+            "declare it with `symbol {name} \"meaning\" sign … dim …`"
+        ));
+        errors.push(d);
+    }
+}
+
+/// Duplicate ids, missing premises, rule arity, premise cycles, limits.
+fn check_steps(derivation: &Derivation, broken: &HashSet<String>, errors: &mut Vec<Diagnostic>) {
+    let mut index: HashMap<&str, usize> = HashMap::new();
+    for (i, step) in derivation.steps.iter().enumerate() {
+        let id = step.id.value.as_str();
+        match index.get(id) {
+            Some(&first) => errors.push(
+                Diagnostic::error(
+                    "duplicate-step",
+                    step.id.span,
+                    format!("step id `{id}` is used twice"),
+                )
+                .with_label("used again here")
+                .with_related(derivation.steps[first].id.span, "first used here")
+                .with_hint("give every step its own id, e.g. by appending `.1`, `.2`"),
+            ),
+            None => {
+                index.insert(id, i);
+            }
+        }
+    }
+    let exists = |id: &str| index.contains_key(id) || broken.contains(id);
+    let mut ids: Vec<&str> = index.keys().copied().collect();
+    ids.sort_unstable();
+    let missing = |id: &str, span: Span, code: &'static str, message: String| {
+        let mut d = Diagnostic::error(code, span, message).with_label("no step has this id");
+        let near = ids
+            .iter()
+            .copied()
+            .filter(|c| edit_distance(id, c) <= 1)
+            .min_by_key(|c| edit_distance(id, c));
+        if let Some(near) = near {
+            d = d.with_hint(format!("did you mean `{near}`?"));
+        }
+        d
+    };
+
+    for step in &derivation.steps {
+        let Justification::Derived { premises, rule } = &step.justification else {
+            continue;
+        };
+        for premise in premises {
+            if !exists(&premise.value) {
+                errors.push(missing(
+                    &premise.value,
+                    premise.span,
+                    "missing-premise",
+                    format!(
+                        "step `{}` rests on step `{}`, which does not exist",
+                        step.id.value, premise.value
+                    ),
+                ));
+            }
+        }
+        if let Some(d) = check_arity(step, premises, rule) {
+            errors.push(d);
+        }
+    }
+
+    // Edges from each (first-declared) step to the steps it rests on.
+    let edges: Vec<Vec<(usize, Span)>> = derivation
+        .steps
+        .iter()
+        .map(|step| match &step.justification {
+            Justification::Derived { premises, .. } => premises
+                .iter()
+                .filter_map(|p| index.get(p.value.as_str()).map(|&j| (j, p.span)))
+                .collect(),
+            Justification::Given { .. } => Vec::new(),
+        })
+        .collect();
+    let roots: Vec<usize> = {
+        let mut roots: Vec<usize> = index.values().copied().collect();
+        roots.sort_unstable();
+        roots
+    };
+    for cycle in find_cycles(&edges, &roots) {
+        let (closing, ids): (Span, Vec<usize>) = cycle;
+        let names: Vec<&str> = ids
+            .iter()
+            .map(|&i| derivation.steps[i].id.value.as_str())
+            .collect();
+        let mut path = names.join(" → ");
+        path.push_str(" → ");
+        path.push_str(names[0]);
+        let mut d = Diagnostic::error(
+            "premise-cycle",
+            closing,
+            format!("steps rest on each other in a cycle: {path}"),
+        )
+        .with_label("this premise closes the cycle");
+        for (k, &i) in ids.iter().enumerate() {
+            let next = names[(k + 1) % names.len()];
+            d = d.with_related(
+                derivation.steps[i].id.span,
+                format!("step `{}` rests on `{next}`", names[k]),
+            );
+        }
+        d = d.with_hint("a step cannot rest, directly or through other steps, on itself; remove one of these premises");
+        errors.push(d);
+    }
+
+    for limit in &derivation.limits {
+        if !exists(&limit.step.value) {
+            errors.push(missing(
+                &limit.step.value,
+                limit.step.span,
+                "missing-step",
+                format!(
+                    "limit \"{}\" is taken of step `{}`, which does not exist",
+                    limit.name.value, limit.step.value
+                ),
+            ));
+        }
+    }
+}
+
+/// `substitute` needs at least 2 premises, `identity` none, the others one.
+fn check_arity(
+    step: &Step,
+    premises: &[super::span::Spanned<String>],
+    rule: &Rule,
+) -> Option<Diagnostic> {
+    let n = premises.len();
+    let (name, ok, needed) = match &rule.kind {
+        RuleKind::Substitute(_) => ("substitute", n >= 2, "at least two premises: the relation to substitute into, then the equations for the substituted symbols"),
+        RuleKind::Identity => ("identity", n == 0, "no premise: an identity holds for all values"),
+        RuleKind::Multiply(_) => ("multiply by", n == 1, "exactly one premise"),
+        RuleKind::Divide(_) => ("divide by", n == 1, "exactly one premise"),
+        RuleKind::Add(_) => ("add", n == 1, "exactly one premise"),
+        RuleKind::Subtract(_) => ("subtract", n == 1, "exactly one premise"),
+        RuleKind::Rearrange => ("rearrange", n == 1, "exactly one premise"),
+        RuleKind::CompleteSquare => ("complete the square", n == 1, "exactly one premise"),
+        RuleKind::Solve(_) => ("solve for", n == 1, "exactly one premise"),
+        RuleKind::TakeSquareRoots => ("take square roots", n == 1, "exactly one premise"),
+    };
+    if ok {
+        return None;
+    }
+    let found = match n {
+        0 => "none".to_string(),
+        1 => "one".to_string(),
+        n => n.to_string(),
+    };
+    let hint = match (&rule.kind, n) {
+        (RuleKind::Identity, _) => "drop the `from …` part: write `by identity`".to_string(),
+        (_, 0) => format!("name the premise: `from ID by {name} …`"),
+        (RuleKind::Substitute(_), _) => "write `from TARGET, EQUATION by substitute X`".to_string(),
+        _ => "split the step in two, one premise each".to_string(),
+    };
+    Some(
+        Diagnostic::error(
+            "rule-arity",
+            rule.span,
+            format!(
+                "`{name}` takes {needed}; step `{}` gives {found}",
+                step.id.value
+            ),
+        )
+        .with_label(format!("{found} premise(s) for `{name}`"))
+        .with_hint(hint),
+    )
+}
+
+/// Cycles through the premise graph, found by an iterative depth-first
+/// search (no recursion, so long chains of steps cannot overflow the stack).
+/// Each cycle is given as the premise span that closes it and the steps on
+/// it, in the order the premises lead.
+fn find_cycles(edges: &[Vec<(usize, Span)>], roots: &[usize]) -> Vec<(Span, Vec<usize>)> {
+    #[derive(Clone, Copy, PartialEq)]
+    enum Color {
+        White,
+        Gray,
+        Black,
+    }
+    let mut color = vec![Color::White; edges.len()];
+    let mut cycles = Vec::new();
+    for &root in roots {
+        if color[root] != Color::White {
+            continue;
+        }
+        // (node, index of the next edge to follow)
+        let mut stack: Vec<(usize, usize)> = vec![(root, 0)];
+        color[root] = Color::Gray;
+        while let Some(top) = stack.last_mut() {
+            let (node, next) = *top;
+            if next == edges[node].len() {
+                color[node] = Color::Black;
+                stack.pop();
+                continue;
+            }
+            top.1 += 1;
+            let (target, span) = edges[node][next];
+            match color[target] {
+                Color::White => {
+                    color[target] = Color::Gray;
+                    stack.push((target, 0));
+                }
+                Color::Gray => {
+                    let from = stack.iter().position(|&(n, _)| n == target).unwrap_or(0);
+                    let ids = stack[from..].iter().map(|&(n, _)| n).collect();
+                    cycles.push((span, ids));
+                }
+                Color::Black => {}
+            }
+        }
+    }
+    cycles
+}
