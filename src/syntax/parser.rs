@@ -1204,6 +1204,10 @@ impl<'a> Parser<'a> {
         let text = self.text(token.span);
         match token.kind {
             TokenKind::Plus => Some("there is no unary `+`; drop it".into()),
+            TokenKind::RParen => Some("an operand is missing before this `)`".into()),
+            TokenKind::Star | TokenKind::Slash | TokenKind::Caret => Some(format!(
+                "two operators in a row: an operand is missing before this `{text}`"
+            )),
             TokenKind::Ident(_) => Some(format!(
                 "`{text}` is a keyword: is the expression before it missing?"
             )),
@@ -1262,22 +1266,33 @@ pub(crate) fn nearest<'c>(
         .map(|(_, c)| c)
 }
 
-/// Levenshtein distance, by characters (inputs are short names).
+/// Edit distance counting insertions, deletions, substitutions and swaps of
+/// adjacent characters (optimal string alignment), by characters; inputs
+/// are cut to 64 characters, as they are names.
 pub(crate) fn edit_distance(a: &str, b: &str) -> usize {
     let a: Vec<char> = a.chars().take(64).collect();
     let b: Vec<char> = b.chars().take(64).collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.iter().enumerate() {
-        let mut prev = row[0];
-        row[0] = i + 1;
-        for (j, cb) in b.iter().enumerate() {
-            let cost = usize::from(ca != cb);
-            let next = (row[j + 1] + 1).min(row[j] + 1).min(prev + cost);
-            prev = row[j + 1];
-            row[j + 1] = next;
+    let width = b.len() + 1;
+    let mut d = vec![0usize; (a.len() + 1) * width];
+    for (i, cell) in d.iter_mut().step_by(width).enumerate() {
+        *cell = i;
+    }
+    for (j, cell) in d.iter_mut().take(width).enumerate() {
+        *cell = j;
+    }
+    for i in 1..=a.len() {
+        for j in 1..=b.len() {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            let mut best = (d[(i - 1) * width + j] + 1)
+                .min(d[i * width + j - 1] + 1)
+                .min(d[(i - 1) * width + j - 1] + cost);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                best = best.min(d[(i - 2) * width + j - 2] + 1);
+            }
+            d[i * width + j] = best;
         }
     }
-    row[b.len()]
+    d[a.len() * width + b.len()]
 }
 
 /// Common derived units, written in SI base units.
@@ -1290,6 +1305,7 @@ fn derived_unit(unit: &str) -> Option<&'static str> {
         "Hz" => "s^-1",
         "g" => "kg (with the value scaled)",
         "cm" | "mm" | "km" => "m (with the value scaled)",
+        "degC" | "C" | "celsius" => "K",
         _ => return None,
     })
 }

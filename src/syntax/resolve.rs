@@ -172,7 +172,11 @@ fn check_uses(
             None => unknown.push((name, vec![span])),
         }
     }
-    let mut declared: Vec<&str> = symbols.keys().copied().collect();
+    let mut declared: Vec<&str> = symbols
+        .keys()
+        .copied()
+        .chain(broken.iter().map(String::as_str))
+        .collect();
     declared.sort_unstable();
     for (name, spans) in unknown {
         let mut d = Diagnostic::error(
@@ -223,12 +227,12 @@ fn check_steps(derivation: &Derivation, broken: &HashSet<String>, errors: &mut V
         let near = ids
             .iter()
             .copied()
-            .filter(|c| edit_distance(id, c) <= 1)
+            .filter(|c| id.len() >= 3 && edit_distance(id, c) <= 1)
             .min_by_key(|c| edit_distance(id, c));
         if let Some(near) = near {
             d = d.with_hint(format!("did you mean `{near}`?"));
         }
-        d
+        d.with_hint("steps are named by the id written after `step`, e.g. `step 1.5.3 …`")
     };
 
     for step in &derivation.steps {
@@ -333,10 +337,10 @@ fn check_arity(
     if ok {
         return None;
     }
-    let found = match n {
-        0 => "none".to_string(),
-        1 => "one".to_string(),
-        n => n.to_string(),
+    let (found, label) = match n {
+        0 => ("none".to_string(), "no premise".to_string()),
+        1 => ("one".to_string(), "one premise".to_string()),
+        n => (n.to_string(), format!("{n} premises")),
     };
     let hint = match (&rule.kind, n) {
         (RuleKind::Identity, _) => "drop the `from …` part: write `by identity`".to_string(),
@@ -353,7 +357,7 @@ fn check_arity(
                 step.id.value
             ),
         )
-        .with_label(format!("{found} premise(s) for `{name}`"))
+        .with_label(format!("{label} for `{name}`"))
         .with_hint(hint),
     )
 }

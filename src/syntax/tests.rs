@@ -260,3 +260,12 @@ fn long_chains_and_deep_nesting_are_refused_not_fatal() {
         vec!["too-deep"]
     );
 }
+
+#[test]
+fn edit_distance_counts_swaps_once() {
+    use super::parser::edit_distance;
+    assert_eq!(edit_distance("sigam", "sigma"), 1);
+    assert_eq!(edit_distance("kitten", "sitting"), 3);
+    assert_eq!(edit_distance("", "abc"), 3);
+    assert_eq!(edit_distance("eta", "eta"), 0);
+}
