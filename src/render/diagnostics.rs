@@ -27,6 +27,10 @@ pub fn render_diagnostics(
     let config = Config::default();
     let mut out = String::new();
     for diag in diags {
+        if touches_long_line(source, diag) {
+            out.push_str(&render_compact(file_name, source, diag));
+            continue;
+        }
         let report = to_report(source, diag);
         let rendered = if color {
             let mut ansi = Ansi::new(Vec::new());
@@ -46,6 +50,50 @@ pub fn render_diagnostics(
             }
         }
     }
+    out
+}
+
+/// Source lines longer than this are not quoted (a generated file may have
+/// a line of a megabyte, and each diagnostic would repeat it).
+const MAX_QUOTED_LINE: usize = 1000;
+
+/// Whether a place the diagnostic shows lies on a line too long to quote.
+fn touches_long_line(source: &str, diag: &Diagnostic) -> bool {
+    let spans = std::iter::once(diag.span).chain(diag.related.iter().map(|(s, _)| *s));
+    spans.into_iter().any(|span| {
+        let range = clamp(source, span);
+        let start = source[..range.start].rfind('\n').map_or(0, |i| i + 1);
+        let end = source[range.end..]
+            .find('\n')
+            .map_or(source.len(), |i| range.end + i);
+        end - start > MAX_QUOTED_LINE
+    })
+}
+
+/// The diagnostic without quoted source: header, location, label, hints.
+fn render_compact(file_name: &str, source: &str, diag: &Diagnostic) -> String {
+    let (line, column) = line_column(source, diag.span.start);
+    let severity = match diag.severity {
+        Severity::Error => "error",
+        Severity::Warning => "warning",
+    };
+    let mut out = String::new();
+    let _ = writeln!(out, "{severity}[{}]: {}", diag.code, diag.message);
+    let _ = writeln!(
+        out,
+        "  ┌─ {file_name}:{line}:{column} (line too long to show)"
+    );
+    if !diag.label.is_empty() {
+        let _ = writeln!(out, "  = {}", diag.label);
+    }
+    for (span, label) in &diag.related {
+        let (line, column) = line_column(source, span.start);
+        let _ = writeln!(out, "  = {file_name}:{line}:{column}: {label}");
+    }
+    for hint in &diag.hints {
+        let _ = writeln!(out, "  = help: {hint}");
+    }
+    out.push('\n');
     out
 }
 
@@ -126,6 +174,19 @@ mod tests {
         assert_eq!(
             render_diagnostic_line("x.deriv", source, &diag),
             "x.deriv:1:14: error[unexpected-token]: expected an expression"
+        );
+    }
+
+    #[test]
+    fn long_lines_are_not_quoted() {
+        let source = format!("step 1 {}§", "x".repeat(2000));
+        let diag = Diagnostic::error("unknown-character", Span::new(2007, 2009), "unexpected")
+            .with_label("here")
+            .with_hint("remove it");
+        let text = render_diagnostics("f.deriv", &source, &[diag], false);
+        assert_eq!(
+            text,
+            "error[unknown-character]: unexpected\n  ┌─ f.deriv:1:2008 (line too long to show)\n  = here\n  = help: remove it\n\n"
         );
     }
 

@@ -28,6 +28,8 @@ use rug::{Integer, Rational};
 
 /// Most significant digits a number literal may have.
 pub(crate) const MAX_DIGITS: usize = 1000;
+/// Most errors reported for one file.
+pub(crate) const MAX_ERRORS: usize = 100;
 /// Largest absolute decimal exponent a number literal may have.
 pub(crate) const MAX_EXPONENT: i64 = 400;
 
@@ -117,6 +119,14 @@ fn is_word_char(c: char) -> bool {
 }
 
 impl Lexer<'_> {
+    /// Record an error; past [`MAX_ERRORS`] the rest are dropped (the file
+    /// is hopeless by then, and memory stays bounded).
+    fn report(&mut self, d: Diagnostic) {
+        if self.errors.len() < MAX_ERRORS {
+            self.errors.push(d);
+        }
+    }
+
     fn peek(&self) -> Option<char> {
         self.src[self.pos..].chars().next()
     }
@@ -213,7 +223,7 @@ impl Lexer<'_> {
             ),
             _ => d.with_hint("operators are + - * / ^ ( ) , : = < <= > >= ->"),
         };
-        self.errors.push(d);
+        self.report(d);
     }
 
     fn string(&mut self) {
@@ -225,7 +235,7 @@ impl Lexer<'_> {
             match self.peek() {
                 None | Some('\n') => {
                     let span = Span::new(start, self.pos);
-                    self.errors.push(
+                    self.report(
                         Diagnostic::error("unterminated-string", span, "unterminated string")
                             .with_label("this string is never closed")
                             .with_hint(
@@ -251,7 +261,7 @@ impl Lexer<'_> {
                         Some(c) => {
                             self.pos += c.len_utf8();
                             bad_escape = true;
-                            self.errors.push(
+                            self.report(
                                 Diagnostic::error(
                                     "unknown-escape",
                                     Span::new(esc_start, self.pos),
@@ -298,7 +308,7 @@ impl Lexer<'_> {
             match number_value(text, span) {
                 Ok(value) => TokenKind::Number(value),
                 Err(d) => {
-                    self.errors.push(*d);
+                    self.report(*d);
                     TokenKind::Invalid
                 }
             }
@@ -307,7 +317,7 @@ impl Lexer<'_> {
         } else if text.split('.').all(|part| !part.is_empty()) && !text.contains(['+', '-']) {
             TokenKind::Word
         } else {
-            self.errors.push(
+            self.report(
                 Diagnostic::error(
                     "malformed-number",
                     span,

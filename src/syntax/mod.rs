@@ -62,10 +62,17 @@ pub fn parse(source: &str) -> Result<ast::Derivation, Vec<Diagnostic>> {
         .with_hint("split the derivation into several files")]);
     }
     let parsed = parser::parse_source(source);
-    let resolve_errors = resolve::resolve(&parsed);
+    // After too many errors the parser stops; names declared in the unread
+    // rest would then be reported missing, so resolution is skipped.
+    let resolve_errors = if parsed.truncated {
+        Vec::new()
+    } else {
+        resolve::resolve(&parsed)
+    };
     let parser::Parsed {
         derivation,
         mut errors,
+        truncated: parsed_truncated,
         ..
     } = parsed;
     errors.extend(resolve_errors);
@@ -73,6 +80,19 @@ pub fn parse(source: &str) -> Result<ast::Derivation, Vec<Diagnostic>> {
         Ok(derivation)
     } else {
         errors.sort_by_key(|d| d.span.start);
+        if parsed_truncated || errors.len() > lexer::MAX_ERRORS {
+            errors.truncate(lexer::MAX_ERRORS);
+            let end = errors.last().map_or(0, |d| d.span.end);
+            errors.push(
+                Diagnostic::error(
+                    "too-many-errors",
+                    Span::new(end, end),
+                    format!("stopped after {} errors", lexer::MAX_ERRORS),
+                )
+                .with_label("checking stopped here")
+                .with_hint("fix the errors above and run again"),
+            );
+        }
         Err(errors)
     }
 }

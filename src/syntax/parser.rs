@@ -64,7 +64,7 @@
 
 use super::ast::*;
 use super::diagnostic::Diagnostic;
-use super::lexer::{lex, Token, TokenKind};
+use super::lexer::{lex, Token, TokenKind, MAX_ERRORS};
 use super::span::{Span, Spanned};
 use std::collections::HashSet;
 
@@ -119,6 +119,8 @@ pub(crate) struct Parsed {
     pub broken_steps: HashSet<String>,
     /// Symbol names whose declaration failed to parse after the name.
     pub broken_symbols: HashSet<String>,
+    /// Whether parsing stopped early, after [`MAX_ERRORS`] errors.
+    pub truncated: bool,
 }
 
 /// Lex and parse `source`.
@@ -132,6 +134,7 @@ pub(crate) fn parse_source(source: &str) -> Parsed {
         derivation: Derivation::default(),
         broken_steps: HashSet::new(),
         broken_symbols: HashSet::new(),
+        truncated: false,
     };
     parser.file();
     Parsed {
@@ -139,6 +142,7 @@ pub(crate) fn parse_source(source: &str) -> Parsed {
         errors: parser.errors,
         broken_steps: parser.broken_steps,
         broken_symbols: parser.broken_symbols,
+        truncated: parser.truncated,
     }
 }
 
@@ -158,6 +162,7 @@ struct Parser<'a> {
     derivation: Derivation,
     broken_steps: HashSet<String>,
     broken_symbols: HashSet<String>,
+    truncated: bool,
 }
 
 /// `text` cut to a length fit for a message.
@@ -240,7 +245,7 @@ impl<'a> Parser<'a> {
             if let Some(hint) = hint.or_else(|| self.generic_hint(&token)) {
                 d = d.with_hint(hint);
             }
-            self.errors.push(d);
+            self.error(d);
         }
         Recover
     }
@@ -272,6 +277,10 @@ impl<'a> Parser<'a> {
 
     fn file(&mut self) {
         while self.peek_kind() != &TokenKind::Eof {
+            if self.errors.len() >= MAX_ERRORS {
+                self.truncated = true;
+                break;
+            }
             let keyword = match self.peek_kind() {
                 TokenKind::Ident(name) if STATEMENT_KEYWORDS.contains(&name.as_str()) => {
                     name.clone()

@@ -46,6 +46,11 @@ const RESERVED: [&str; 28] = [
     "substitute",
 ];
 
+/// How many unknown names, missing steps get a "did you mean" suggestion.
+const MAX_SUGGESTIONS: usize = 20;
+/// Above this many declared names, no suggestions are searched for.
+const MAX_SUGGESTION_CANDIDATES: usize = 2000;
+
 /// How many further uses of an unknown symbol to point at.
 const MAX_RELATED_USES: usize = 4;
 
@@ -163,13 +168,17 @@ fn check_uses(
     errors: &mut Vec<Diagnostic>,
 ) {
     let mut unknown: Vec<(&str, Vec<Span>)> = Vec::new();
+    let mut position: HashMap<&str, usize> = HashMap::new();
     for (name, span) in collect_uses(derivation) {
         if symbols.contains_key(name) || broken.contains(name) {
             continue;
         }
-        match unknown.iter_mut().find(|(n, _)| *n == name) {
-            Some((_, spans)) => spans.push(span),
-            None => unknown.push((name, vec![span])),
+        match position.get(name) {
+            Some(&i) => unknown[i].1.push(span),
+            None => {
+                position.insert(name, unknown.len());
+                unknown.push((name, vec![span]));
+            }
         }
     }
     let mut declared: Vec<&str> = symbols
@@ -178,7 +187,15 @@ fn check_uses(
         .chain(broken.iter().map(String::as_str))
         .collect();
     declared.sort_unstable();
-    for (name, spans) in unknown {
+    // Suggestions cost an edit distance per declared name; bound the work
+    // on pathological files (real ones declare a few dozen symbols).
+    if declared.len() > MAX_SUGGESTION_CANDIDATES {
+        declared.clear();
+    }
+    for (k, (name, spans)) in unknown.into_iter().enumerate() {
+        if k == MAX_SUGGESTIONS {
+            declared.clear();
+        }
         let mut d = Diagnostic::error(
             "unknown-symbol",
             spans[0],
@@ -222,9 +239,19 @@ fn check_steps(derivation: &Derivation, broken: &HashSet<String>, errors: &mut V
     let exists = |id: &str| index.contains_key(id) || broken.contains(id);
     let mut ids: Vec<&str> = index.keys().copied().collect();
     ids.sort_unstable();
+    if ids.len() > MAX_SUGGESTION_CANDIDATES {
+        ids.clear();
+    }
+    let suggested = std::cell::Cell::new(0usize);
     let missing = |id: &str, span: Span, code: &'static str, message: String| {
         let mut d = Diagnostic::error(code, span, message).with_label("no step has this id");
-        let near = ids
+        suggested.set(suggested.get() + 1);
+        let candidates = if suggested.get() > MAX_SUGGESTIONS {
+            &[][..]
+        } else {
+            &ids[..]
+        };
+        let near = candidates
             .iter()
             .copied()
             .filter(|c| id.len() >= 3 && edit_distance(id, c) <= 1)
