@@ -5,4 +5,5 @@
 
 pub mod algebra;
 pub mod check;
+pub mod render;
 pub mod syntax;
