@@ -517,7 +517,13 @@ impl Context {
             let mut definite = Poly::zero();
             let mut rest = Poly::zero();
             for (m, c) in p.terms() {
-                let target = if self.monomial_sign(m, c).within(wanted) {
+                // Terms with a square root stay with the rest, where the
+                // square-root rule can weigh them against the others.
+                let has_root = m
+                    .factors()
+                    .iter()
+                    .any(|(v, _)| matches!(self.kind(*v), VarKind::Sqrt { .. }));
+                let target = if !has_root && self.monomial_sign(m, c).within(wanted) {
                     &mut definite
                 } else {
                     &mut rest

@@ -113,7 +113,12 @@ pub fn dimension_of(e: &Expr, symbols: &HashMap<String, Dimension>) -> Result<Di
         ExprKind::Neg(a) => dimension_of(a, symbols)?,
         ExprKind::Add(a, b) | ExprKind::Sub(a, b) => {
             let (da, db) = (dimension_of(a, symbols)?, dimension_of(b, symbols)?);
-            same("terms of a sum", a.span, da, b.span, db)?;
+            if is_zero_literal(a) {
+                return Ok(db);
+            }
+            if !is_zero_literal(b) {
+                same("terms of a sum", a.span, da, b.span, db)?;
+            }
             da
         }
         ExprKind::Mul(a, b) => dimension_of(a, symbols)?.combine(dimension_of(b, symbols)?, 1),
@@ -136,6 +141,11 @@ pub fn dimension_of(e: &Expr, symbols: &HashMap<String, Dimension>) -> Result<Di
             }
         }
     })
+}
+
+/// Whether `e` is the literal `0`, which has every dimension (`x < 0`).
+pub fn is_zero_literal(e: &Expr) -> bool {
+    matches!(&e.kind, ExprKind::Number(q) if *q == 0)
 }
 
 /// `Ok` when the two dimensions agree.

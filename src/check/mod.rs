@@ -1,5 +1,225 @@
 //! Certifying a derivation step by step.
+//!
+//! [`check`] runs every layer over a parsed derivation and returns a
+//! [`Report`]: the exact verdict of each step ([`step`]), its dimensional
+//! check, an independent re-evaluation with MPFR floats ([`numeric`]), the
+//! conditions the derivation relies on without stating them ([`findings`]),
+//! and the declared limits ([`limits`]). Nothing here knows the note: the
+//! same code certifies any derivation written in the format.
+
+pub mod counterexample;
+pub mod findings;
+pub mod limits;
+pub mod numeric;
 pub mod report;
 pub mod setup;
-pub mod counterexample;
 pub mod step;
+
+use crate::algebra::dimension::{dimension_of, is_zero_literal, same, Dimension, Mismatch};
+use crate::syntax::ast::{Derivation, Justification, RuleKind, Step};
+use crate::syntax::span::Span;
+pub use report::*;
+use setup::{display_name, domain_words, Setup};
+
+/// Settings of a check.
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// Working precision of the numeric cross-check, in bits.
+    pub precision: u32,
+    /// Number of random points of the numeric cross-check per step.
+    pub points: usize,
+    /// Seed of the numeric cross-check.
+    pub seed: u64,
+    /// Whether to look for unstated conditions (re-checks every step once per
+    /// symbol whose stated domain is weaker than its assumed one).
+    pub findings: bool,
+    /// Whether to run the numeric cross-check at all.
+    pub numeric: bool,
+    /// Whether to compute the declared limits.
+    pub limits: bool,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            precision: 256,
+            points: 24,
+            seed: 1,
+            findings: true,
+            numeric: true,
+            limits: true,
+        }
+    }
+}
+
+/// Check a whole derivation.
+pub fn check(derivation: &Derivation, options: &Options) -> Report {
+    let mut setup = Setup::new(derivation);
+    let mut steps = Vec::with_capacity(derivation.steps.len());
+    let mut findings = Vec::new();
+    for s in &derivation.steps {
+        let outcome = step::check_step(&mut setup, s);
+        let dimension = dimension_report(&setup, s);
+        if let Some(m) = &dimension.mismatch {
+            findings.push(Finding {
+                kind: FindingKind::Dimension,
+                subject: format!("step {}", s.id.value),
+                message: m.clone(),
+                steps: vec![s.id.value.clone()],
+            });
+        }
+        let numeric = if options.numeric {
+            numeric::cross_check(&setup, s, &outcome, options)
+        } else {
+            None
+        };
+        if let Some(n) = &numeric {
+            if !n.agrees {
+                findings.push(Finding {
+                    kind: FindingKind::Internal,
+                    subject: format!("step {}", s.id.value),
+                    message: format!(
+                        "the numeric re-evaluation ({} points at {} bits, largest residual \
+                         {:.3e}) disagrees with the exact verdict `{:?}`: this is a bug in \
+                         dtcheck, please report it",
+                        n.points, n.precision, n.max_residual, outcome.verdict
+                    ),
+                    steps: vec![s.id.value.clone()],
+                });
+            }
+        }
+        let (rule, premises) = match &s.justification {
+            Justification::Given { reason, .. } => (
+                reason
+                    .as_ref()
+                    .map_or_else(|| "given".to_string(), |r| format!("given: {}", r.value)),
+                Vec::new(),
+            ),
+            Justification::Derived { premises, rule } => (
+                step::rule_words(rule),
+                premises.iter().map(|p| p.value.clone()).collect(),
+            ),
+        };
+        steps.push(StepReport {
+            id: s.id.value.clone(),
+            title: s.title.as_ref().map(|t| t.value.clone()),
+            relation: s.relation.to_string(),
+            verdict: outcome.verdict,
+            implication: outcome.implication,
+            rule,
+            premises,
+            certificate: outcome.certificate,
+            conditions: outcome.conditions,
+            reason: outcome.reason,
+            counterexample: outcome.counterexample,
+            notes: outcome.notes,
+            dimension,
+            numeric,
+        });
+    }
+    if options.findings {
+        findings.extend(findings::unstated_conditions(derivation, &steps));
+    }
+    findings.extend(findings::one_way_steps(&steps));
+    findings.extend(findings::unused_given(derivation));
+    let limits = if options.limits {
+        derivation
+            .limits
+            .iter()
+            .map(|l| limits::check_limit(&mut setup, l, options))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    Report {
+        title: derivation.title.as_ref().map(|t| t.value.clone()),
+        symbols: derivation
+            .symbols
+            .iter()
+            .map(|s| SymbolReport {
+                name: s.name.value.clone(),
+                display: display_name(s),
+                meaning: s.meaning.value.clone(),
+                assumed: domain_words(&s.domain.value),
+                stated: domain_words(&s.stated.as_ref().unwrap_or(&s.domain).value),
+                dimension: Dimension::from_units(&s.dimension)
+                    .unwrap_or_default()
+                    .to_string(),
+            })
+            .collect(),
+        steps,
+        findings,
+        limits,
+    }
+}
+
+fn mismatch_text(source_of: impl Fn(Span) -> String, m: &Mismatch) -> String {
+    format!(
+        "{}: `{}` has dimension {} but `{}` has dimension {}",
+        m.what,
+        source_of(m.left.0),
+        m.left.1,
+        source_of(m.right.0),
+        m.right.1
+    )
+}
+
+/// The dimensional check of a step: both sides, every sum inside them, and
+/// for `add`/`subtract` the added term.
+fn dimension_report(setup: &Setup<'_>, s: &Step) -> DimensionReport {
+    let r = &s.relation;
+    let text_of = |span: Span| {
+        // Find the sub-expression text by span in the relation's own printing
+        // is not possible in general; print the span's range instead when the
+        // expression is not one of the sides.
+        for e in [&r.lhs, &r.rhs] {
+            if e.span == span {
+                return e.to_string();
+            }
+            if let Some(found) = find_expr(e, span) {
+                return found;
+            }
+        }
+        format!("bytes {}..{}", span.start, span.end)
+    };
+    let sides = dimension_of(&r.lhs, &setup.dims).and_then(|l| {
+        let rd = dimension_of(&r.rhs, &setup.dims)?;
+        if !is_zero_literal(&r.lhs) && !is_zero_literal(&r.rhs) {
+            same("the two sides", r.lhs.span, l, r.rhs.span, rd)?;
+        }
+        let l = if is_zero_literal(&r.lhs) { rd } else { l };
+        if let Justification::Derived { rule, .. } = &s.justification {
+            if let RuleKind::Add(x) | RuleKind::Subtract(x) = &rule.kind {
+                let xd = dimension_of(x, &setup.dims)?;
+                same("the added term and the sides", x.span, xd, r.lhs.span, l)?;
+            }
+        }
+        Ok(l)
+    });
+    match sides {
+        Ok(d) => DimensionReport {
+            consistent: true,
+            dimension: Some(d.to_string()),
+            mismatch: None,
+        },
+        Err(m) => DimensionReport {
+            consistent: false,
+            dimension: None,
+            mismatch: Some(mismatch_text(text_of, &m)),
+        },
+    }
+}
+
+fn find_expr(e: &crate::syntax::ast::Expr, span: Span) -> Option<String> {
+    use crate::syntax::ast::ExprKind as K;
+    if e.span == span {
+        return Some(e.to_string());
+    }
+    match &e.kind {
+        K::Number(_) | K::Symbol(_) => None,
+        K::Neg(a) | K::Pow(a, _) | K::Call(_, a) => find_expr(a, span),
+        K::Add(a, b) | K::Sub(a, b) | K::Mul(a, b) | K::Div(a, b) => {
+            find_expr(a, span).or_else(|| find_expr(b, span))
+        }
+    }
+}

@@ -42,6 +42,8 @@ pub struct Outcome {
     /// The sign `k` of the identity `d_S = k·m·d_P`, when it holds (used by
     /// the numeric cross-check).
     pub orientation: Option<i8>,
+    /// For `take square roots`: whether the dropped side was certified.
+    pub dropped_side_certified: Option<bool>,
 }
 
 impl Outcome {
@@ -55,6 +57,7 @@ impl Outcome {
             counterexample: None,
             notes: Vec::new(),
             orientation: None,
+            dropped_side_certified: None,
         }
     }
 
@@ -96,6 +99,10 @@ fn lower_failed(e: LowerError) -> Outcome {
 fn condition_reports(setup: &Setup<'_>, conditions: &[Condition]) -> Vec<ConditionReport> {
     let mut out: Vec<ConditionReport> = Vec::new();
     for c in conditions {
+        // A nonzero number needs no certificate worth showing.
+        if c.value.as_constant().is_some_and(|q| q != 0) {
+            continue;
+        }
         let report = ConditionReport {
             requirement: match c.requirement {
                 Requirement::Nonzero => "≠ 0".into(),
@@ -539,6 +546,7 @@ fn square_roots(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outc
         .and_then(|root| setup.cx.add(&xv, &root).ok());
     match dropped {
         Some(sum) if setup.cx.sign(&sum) == SignSet::POS => {
+            outcome.dropped_side_certified = Some(true);
             outcome.notes.push(format!(
                 "keeps only x < √y of |x| < √y (x = {x}); the dropped side −√y < x holds \
                  anyway, since x + √y > 0 because {}: the other root of the quadratic is \
@@ -546,10 +554,13 @@ fn square_roots(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outc
                 setup.because(&sum).join(", ")
             ));
         }
-        _ => outcome.notes.push(format!(
-            "keeps only x < √y of |x| < √y (x = {x}); the dropped side −√y < x is not \
-             certified: the step is one-way"
-        )),
+        _ => {
+            outcome.dropped_side_certified = Some(false);
+            outcome.notes.push(format!(
+                "keeps only x < √y of |x| < √y (x = {x}); the dropped side −√y < x is not \
+                 certified: the step is one-way"
+            ))
+        }
     }
     outcome
 }

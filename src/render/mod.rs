@@ -1,8 +1,11 @@
-//! Rendering results for people: diagnostics for the terminal.
+//! Rendering results for people: diagnostics and the checker's report for
+//! the terminal.
 //!
 //! Nothing here decides anything; it only formats data produced by
-//! [`crate::syntax`] (and, later, the checker).
+//! [`crate::syntax`] and [`crate::check`].
 
 mod diagnostics;
+mod terminal;
 
 pub use diagnostics::{render_diagnostic_line, render_diagnostics};
+pub use terminal::{render_report, verdict_counts};

@@ -1,0 +1,183 @@
+//! Findings: what a careful reader of the derivation should be told.
+//!
+//! The most important are unstated conditions. Each symbol has an assumed
+//! domain (what the checker may use) and a stated one (what the note's words
+//! guarantee). For every symbol where the two differ, all steps are checked
+//! again with only the stated domain; a step that then loses its certificate
+//! relies on the unstated part. Where the stated domain admits zero and the
+//! assumed one does not, the premise of the first such step is also
+//! evaluated at zero: if it then holds for every value of the other symbols,
+//! the derivation gives no bound at all in that case, and the finding says so.
+
+use super::report::{Finding, FindingKind, StepReport, Verdict};
+use super::setup::{display_name, Kind, Setup};
+use super::step::check_step;
+use crate::algebra::context::RatFun;
+use crate::algebra::poly::Poly;
+use crate::algebra::sign::SignSet;
+use crate::syntax::ast::{Derivation, Justification, SignClass};
+use std::collections::HashSet;
+
+/// Conditions the derivation uses but its stated domains do not give.
+pub fn unstated_conditions(derivation: &Derivation, steps: &[StepReport]) -> Vec<Finding> {
+    let mut out = Vec::new();
+    for decl in &derivation.symbols {
+        let Some(stated) = &decl.stated else { continue };
+        let assumed = decl.domain.value;
+        if stated.value.sign == assumed.sign {
+            continue;
+        }
+        let mut setup = Setup::new(derivation);
+        let var = setup.vars[&decl.name.value];
+        let weak = SignSet::of_class(stated.value.sign);
+        setup.cx.set_symbol_sign(var, weak);
+        let mut needing = Vec::new();
+        let mut reasons = Vec::new();
+        for (s, report) in derivation.steps.iter().zip(steps) {
+            if report.verdict != Verdict::Certified {
+                continue;
+            }
+            let weakened = check_step(&mut setup, s);
+            if weakened.verdict != Verdict::Certified {
+                needing.push(s.id.value.clone());
+                if let Some(r) = weakened.reason {
+                    reasons.push(format!("{}: {}", s.id.value, r));
+                }
+            } else if weakened.dropped_side_certified == Some(false)
+                && report.notes.iter().any(|n| n.contains("holds anyway"))
+            {
+                needing.push(s.id.value.clone());
+                reasons.push(format!(
+                    "{}: the dropped side of the square root is no longer certified, so the \
+                     negative root cannot be discarded",
+                    s.id.value
+                ));
+            }
+        }
+        if needing.is_empty() {
+            continue;
+        }
+        let name = display_name(decl);
+        let assumed_set = SignSet::of_class(assumed.sign);
+        let mut message = format!(
+            "the note states only {} ({}), but step{} {} need{} {name} {}",
+            if stated.value.sign == SignClass::Real {
+                format!("that {name} is real")
+            } else {
+                format!("{name} {weak}")
+            },
+            decl.meaning.value,
+            if needing.len() == 1 { "" } else { "s" },
+            needing.join(", "),
+            if needing.len() == 1 { "s" } else { "" },
+            assumed_set,
+        );
+        if !reasons.is_empty() {
+            message.push_str(&format!(" (without it: {})", reasons.join("; ")));
+        }
+        if weak.may_be_zero() && !assumed_set.may_be_zero() {
+            if let Some(text) = boundary_case(derivation, &needing[0], &decl.name.value, &name) {
+                message.push_str(". ");
+                message.push_str(&text);
+            }
+        }
+        out.push(Finding {
+            kind: FindingKind::Unstated,
+            subject: format!("{name} {assumed_set}"),
+            message,
+            steps: needing,
+        });
+    }
+    out
+}
+
+/// What happens when `symbol` is zero: the premise of `step_id`, evaluated
+/// there, may hold for every value of the other symbols.
+fn boundary_case(derivation: &Derivation, step_id: &str, symbol: &str, name: &str) -> Option<String> {
+    let step = derivation.steps.iter().find(|s| s.id.value == step_id)?;
+    let Justification::Derived { premises, .. } = &step.justification else {
+        return None;
+    };
+    let first = &premises.first()?.value;
+    let premise = derivation.steps.iter().find(|s| s.id.value == *first)?;
+    let mut setup = Setup::new(derivation);
+    let var = setup.vars[symbol];
+    let n = setup.normal(&premise.relation).ok()?;
+    let zero = Poly::zero();
+    let den = n.d.den.substitute(var, &zero);
+    if setup.cx.sign_poly(&den).may_be_zero() {
+        return None;
+    }
+    let at_zero = RatFun {
+        num: n.d.num.substitute(var, &zero),
+        den,
+    };
+    let sign = setup.cx.sign(&at_zero);
+    let always = sign.within(n.kind.true_signs());
+    let never = sign.intersect(n.kind.true_signs()) == SignSet::EMPTY;
+    (always || never).then(|| {
+        if always {
+            format!(
+                "At {name} = 0 the premise ({}) of step {step_id} holds whatever the values of \
+                 the other symbols: the derivation gives no bound there (no limit from this \
+                 effect)",
+                premise.id.value
+            )
+        } else {
+            format!(
+                "At {name} = 0 the premise ({}) of step {step_id} can never hold",
+                premise.id.value
+            )
+        }
+    })
+    .filter(|_| n.kind != Kind::Eq || always)
+}
+
+/// Steps that are implications only, with what they drop.
+pub fn one_way_steps(steps: &[StepReport]) -> Vec<Finding> {
+    steps
+        .iter()
+        .filter(|s| s.implication == Some(super::report::Implication::Implies))
+        .map(|s| Finding {
+            kind: FindingKind::OneWay,
+            subject: format!("step {}", s.id),
+            message: if s.notes.is_empty() {
+                format!("step {} follows from its premise, but not conversely", s.id)
+            } else {
+                format!("step {} {}", s.id, s.notes.join("; "))
+            },
+            steps: vec![s.id.clone()],
+        })
+        .collect()
+}
+
+/// Given steps that no other step or limit uses.
+pub fn unused_given(derivation: &Derivation) -> Vec<Finding> {
+    let used: HashSet<&str> = derivation
+        .steps
+        .iter()
+        .filter_map(|s| match &s.justification {
+            Justification::Derived { premises, .. } => Some(premises),
+            Justification::Given { .. } => None,
+        })
+        .flatten()
+        .map(|p| p.value.as_str())
+        .chain(derivation.limits.iter().map(|l| l.step.value.as_str()))
+        .collect();
+    derivation
+        .steps
+        .iter()
+        .filter(|s| matches!(s.justification, Justification::Given { .. }))
+        .filter(|s| !used.contains(s.id.value.as_str()))
+        .map(|s| Finding {
+            kind: FindingKind::Unused,
+            subject: format!("step {}", s.id.value),
+            message: format!(
+                "step {} is taken as given and no later step uses it: nothing can contradict \
+                 it but its dimensions",
+                s.id.value
+            ),
+            steps: vec![s.id.value.clone()],
+        })
+        .collect()
+}

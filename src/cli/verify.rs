@@ -1,0 +1,93 @@
+//! `dtcheck verify`: certify a derivation and print the report.
+
+use super::{EXIT_BAD_INPUT, EXIT_NOT_CERTIFIED};
+use clap::{Args, ValueEnum};
+use dtcheck::check::{check, Options};
+use dtcheck::render::{render_diagnostics, render_report};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// The note's derivation, built into the binary so `verify` works anywhere.
+pub const BUILTIN_NOTE: &str = include_str!("../../derivation/surface-tension.deriv");
+/// The name the built-in note is reported under.
+pub const BUILTIN_NAME: &str = "derivation/surface-tension.deriv";
+
+/// Output format.
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum Format {
+    /// A table for people.
+    Text,
+    /// One JSON document (schema in docs/verify-json.md).
+    Json,
+}
+
+/// Arguments of `dtcheck verify`.
+#[derive(Args, Debug)]
+pub struct VerifyArgs {
+    /// Derivation file (default: the note, built in).
+    pub file: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+    /// Precision of the numeric cross-check, in bits (53 to 65536).
+    #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(53..=65536))]
+    pub precision: u32,
+    /// Random points per step in the numeric cross-check (1 to 10000).
+    #[arg(long, default_value_t = 24, value_parser = clap::value_parser!(u64).range(1..=10000))]
+    pub points: u64,
+    /// Seed of the numeric cross-check.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+/// Read a derivation named on the command line, or the built-in note.
+pub fn read_source(file: &Option<PathBuf>) -> Result<(String, String), String> {
+    match file {
+        None => Ok((BUILTIN_NAME.to_string(), BUILTIN_NOTE.to_string())),
+        Some(path) => std::fs::read_to_string(path)
+            .map(|text| (path.display().to_string(), text))
+            .map_err(|e| format!("error: cannot read {}: {e}", path.display())),
+    }
+}
+
+/// Run `dtcheck verify`.
+pub fn run(args: &VerifyArgs) -> ExitCode {
+    let (name, source) = match read_source(&args.file) {
+        Ok(v) => v,
+        Err(e) => {
+            eprintln!("{e}");
+            return ExitCode::from(EXIT_BAD_INPUT);
+        }
+    };
+    let derivation = match dtcheck::syntax::parse(&source) {
+        Ok(d) => d,
+        Err(diags) => {
+            let color = std::io::stderr().is_terminal();
+            eprint!("{}", render_diagnostics(&name, &source, &diags, color));
+            return ExitCode::from(EXIT_BAD_INPUT);
+        }
+    };
+    let options = Options {
+        precision: args.precision,
+        points: args.points as usize,
+        seed: args.seed,
+        ..Options::default()
+    };
+    let report = check(&derivation, &options);
+    match args.format {
+        Format::Text => print!("{}", render_report(&report, std::io::stdout().is_terminal())),
+        Format::Json => match serde_json::to_string_pretty(&report) {
+            Ok(s) => println!("{s}"),
+            Err(e) => {
+                eprintln!("error: cannot encode the report: {e}");
+                return ExitCode::from(EXIT_BAD_INPUT);
+            }
+        },
+    }
+    if report.all_certified() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(EXIT_NOT_CERTIFIED)
+    }
+}
