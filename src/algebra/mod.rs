@@ -5,3 +5,5 @@ pub mod sign;
 pub mod lower;
 pub mod dimension;
 pub mod interval;
+pub mod series;
+pub mod text;

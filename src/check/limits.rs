@@ -1,22 +1,226 @@
-//! Limits of a step's side (placeholder until the series engine lands).
-use super::report::LimitReport;
+//! Limits of a side of a step, certified by exact series expansion.
+//!
+//! A `limit` declaration names a side of a step, a variable, a point (0 or
+//! ∞) and the expected behaviour. Both the side and the expected expression
+//! are expanded in `t` (`t = x` at 0, `t = 1/x` at ∞) with exact coefficients
+//! ([`crate::algebra::series`]); the limit is certified when the difference
+//! starts at a higher order than the expected expression's leading term. The
+//! first terms of the side's expansion are reported, and MPFR numbers at
+//! decreasing (or increasing) values of the variable show the error shrinking
+//! at the certified rate.
+
+use super::numeric::evaluate;
+use super::report::{ConvergenceRow, LimitReport, SeriesTerm};
 use super::setup::Setup;
 use super::Options;
-use crate::syntax::ast::LimitDecl;
+use crate::algebra::context::RatFun;
+use crate::algebra::series::{Expander, Point, Series, SeriesError};
+use crate::algebra::text::ratfun_text;
+use crate::syntax::ast::{Constant, LimitDecl, LimitPoint, Side};
+use rug::float::Constant as MpfrConstant;
+use rug::ops::Pow;
+use rug::Float;
+use std::collections::HashMap;
 
-/// Check one declared limit.
-pub fn check_limit(setup: &mut Setup<'_>, l: &LimitDecl, options: &Options) -> LimitReport {
-    let _ = (setup, options);
+fn power_text(x: &str, point: Point, k: i32) -> String {
+    let e = match point {
+        Point::Zero => k,
+        Point::Infinity => -k,
+    };
+    match e {
+        0 => String::new(),
+        1 => x.to_string(),
+        e if e < 0 => format!("1/{x}{}", if e == -1 { String::new() } else { format!("^{}", -e) }),
+        e => format!("{x}^{e}"),
+    }
+}
+
+fn term_text(setup: &Setup<'_>, c: &RatFun, x: &str, point: Point, k: i32) -> String {
+    let coefficient = ratfun_text(&setup.cx, c);
+    let power = power_text(x, point, k);
+    match (coefficient.as_str(), power.is_empty()) {
+        (_, true) => coefficient,
+        ("1", false) => power,
+        _ if coefficient.contains(' ') => format!("({coefficient})*{power}"),
+        _ => format!("{coefficient}*{power}"),
+    }
+}
+
+fn failure(l: &LimitDecl, approach: String, reason: String) -> LimitReport {
     LimitReport {
         name: l.name.value.clone(),
-        of: l.step.value.clone(),
-        approach: l.variable.value.clone(),
+        of: format!("{} of {}", side_word(l.side.value), l.step.value),
+        approach,
         expected: l.expected.to_string(),
         certified: false,
         statement: String::new(),
         expansion: Vec::new(),
         error_order: None,
         convergence: Vec::new(),
-        reason: Some("not yet computed".into()),
+        reason: Some(reason),
     }
+}
+
+fn side_word(s: Side) -> &'static str {
+    match s {
+        Side::Lhs => "lhs",
+        Side::Rhs => "rhs",
+    }
+}
+
+/// Check one declared limit.
+pub fn check_limit(setup: &mut Setup<'_>, l: &LimitDecl, options: &Options) -> LimitReport {
+    let point = match l.point.value {
+        LimitPoint::Zero => Point::Zero,
+        LimitPoint::Infinity => Point::Infinity,
+    };
+    let x = l.variable.value.clone();
+    let approach = format!(
+        "{x} → {}",
+        if point == Point::Zero { "0" } else { "∞" }
+    );
+    let Some(step) = setup.steps.get(l.step.value.as_str()).copied() else {
+        return failure(l, approach, format!("no step {}", l.step.value));
+    };
+    let side = match l.side.value {
+        Side::Lhs => &step.relation.lhs,
+        Side::Rhs => &step.relation.rhs,
+    };
+    let Some(&var) = setup.vars.get(&x) else {
+        return failure(l, approach, format!("unknown symbol {x}"));
+    };
+    let lowered = (|| {
+        let mut lw = setup.lowerer();
+        Ok::<_, crate::algebra::lower::LowerError>((lw.lower(side)?, lw.lower(&l.expected)?))
+    })();
+    let Ok((f, e)) = lowered else {
+        return failure(l, approach, "the expressions could not be lowered".into());
+    };
+    let order = l.order.as_ref().map_or(3, |o| o.value.clamp(1, 12)) as i32;
+    let expanded = (|| {
+        let mut ex = Expander::new(&mut setup.cx, var, point, order + 3);
+        let sf = ex.ratfun(&f)?;
+        let se = ex.ratfun(&e)?;
+        let diff = ex.sub(&sf, &se)?;
+        Ok::<(Series, Series, Series), SeriesError>((sf, se, diff))
+    })();
+    let (sf, se, diff) = match expanded {
+        Ok(v) => v,
+        Err(err) => {
+            let why = match err {
+                SeriesError::TooLarge => "the expansion grows too large".to_string(),
+                SeriesError::HalfPower => "a half-integer power appears (not supported)".into(),
+                SeriesError::Uncertified(s) => s,
+            };
+            return failure(l, approach, why);
+        }
+    };
+    let Some(v_expected) = se.valuation() else {
+        return failure(l, approach, "the expected expression vanishes".into());
+    };
+    let v_diff = diff.valuation().unwrap_or(diff.end);
+    let certified = v_diff > v_expected;
+    let big_o = power_text(&x, point, v_diff);
+    let statement = match point {
+        Point::Zero => format!(
+            "{} of {} = {} + O({})",
+            side_word(l.side.value),
+            l.step.value,
+            l.expected,
+            if big_o.is_empty() { "1".into() } else { big_o.clone() }
+        ),
+        Point::Infinity => format!(
+            "{} of {} = ({}) · (1 + O({}))",
+            side_word(l.side.value),
+            l.step.value,
+            l.expected,
+            power_text(&x, point, v_diff - v_expected)
+        ),
+    };
+    let expansion: Vec<SeriesTerm> = sf
+        .terms
+        .iter()
+        .take(order as usize)
+        .map(|(k, c)| SeriesTerm {
+            order: match point {
+                Point::Zero => *k,
+                Point::Infinity => -k,
+            },
+            term: term_text(setup, c, &x, point, *k),
+        })
+        .collect();
+    let convergence = convergence(setup, l, side, &x, point, v_diff - v_expected, options);
+    LimitReport {
+        name: l.name.value.clone(),
+        of: format!("{} of {}", side_word(l.side.value), l.step.value),
+        approach,
+        expected: l.expected.to_string(),
+        certified,
+        statement: if certified {
+            statement
+        } else {
+            format!("the expansions differ already at order {v_diff}")
+        },
+        expansion,
+        error_order: Some(match point {
+            Point::Zero => v_diff,
+            Point::Infinity => v_diff - v_expected,
+        }),
+        convergence,
+        reason: (!certified).then(|| "the side and the expected expression differ at leading order".into()),
+    }
+}
+
+/// MPFR numbers of the approach: every other symbol at 1 (constants at
+/// their value), the variable at 10^∓k.
+fn convergence(
+    setup: &Setup<'_>,
+    l: &LimitDecl,
+    side: &crate::syntax::ast::Expr,
+    x: &str,
+    point: Point,
+    rate: i32,
+    options: &Options,
+) -> Vec<ConvergenceRow> {
+    let prec = options.precision;
+    let mut env: HashMap<String, Float> = HashMap::new();
+    for d in &setup.derivation.symbols {
+        let v = match d.constant.as_ref().map(|c| c.value) {
+            Some(Constant::Pi) => Float::with_val(prec, MpfrConstant::Pi),
+            None => Float::with_val(prec, 1),
+        };
+        env.insert(d.name.value.clone(), v);
+    }
+    let mut rows = Vec::new();
+    let mut previous: Option<(Float, Float)> = None;
+    for k in 1..=6 {
+        let at = match point {
+            Point::Zero => Float::with_val(prec, 1) / Float::with_val(prec, 10u32).pow(k as u32),
+            Point::Infinity => Float::with_val(prec, 10u32).pow(k as u32),
+        };
+        let _ = rate;
+        env.insert(x.to_string(), at.clone());
+        let (Some(s), Some(e)) = (evaluate(side, &env, prec), evaluate(&l.expected, &env, prec)) else {
+            continue;
+        };
+        let error = match point {
+            Point::Zero => Float::with_val(prec, &s - &e).abs(),
+            Point::Infinity => (Float::with_val(prec, &s / &e) - 1u32).abs(),
+        };
+        let observed = previous.as_ref().and_then(|(pa, pe)| {
+            if error.is_zero() || pe.is_zero() {
+                return None;
+            }
+            let num = Float::with_val(prec, pe / &error).ln();
+            let den = Float::with_val(prec, pa / &at).ln().abs();
+            Some((num / den).to_f64().abs())
+        });
+        rows.push(ConvergenceRow {
+            at: format!("{:.0e}", at.to_f64()),
+            error: format!("{:.3e}", error.to_f64()),
+            observed_order: observed,
+        });
+        previous = Some((at, error));
+    }
+    rows
 }

@@ -375,3 +375,9 @@ fn multiplier_positive(
     }
     Some((k == 1) != m.is_sign_negative())
 }
+
+/// The value of `e` at `env` (symbol name → value) with `prec` bits, or
+/// `None` where it is undefined.
+pub fn evaluate(e: &Expr, env: &HashMap<String, Float>, prec: u32) -> Option<Float> {
+    eval(e, env, prec).map(|n| n.value)
+}
