@@ -44,6 +44,10 @@ golden! {
     huge_exponent,
     missing_sign,
     several_errors,
+    misspelt_keywords,
+    implicit_multiplication,
+    unknown_character,
+    rule_arity,
 }
 
 #[test]
@@ -60,5 +64,5 @@ fn every_fixture_has_a_test() {
         })
         .collect();
     names.sort();
-    assert_eq!(names.len(), 12, "{names:?}");
+    assert_eq!(names.len(), 16, "{names:?}");
 }

@@ -260,6 +260,14 @@ impl<'a> Parser<'a> {
         None
     }
 
+    /// `did you mean `KEYWORD`?` when the current token is a near miss.
+    fn did_you_mean(&self, keywords: &[&str]) -> Option<String> {
+        let TokenKind::Ident(word) = self.peek_kind() else {
+            return None;
+        };
+        nearest(word, keywords.iter().copied()).map(|near| format!("did you mean `{near}`?"))
+    }
+
     fn error(&mut self, d: Diagnostic) {
         self.errors.push(d);
     }
@@ -286,13 +294,13 @@ impl<'a> Parser<'a> {
                     name.clone()
                 }
                 _ => {
-                    let _ = self.expected(
-                        "a statement",
-                        Some(
-                            "statements start with `title`, `symbol`, `assume`, `step` or `limit`"
-                                .into(),
-                        ),
-                    );
+                    let general =
+                        "statements start with `title`, `symbol`, `assume`, `step` or `limit`";
+                    let hint = match self.did_you_mean(&STATEMENT_KEYWORDS) {
+                        Some(near) => format!("{near} ({general})"),
+                        None => general.to_string(),
+                    };
+                    let _ = self.expected("a statement", Some(hint));
                     self.advance();
                     self.recover();
                     continue;
@@ -314,7 +322,12 @@ impl<'a> Parser<'a> {
     }
 
     fn end_of_statement(&mut self) {
-        if self.peek_kind() == &TokenKind::Eof || self.at_statement_start() {
+        // Something else starting a line is reported by `file` as a bad
+        // statement, with a keyword suggestion.
+        if self.peek_kind() == &TokenKind::Eof
+            || self.at_statement_start()
+            || self.peek().first_on_line
+        {
             return;
         }
         let token = self.peek().clone();
@@ -427,11 +440,20 @@ impl<'a> Parser<'a> {
                 );
             }
         }
-        if !(self.peek_kind() == &TokenKind::Eof || self.at_statement_start()) {
-            return Err(self.expected(
-                "a symbol attribute or a new statement",
-                Some("attributes are `display \"…\"`, `sign …`, `stated …`, `dim …` and `constant pi`".into()),
-            ));
+        // A word starting a line ends the declaration (attributes may be on
+        // continuation lines, so only if it is none); the file level then
+        // reports it, suggesting the statement keyword it may misspell.
+        let ends = self.peek_kind() == &TokenKind::Eof
+            || self.at_statement_start()
+            || (self.peek().first_on_line && matches!(self.peek_kind(), TokenKind::Ident(_)));
+        if !ends {
+            let general =
+                "attributes are `display \"…\"`, `sign …`, `stated …`, `dim …` and `constant pi`";
+            let hint = match self.did_you_mean(&ATTRIBUTE_KEYWORDS) {
+                Some(near) => format!("{near} ({general})"),
+                None => general.to_string(),
+            };
+            return Err(self.expected("a symbol attribute or a new statement", Some(hint)));
         }
         let domain = domain.unwrap_or_else(|| {
             self.error(
@@ -530,8 +552,11 @@ impl<'a> Parser<'a> {
             let TokenKind::Ident(unit) = &token.kind else {
                 break;
             };
+            // Units may continue on the next line, but a word there that is
+            // no unit more likely starts something else (a misspelt keyword).
             if ATTRIBUTE_KEYWORDS.contains(&unit.as_str())
                 || STATEMENT_KEYWORDS.contains(&unit.as_str())
+                || (token.first_on_line && !SI_UNITS.contains(&unit.as_str()))
             {
                 break;
             }
@@ -1199,13 +1224,28 @@ impl<'a> Parser<'a> {
                 Ok((inner, h))
             }
             _ => {
-                let what = match self.pos.checked_sub(1).map(|i| self.tokens[i].span) {
-                    Some(prev) => format!("an expression after `{}`", shorten(self.text(prev))),
-                    None => "an expression".to_string(),
+                // Name the previous token only when it asks for an operand.
+                let what = match self.pos.checked_sub(1).map(|i| &self.tokens[i]) {
+                    Some(prev) if self.asks_for_operand(prev) => {
+                        format!("an expression after `{}`", shorten(self.text(prev.span)))
+                    }
+                    _ => "an expression".to_string(),
                 };
                 let hint = self.expression_hint(&token);
                 Err(self.expected(&what, hint))
             }
+        }
+    }
+
+    /// Whether `token` must be followed by an operand: an operator, `(`, `:`
+    /// or a keyword taking an expression.
+    fn asks_for_operand(&self, token: &Token) -> bool {
+        use TokenKind::*;
+        match &token.kind {
+            Plus | Minus | Star | Slash | Caret | LParen | Comma | Colon | Eq | Lt | Le | Gt
+            | Ge | Arrow => true,
+            Ident(word) => matches!(word.as_str(), "by" | "add" | "subtract"),
+            _ => false,
         }
     }
 
