@@ -269,3 +269,30 @@ fn edit_distance_counts_swaps_once() {
     assert_eq!(edit_distance("", "abc"), 3);
     assert_eq!(edit_distance("eta", "eta"), 0);
 }
+
+#[test]
+fn the_readme_example_step_parses() {
+    let step = "step 1.8.4a \"the quadratic with the Δt terms on the right\"\n\
+                \x20   dt^2 < dt*A*B*C/(sigma*nu)*eta*H + A*B/(sigma*nu)*rho*H^3\n\
+                \x20   from 1.8.4 by add dt*A*B*C/(sigma*nu)*eta*H + A*B/(sigma*nu)*rho*H^3\n";
+    let d = parse(&format!("{NOTE}\n{step}")).unwrap_or_else(|e| panic!("{e:#?}"));
+    assert_eq!(d.steps.len(), 20);
+    assert!(matches!(
+        &d.steps[19].justification,
+        Justification::Derived {
+            rule: Rule {
+                kind: RuleKind::Add(_),
+                ..
+            },
+            ..
+        }
+    ));
+}
+
+#[test]
+fn too_many_errors_stop_the_run() {
+    let src = "step 1 * given\n".repeat(500);
+    let e = parse(&src).expect_err("errors");
+    assert_eq!(e.len(), super::lexer::MAX_ERRORS + 1);
+    assert_eq!(e.last().map(|d| d.code), Some("too-many-errors"));
+}
