@@ -1263,14 +1263,22 @@ impl<'a> Parser<'a> {
             TokenKind::Str(_) => {
                 Some("strings are not expressions; a step's title comes right after its id".into())
             }
-            TokenKind::Word if text.starts_with(|c: char| c.is_ascii_digit()) => {
-                let digits = text.trim_start_matches(|c: char| c.is_ascii_digit() || c == '.');
-                let number = &text[..text.len() - digits.len()];
-                Some(format!(
-                    "there is no implicit multiplication: write `{}*{}`",
-                    shorten(number),
-                    shorten(digits)
-                ))
+            TokenKind::Word => {
+                // `2x`: a number run into a name; `1.5.3`: a step id.
+                let name = text.trim_start_matches(|c: char| c.is_ascii_digit() || c == '.');
+                let number = &text[..text.len() - name.len()];
+                if !number.is_empty() && !name.is_empty() && !name.contains('.') {
+                    Some(format!(
+                        "there is no implicit multiplication: write `{}*{}`",
+                        shorten(number),
+                        shorten(name)
+                    ))
+                } else {
+                    Some(
+                        "step ids such as `1.5.3` appear only after `step`, `from`, `,` and `of`"
+                            .into(),
+                    )
+                }
             }
             _ if token.first_on_line && self.at_statement_start() => Some(format!(
                 "the expression ends before this `{text}`: is a term missing?"

@@ -296,3 +296,20 @@ fn too_many_errors_stop_the_run() {
     assert_eq!(e.len(), super::lexer::MAX_ERRORS + 1);
     assert_eq!(e.last().map(|d| d.code), Some("too-many-errors"));
 }
+
+#[test]
+fn hints_for_words_in_expressions() {
+    let hints = |s: &str| match parse(&format!("{PRELUDE}step 1 {s} = 0 given\n")) {
+        Err(e) => e[0].hints.clone(),
+        Ok(_) => panic!("{s} parsed"),
+    };
+    assert_eq!(
+        hints("2x"),
+        vec!["there is no implicit multiplication: write `2*x`"]
+    );
+    assert_eq!(
+        hints("0.5a"),
+        vec!["there is no implicit multiplication: write `0.5*a`"]
+    );
+    assert!(hints("1.5.3")[0].starts_with("step ids"));
+}
