@@ -296,7 +296,14 @@ impl<'a> Parser<'a> {
                 _ => {
                     let general =
                         "statements start with `title`, `symbol`, `assume`, `step` or `limit`";
-                    let hint = match self.did_you_mean(&STATEMENT_KEYWORDS) {
+                    // A misspelt attribute on a symbol's continuation line
+                    // also lands here.
+                    let keywords: Vec<&str> = STATEMENT_KEYWORDS
+                        .iter()
+                        .chain(&ATTRIBUTE_KEYWORDS)
+                        .copied()
+                        .collect();
+                    let hint = match self.did_you_mean(&keywords) {
                         Some(near) => format!("{near} ({general})"),
                         None => general.to_string(),
                     };
@@ -330,16 +337,14 @@ impl<'a> Parser<'a> {
         {
             return;
         }
-        let token = self.peek().clone();
-        let hint = match token.kind {
-            TokenKind::Ident(_) | TokenKind::Number(_) | TokenKind::LParen | TokenKind::Word
-                if !token.first_on_line =>
-            {
-                Some("is an operator such as `*` missing? There is no implicit multiplication".into())
+        // The offending token is on the statement's last line.
+        let hint = match self.peek_kind() {
+            TokenKind::Ident(_) | TokenKind::Number(_) | TokenKind::LParen | TokenKind::Word => {
+                "is an operator such as `*` missing? There is no implicit multiplication"
             }
-            _ => Some("a statement ends here; the next one starts with `title`, `symbol`, `assume`, `step` or `limit`".into()),
+            _ => "a statement ends here; the next one starts with `title`, `symbol`, `assume`, `step` or `limit`",
         };
-        let _ = self.expected("the end of the statement", hint);
+        let _ = self.expected("the end of the statement", Some(hint.into()));
         self.advance();
         self.recover();
     }
