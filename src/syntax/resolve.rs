@@ -51,6 +51,9 @@ const MAX_SUGGESTIONS: usize = 20;
 /// Above this many declared names, no suggestions are searched for.
 const MAX_SUGGESTION_CANDIDATES: usize = 2000;
 
+/// How many steps of a premise cycle to list.
+const MAX_CYCLE_SHOWN: usize = 8;
+
 /// How many further uses of an unknown symbol to point at.
 const MAX_RELATED_USES: usize = 4;
 
@@ -307,16 +310,22 @@ fn check_steps(derivation: &Derivation, broken: &HashSet<String>, errors: &mut V
             .iter()
             .map(|&i| derivation.steps[i].id.value.as_str())
             .collect();
-        let mut path = names.join(" → ");
-        path.push_str(" → ");
-        path.push_str(names[0]);
+        // A long cycle is shown by its first steps only.
+        let shown = names.len().min(MAX_CYCLE_SHOWN);
+        let mut path = names[..shown].join(" → ");
+        if shown < names.len() {
+            path.push_str(&format!(" → … ({} steps in all)", names.len()));
+        } else {
+            path.push_str(" → ");
+            path.push_str(names[0]);
+        }
         let mut d = Diagnostic::error(
             "premise-cycle",
             closing,
             format!("steps rest on each other in a cycle: {path}"),
         )
         .with_label("this premise closes the cycle");
-        for (k, &i) in ids.iter().enumerate() {
+        for (k, &i) in ids.iter().enumerate().take(shown) {
             let next = names[(k + 1) % names.len()];
             d = d.with_related(
                 derivation.steps[i].id.span,
