@@ -269,3 +269,71 @@ fn edit_distance_counts_swaps_once() {
     assert_eq!(edit_distance("", "abc"), 3);
     assert_eq!(edit_distance("eta", "eta"), 0);
 }
+
+#[test]
+fn the_readme_example_step_parses() {
+    let step = "step 1.8.4a \"the quadratic with the Δt terms on the right\"\n\
+                \x20   dt^2 < dt*A*B*C/(sigma*nu)*eta*H + A*B/(sigma*nu)*rho*H^3\n\
+                \x20   from 1.8.4 by add dt*A*B*C/(sigma*nu)*eta*H + A*B/(sigma*nu)*rho*H^3\n";
+    let d = parse(&format!("{NOTE}\n{step}")).unwrap_or_else(|e| panic!("{e:#?}"));
+    assert_eq!(d.steps.len(), 20);
+    assert!(matches!(
+        &d.steps[19].justification,
+        Justification::Derived {
+            rule: Rule {
+                kind: RuleKind::Add(_),
+                ..
+            },
+            ..
+        }
+    ));
+}
+
+#[test]
+fn too_many_errors_stop_the_run() {
+    let src = "step 1 * given\n".repeat(500);
+    let e = parse(&src).expect_err("errors");
+    assert_eq!(e.len(), super::lexer::MAX_ERRORS + 1);
+    assert_eq!(e.last().map(|d| d.code), Some("too-many-errors"));
+}
+
+#[test]
+fn hints_for_words_in_expressions() {
+    let hints = |s: &str| match parse(&format!("{PRELUDE}step 1 {s} = 0 given\n")) {
+        Err(e) => e[0].hints.clone(),
+        Ok(_) => panic!("{s} parsed"),
+    };
+    assert_eq!(
+        hints("2x"),
+        vec!["there is no implicit multiplication: write `2*x`"]
+    );
+    assert_eq!(
+        hints("0.5a"),
+        vec!["there is no implicit multiplication: write `0.5*a`"]
+    );
+    assert!(hints("1.5.3")[0].starts_with("step ids"));
+}
+
+#[test]
+fn premises_may_refer_forward_and_long_chains_are_fine() {
+    let forward = format!("{PRELUDE}step 1 a = b from 2 by rearrange\nstep 2 b = a given\n");
+    assert_eq!(errors(&forward), Vec::<&str>::new());
+    // 20000 steps, each resting on the next; the last rests on the first.
+    let n = 20_000;
+    let mut src = String::from(PRELUDE);
+    for i in 0..n {
+        src.push_str(&format!(
+            "step s{i} a = b from s{} by rearrange\n",
+            (i + 1) % n
+        ));
+    }
+    let e = parse(&src).expect_err("cycle");
+    assert_eq!(e.len(), 1);
+    assert_eq!(e[0].code, "premise-cycle");
+    assert_eq!(e[0].related.len(), 8);
+    assert!(
+        e[0].message.ends_with("(20000 steps in all)"),
+        "{}",
+        e[0].message
+    );
+}
