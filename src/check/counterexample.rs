@@ -140,6 +140,9 @@ pub fn search(
     conclusion: &Normal,
     step: &Step,
 ) -> Option<Counterexample> {
+    if !setup.search_counterexamples {
+        return None;
+    }
     let plan = solve_plan(setup, premises)?;
     let sides = (
         setup.lowerer().lower(&step.relation.lhs).ok(),

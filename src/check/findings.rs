@@ -11,7 +11,7 @@
 
 use super::report::{Finding, FindingKind, StepReport, Verdict};
 use super::setup::{display_name, Kind, Setup};
-use super::step::check_step;
+use super::step::{check_step, Outcome};
 use crate::algebra::context::RatFun;
 use crate::algebra::poly::Poly;
 use crate::algebra::sign::SignSet;
@@ -19,7 +19,7 @@ use crate::syntax::ast::{Derivation, Justification, SignClass};
 use std::collections::HashSet;
 
 /// Conditions the derivation uses but its stated domains do not give.
-pub fn unstated_conditions(derivation: &Derivation, steps: &[StepReport]) -> Vec<Finding> {
+pub fn unstated_conditions(derivation: &Derivation, steps: &[Outcome]) -> Vec<Finding> {
     let mut out = Vec::new();
     for decl in &derivation.symbols {
         let Some(stated) = &decl.stated else { continue };
@@ -28,6 +28,7 @@ pub fn unstated_conditions(derivation: &Derivation, steps: &[StepReport]) -> Vec
             continue;
         }
         let mut setup = Setup::new(derivation);
+        setup.search_counterexamples = false;
         let var = setup.vars[&decl.name.value];
         let weak = SignSet::of_class(stated.value.sign);
         setup.cx.set_symbol_sign(var, weak);
@@ -44,7 +45,7 @@ pub fn unstated_conditions(derivation: &Derivation, steps: &[StepReport]) -> Vec
                     reasons.push(format!("{}: {}", s.id.value, r));
                 }
             } else if weakened.dropped_side_certified == Some(false)
-                && report.notes.iter().any(|n| n.contains("holds anyway"))
+                && report.dropped_side_certified == Some(true)
             {
                 needing.push(s.id.value.clone());
                 reasons.push(format!(

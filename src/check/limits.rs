@@ -37,6 +37,17 @@ fn power_text(x: &str, point: Point, k: i32) -> String {
 
 fn term_text(setup: &Setup<'_>, c: &RatFun, x: &str, point: Point, k: i32) -> String {
     let coefficient = ratfun_text(&setup.cx, c);
+    let e = if point == Point::Zero { k } else { -k };
+    if e < 0 {
+        let power = power_text(x, Point::Zero, -e);
+        return if coefficient == "1" {
+            format!("1/{power}")
+        } else if coefficient.contains('/') || coefficient.contains(' ') {
+            format!("({coefficient})/{power}")
+        } else {
+            format!("{coefficient}/{power}")
+        };
+    }
     let power = power_text(x, point, k);
     match (coefficient.as_str(), power.is_empty()) {
         (_, true) => coefficient,

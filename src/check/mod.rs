@@ -55,10 +55,49 @@ impl Default for Options {
 /// Check a whole derivation.
 pub fn check(derivation: &Derivation, options: &Options) -> Report {
     let mut setup = Setup::new(derivation);
+    let outcomes: Vec<step::Outcome> = derivation
+        .steps
+        .iter()
+        .map(|s| step::check_step(&mut setup, s))
+        .collect();
+    // The unstated-condition search and the limits are independent of the
+    // numeric cross-check: run them on the second core.
+    let (limits, unstated, numerics) = std::thread::scope(|scope| {
+        let side = scope.spawn(|| {
+            let mut own = Setup::new(derivation);
+            let limits: Vec<LimitReport> = if options.limits {
+                derivation
+                    .limits
+                    .iter()
+                    .map(|l| limits::check_limit(&mut own, l, options))
+                    .collect()
+            } else {
+                Vec::new()
+            };
+            let unstated = if options.findings {
+                findings::unstated_conditions(derivation, &outcomes)
+            } else {
+                Vec::new()
+            };
+            (limits, unstated)
+        });
+        let numerics: Vec<Option<NumericReport>> = derivation
+            .steps
+            .iter()
+            .zip(&outcomes)
+            .map(|(s, o)| {
+                options
+                    .numeric
+                    .then(|| numeric::cross_check(&setup, s, o, options))
+                    .flatten()
+            })
+            .collect();
+        let (limits, unstated) = side.join().unwrap_or_default();
+        (limits, unstated, numerics)
+    });
     let mut steps = Vec::with_capacity(derivation.steps.len());
     let mut findings = Vec::new();
-    for s in &derivation.steps {
-        let outcome = step::check_step(&mut setup, s);
+    for ((s, outcome), numeric) in derivation.steps.iter().zip(outcomes).zip(numerics) {
         let dimension = dimension_report(&setup, s);
         if let Some(m) = &dimension.mismatch {
             findings.push(Finding {
@@ -68,11 +107,6 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
                 steps: vec![s.id.value.clone()],
             });
         }
-        let numeric = if options.numeric {
-            numeric::cross_check(&setup, s, &outcome, options)
-        } else {
-            None
-        };
         if let Some(n) = &numeric {
             if !n.agrees {
                 findings.push(Finding {
@@ -117,20 +151,9 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
             numeric,
         });
     }
-    if options.findings {
-        findings.extend(findings::unstated_conditions(derivation, &steps));
-    }
+    findings.extend(unstated);
     findings.extend(findings::one_way_steps(&steps));
     findings.extend(findings::unused_given(derivation));
-    let limits = if options.limits {
-        derivation
-            .limits
-            .iter()
-            .map(|l| limits::check_limit(&mut setup, l, options))
-            .collect()
-    } else {
-        Vec::new()
-    };
     Report {
         title: derivation.title.as_ref().map(|t| t.value.clone()),
         symbols: derivation

@@ -55,6 +55,10 @@ pub struct Setup<'d> {
     pub steps: HashMap<&'d str, &'d Step>,
     /// Variable → its declaration.
     pub decls: HashMap<Var, &'d SymbolDecl>,
+    /// Whether steps that are not certified are searched for a refuting
+    /// point (off when re-checking under weakened assumptions, where only the
+    /// verdict matters).
+    pub search_counterexamples: bool,
 }
 
 impl<'d> Setup<'d> {
@@ -85,6 +89,7 @@ impl<'d> Setup<'d> {
             dims,
             steps,
             decls,
+            search_counterexamples: true,
         };
         for a in &derivation.assumptions {
             if let Ok(n) = setup.normal(&a.relation) {

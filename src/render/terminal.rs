@@ -175,7 +175,11 @@ pub fn render_report(report: &Report, color: bool) -> String {
             }
             if !l.expansion.is_empty() {
                 let terms: Vec<String> = l.expansion.iter().map(|t| t.term.clone()).collect();
-                let _ = writeln!(out, "    expansion: {} + …", terms.join(" + "));
+                let _ = writeln!(
+                    out,
+                    "    expansion: {} + …",
+                    terms.join(" + ").replace("+ -", "- ")
+                );
             }
             if let Some(r) = &l.reason {
                 let _ = writeln!(out, "    why: {r}");
