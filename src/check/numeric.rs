@@ -342,11 +342,13 @@ pub fn cross_check(
             sign_ok &= multiplier_positive(step, &premises, rule, k, &env, prec).unwrap_or(true);
         }
     }
-    let agrees = match outcome.verdict {
-        Verdict::Certified => holds_everywhere && sign_ok,
+    let agrees = match (outcome.verdict, outcome.orientation) {
+        (Verdict::Certified, _) => holds_everywhere && sign_ok,
+        // The identity holds but a sign condition failed: the numbers must
+        // confirm the identity.
+        (_, Some(_)) => holds_everywhere || evaluated == 0,
         // The identity was rejected: some point must show it.
-        _ if outcome.orientation.is_none() => !holds_everywhere || evaluated == 0,
-        _ => true,
+        (_, None) => !holds_everywhere || evaluated == 0,
     };
     Some(NumericReport {
         points: evaluated,

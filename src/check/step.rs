@@ -390,16 +390,22 @@ fn decide(
     let sign = setup.cx.sign(&km);
     let mut outcome = Outcome::new(Verdict::Certified);
     outcome.orientation = Some(k);
-    let certificate = |sign: SignSet, setup: &Setup<'_>| Certificate {
+    let reversed = k == -1 && premise.kind != Kind::Eq;
+    let certificate = |_: SignSet, setup: &Setup<'_>| Certificate {
         identity: format!(
-            "(step) = {}{} · (premise), both as lhs − rhs ⋈ 0",
+            "(step) = {}{} · (premise), both as lhs − rhs ⋈ 0{}",
             if k == 1 { "" } else { "−" },
-            if m_text == "1" { "1".to_string() } else { format!("({m_text})") }
+            if m_text == "1" { "1".to_string() } else { format!("({m_text})") },
+            if reversed { "; the relation is reversed" } else { "" }
         ),
         multiplier: SignFact {
             expression: m_text.to_string(),
-            sign: sign.relation().to_string(),
-            because: setup.because(&km),
+            sign: format!(
+                "{}{}",
+                setup.cx.sign(m).relation(),
+                if reversed { " (relation reversed)" } else { "" }
+            ),
+            because: setup.because(m),
         },
     };
     match (premise.kind, conclusion.kind) {
@@ -434,12 +440,14 @@ fn decide(
                     sign
                 ));
                 o.certificate = outcome.certificate;
+                o.orientation = Some(k);
                 return o;
             } else {
                 let mut o = Outcome::unproved(format!(
                     "cannot certify the sign of the multiplier {m_text} (it is {sign} under the assumptions)"
                 ));
                 o.certificate = outcome.certificate;
+                o.orientation = Some(k);
                 return o;
             }
         }
@@ -453,6 +461,9 @@ fn decide(
 /// examined: when it is certified from the assumptions, nothing was lost.
 fn square_roots(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outcome {
     let r = &step.relation;
+    if r.op.value == RelOp::Eq {
+        return square_roots_of_equation(setup, step, premise_step);
+    }
     let (x, y, strict) = match (r.op.value, &r.lhs.kind, &r.rhs.kind) {
         (RelOp::Lt | RelOp::Le, _, ExprKind::Call(f, y)) if f.value == Func::Sqrt => {
             (&r.lhs, &**y, r.op.value == RelOp::Lt)
@@ -527,7 +538,7 @@ fn square_roots(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outc
     outcome.certificate = Some(Certificate {
         identity: format!("(premise) = c · (({x})^2 − ({y})), and x² < y ⇔ |x| < √y"),
         multiplier: SignFact {
-            expression: "c".into(),
+            expression: crate::algebra::text::ratfun_text(&setup.cx, &c),
             sign: c_sign.relation().into(),
             because: setup.because(&c),
         },
@@ -563,6 +574,87 @@ fn square_roots(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outc
         }
     }
     outcome
+}
+
+/// `take square roots` of an equation: from `c·(x² − y) = 0` (`c ≠ 0`) to
+/// `|x| = √y`, an equivalence; `x = √y` is accepted when `x ≥ 0` is
+/// certified.
+fn square_roots_of_equation(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outcome {
+    let r = &step.relation;
+    let is_sqrt = |e: &crate::syntax::ast::Expr| matches!(&e.kind, ExprKind::Call(f, _) if f.value == Func::Sqrt);
+    let (other, root) = if is_sqrt(&r.rhs) {
+        (&r.lhs, &r.rhs)
+    } else if is_sqrt(&r.lhs) {
+        (&r.rhs, &r.lhs)
+    } else {
+        return Outcome::unproved(
+            "`take square roots` of an equation needs `abs(x) = sqrt(y)` or `x = sqrt(y)`",
+        );
+    };
+    let ExprKind::Call(_, y) = &root.kind else {
+        return Outcome::unproved("expected `sqrt(y)`");
+    };
+    let (x, has_abs) = match &other.kind {
+        ExprKind::Call(f, inner) if f.value == Func::Abs => (&**inner, true),
+        _ => (other, false),
+    };
+    let lowered = (|| {
+        let mut l = setup.lowerer();
+        let premise = normal_with(&mut l, &premise_step.relation)?;
+        let conclusion = normal_with(&mut l, r)?;
+        let xv = l.lower(x)?;
+        let yv = l.lower(y)?;
+        Ok::<_, LowerError>((premise, conclusion, xv, yv, l.take_conditions()))
+    })();
+    let (premise, conclusion, xv, yv, conditions) = match lowered {
+        Ok(v) => v,
+        Err(e) => return lower_failed(e),
+    };
+    let conditions = condition_reports(setup, &conditions);
+    if premise.kind != Kind::Eq {
+        return Outcome::unproved("the premise of a square root of an equation must be an equation");
+    }
+    let squared = setup.cx.mul(&xv, &xv).and_then(|x2| setup.cx.sub(&x2, &yv));
+    let multiple = squared.and_then(|sq| {
+        let c = setup.cx.div(&premise.d, &sq)?;
+        let back = setup.cx.mul(&c, &sq)?;
+        Ok((c, setup.cx.equal(&back, &premise.d)?))
+    });
+    let c = match multiple {
+        Ok((c, true)) if !setup.cx.sign(&c).may_be_zero() => c,
+        _ => {
+            let mut o = Outcome::unproved("the premise is not a nonzero multiple of x² − y = 0");
+            o.conditions = conditions;
+            o.counterexample = counterexample::search(setup, &[premise], &conclusion, step);
+            if o.counterexample.is_some() {
+                o.verdict = Verdict::Refuted;
+            }
+            return o;
+        }
+    };
+    if !has_abs && !setup.cx.sign(&xv).within(SignSet::NONNEG) {
+        let mut o = Outcome::unproved(format!(
+            "{x} may be negative, so x² = y gives |x| = √y, not x = √y: write abs({x})"
+        ));
+        o.conditions = conditions;
+        return o;
+    }
+    let mut o = Outcome::new(Verdict::Certified);
+    o.implication = Some(Implication::Equivalent);
+    o.orientation = Some(1);
+    o.conditions = conditions;
+    o.certificate = Some(Certificate {
+        identity: format!(
+            "(premise) = c · (({x})^2 − ({y})) = 0, and x² = y ⇔ |x| = √y{}",
+            if has_abs { String::new() } else { format!(" = {x} since {x} ≥ 0") }
+        ),
+        multiplier: SignFact {
+            expression: crate::algebra::text::ratfun_text(&setup.cx, &c),
+            sign: setup.cx.sign(&c).relation().into(),
+            because: setup.because(&c),
+        },
+    });
+    o
 }
 
 /// `identity`: the step's `lhs − rhs` must vanish identically.
