@@ -86,6 +86,9 @@ pub struct Context {
     symbol_signs: HashMap<Var, SignSet>,
     atoms: HashMap<(bool, Poly), Var>,
     assumptions: Vec<(Poly, SignSet)>,
+    /// Signs of atoms, which are asked for again and again while certifying
+    /// (cleared whenever a symbol's sign or an assumption changes).
+    atom_signs: std::cell::RefCell<HashMap<Var, SignSet>>,
 }
 
 impl Context {
@@ -108,6 +111,7 @@ impl Context {
     /// hold if only what the note states is assumed?").
     pub fn set_symbol_sign(&mut self, v: Var, sign: SignSet) {
         self.symbol_signs.insert(v, sign);
+        self.atom_signs.borrow_mut().clear();
     }
 
     /// The signs a symbol may take.
@@ -117,6 +121,7 @@ impl Context {
 
     /// Record the fact `p ∈ sign`.
     pub fn add_assumption(&mut self, p: &Poly, sign: SignSet) {
+        self.atom_signs.borrow_mut().clear();
         if let Some((q, flip)) = normal_form(p) {
             self.assumptions
                 .push((q, if flip { sign.neg() } else { sign }));
@@ -319,8 +324,16 @@ impl Context {
             num = num.div_monomial(&g);
             den = den.div_monomial(&g);
         }
-        if let Some(q) = num.div_exact(&den) {
-            return Ok(RatFun::poly(q));
+        // Exact division is tried only when the leading terms allow it: a
+        // full attempt on every product would dominate the run time.
+        let may_divide = match (num.leading(), den.leading()) {
+            (Some((nm, _)), Some((dm, _))) => nm.div(dm).is_some() && den.len() <= num.len(),
+            _ => false,
+        };
+        if may_divide {
+            if let Some(q) = num.div_exact(&den) {
+                return Ok(RatFun::poly(q));
+            }
         }
         let lead_negative = den.leading().is_some_and(|(_, c)| *c < 0);
         let mut content = den.content();
@@ -454,6 +467,18 @@ impl Context {
 
     /// The signs variable `v` may take.
     pub fn var_sign(&self, v: Var) -> SignSet {
+        if let VarKind::Symbol { .. } = self.kind(v) {
+            return self.symbol_sign(v);
+        }
+        if let Some(s) = self.atom_signs.borrow().get(&v) {
+            return *s;
+        }
+        let s = self.atom_sign(v);
+        self.atom_signs.borrow_mut().insert(v, s);
+        s
+    }
+
+    fn atom_sign(&self, v: Var) -> SignSet {
         match self.kind(v) {
             VarKind::Symbol { .. } => self.symbol_sign(v),
             VarKind::Sqrt { radicand } => {

@@ -35,7 +35,8 @@ pub fn unstated_conditions(derivation: &Derivation, steps: &[Outcome]) -> Vec<Fi
         let mut needing = Vec::new();
         let mut reasons = Vec::new();
         for (s, report) in derivation.steps.iter().zip(steps) {
-            if report.verdict != Verdict::Certified {
+            // A step that never mentions the symbol cannot depend on its sign.
+            if report.verdict != Verdict::Certified || !mentions(derivation, s, &decl.name.value) {
                 continue;
             }
             let weakened = check_step(&mut setup, s);
@@ -90,6 +91,41 @@ pub fn unstated_conditions(derivation: &Derivation, steps: &[Outcome]) -> Vec<Fi
         });
     }
     out
+}
+
+/// Whether `name` occurs in the step, its premises or its rule.
+fn mentions(derivation: &Derivation, step: &crate::syntax::ast::Step, name: &str) -> bool {
+    use crate::syntax::ast::{Expr, ExprKind as K, RuleKind};
+    fn in_expr(e: &Expr, name: &str) -> bool {
+        match &e.kind {
+            K::Number(_) => false,
+            K::Symbol(s) => s == name,
+            K::Neg(a) | K::Pow(a, _) | K::Call(_, a) => in_expr(a, name),
+            K::Add(a, b) | K::Sub(a, b) | K::Mul(a, b) | K::Div(a, b) => {
+                in_expr(a, name) || in_expr(b, name)
+            }
+        }
+    }
+    let in_relation = |r: &crate::syntax::ast::Relation| in_expr(&r.lhs, name) || in_expr(&r.rhs, name);
+    if in_relation(&step.relation) {
+        return true;
+    }
+    let Justification::Derived { premises, rule } = &step.justification else {
+        return false;
+    };
+    let in_rule = match &rule.kind {
+        RuleKind::Multiply(e) | RuleKind::Divide(e) | RuleKind::Add(e) | RuleKind::Subtract(e) => {
+            in_expr(e, name)
+        }
+        _ => false,
+    };
+    in_rule
+        || premises.iter().any(|p| {
+            derivation
+                .steps
+                .iter()
+                .any(|s| s.id.value == p.value && in_relation(&s.relation))
+        })
 }
 
 /// What happens when `symbol` is zero: the premise of `step_id`, evaluated

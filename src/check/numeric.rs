@@ -87,6 +87,12 @@ fn eval(e: &Expr, env: &Env, prec: u32) -> Option<Num> {
                 return None;
             }
             let n = n.value as i32;
+            if n == 2 {
+                return Some(Num {
+                    value: Float::with_val(prec, a.value.square_ref()),
+                    magnitude: Float::with_val(prec, a.magnitude.square_ref()),
+                });
+            }
             let magnitude = if n >= 0 {
                 Float::with_val(prec, (&a.magnitude).pow(n))
             } else {
@@ -141,14 +147,14 @@ fn sample(setup: &Setup<'_>, rng: &mut ChaCha8Rng, extreme: bool, prec: u32) -> 
         } else if d.domain.value.integer {
             Float::with_val(prec, rng.random_range(1..=3))
         } else {
-            let exponent: f64 = if extreme {
-                rng.random_range(-300.0..300.0)
+            // m·2^e with 2^±996 ≈ 10^±300: exact and cheap to form.
+            let exponent: i32 = if extreme {
+                rng.random_range(-996..=996)
             } else {
-                rng.random_range(-1.0..1.0)
+                rng.random_range(-3..=3)
             };
-            let mantissa: f64 = rng.random_range(1.0..10.0);
-            let text = format!("{mantissa:.6}e{}", exponent.floor() as i64);
-            let mut v = Float::with_val(prec, Float::parse(&text).expect("a valid literal"));
+            let mantissa: f64 = rng.random_range(1.0..2.0);
+            let mut v = Float::with_val(prec, mantissa) << exponent;
             let sign = d.domain.value.sign;
             let may_zero = matches!(sign, SignClass::Nonnegative | SignClass::Nonpositive | SignClass::Real);
             if may_zero && rng.random_bool(0.1) {

@@ -4,7 +4,8 @@
 
 use crate::algebra::context::{Context, RatFun, VarKind};
 use crate::algebra::dimension::Dimension;
-use crate::algebra::lower::{LowerError, Lowerer};
+use crate::algebra::lower::{Condition, LowerError, Lowerer};
+use crate::syntax::span::Span;
 use crate::algebra::poly::Var;
 use crate::algebra::sign::SignSet;
 use crate::syntax::ast::{Derivation, Domain, RelOp, Relation, SignClass, Step, SymbolDecl};
@@ -59,6 +60,10 @@ pub struct Setup<'d> {
     /// point (off when re-checking under weakened assumptions, where only the
     /// verdict matters).
     pub search_counterexamples: bool,
+    /// Normal forms of relations already lowered (without substitution),
+    /// by the relation's span: a step's conclusion is the next step's
+    /// premise, and lowering is the checker's main cost.
+    normals: HashMap<Span, (Normal, Vec<Condition>)>,
 }
 
 impl<'d> Setup<'d> {
@@ -90,6 +95,7 @@ impl<'d> Setup<'d> {
             steps,
             decls,
             search_counterexamples: true,
+            normals: HashMap::new(),
         };
         for a in &derivation.assumptions {
             if let Ok(n) = setup.normal(&a.relation) {
@@ -109,6 +115,19 @@ impl<'d> Setup<'d> {
     pub fn normal(&mut self, r: &Relation) -> Result<Normal, LowerError> {
         let mut l = self.lowerer();
         normal_with(&mut l, r)
+    }
+
+    /// A relation's normal form and the side conditions met lowering it,
+    /// computed once.
+    pub fn normal_cached(&mut self, r: &Relation) -> Result<(Normal, Vec<Condition>), LowerError> {
+        if let Some(hit) = self.normals.get(&r.span) {
+            return Ok(hit.clone());
+        }
+        let mut l = self.lowerer();
+        let n = normal_with(&mut l, r)?;
+        let conditions = l.take_conditions();
+        self.normals.insert(r.span, (n.clone(), conditions.clone()));
+        Ok((n, conditions))
     }
 
     /// The typeset name of a symbol variable.

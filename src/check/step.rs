@@ -198,15 +198,12 @@ fn by_multiplier(setup: &mut Setup<'_>, step: &Step, premises: &[&Step], rule: &
         Ok(Err(outcome)) => return outcome,
         Err(e) => return lower_failed(e),
     };
-    let conclusion = {
-        let mut l = setup.lowerer();
-        match normal_with(&mut l, &step.relation) {
-            Ok(n) => {
-                conditions.extend(l.take_conditions());
-                n
-            }
-            Err(e) => return lower_failed(e),
+    let conclusion = match setup.normal_cached(&step.relation) {
+        Ok((n, cs)) => {
+            conditions.extend(cs);
+            n
         }
+        Err(e) => return lower_failed(e),
     };
     let (multiplier, multiplier_text) = match &rule.kind {
         RuleKind::Solve(v) => match solve_multiplier(setup, step, &premise, &v.value) {
@@ -250,9 +247,8 @@ fn premise_normal(
     conditions: &mut Vec<Condition>,
 ) -> Result<Result<Normal, Outcome>, LowerError> {
     let RuleKind::Substitute(names) = &rule.kind else {
-        let mut l = setup.lowerer();
-        let n = normal_with(&mut l, &premises[0].relation)?;
-        conditions.extend(l.take_conditions());
+        let (n, cs) = setup.normal_cached(&premises[0].relation)?;
+        conditions.extend(cs);
         return Ok(Ok(n));
     };
     let mut values = Vec::new();
