@@ -46,7 +46,7 @@ fn the_note_parses() {
     let d = parse(NOTE).unwrap_or_else(|e| panic!("{e:#?}"));
     assert_eq!(d.symbols.len(), 14);
     assert_eq!(d.steps.len(), 19);
-    assert_eq!(d.limits.len(), 2);
+    assert_eq!(d.limits.len(), 4);
     assert!(d.assumptions.is_empty());
     assert_eq!(
         d.title.as_ref().map(|t| t.value.as_str()),
