@@ -1,0 +1,83 @@
+//! The arithmetic interface the single generic implementation of (1.9) is
+//! written against.
+//!
+//! rug implements few num-traits traits (no `Float`, `Zero`, `One`), and an
+//! MPFR evaluation loop must not allocate, so the interface is the project's
+//! own and in-place: every operation overwrites `self`. Values are only ever
+//! non-negative, which lets interval arithmetic implement each operation
+//! with a fixed choice of endpoints.
+
+/// A number type the bound can be evaluated in.
+pub trait Arith: Clone {
+    /// What is needed to create a value (a precision for MPFR, nothing for
+    /// hardware floats).
+    type Precision: Copy;
+
+    /// Whether the generic algorithm should split the inputs into mantissa
+    /// and power of two and track exponents as integers (the stable path),
+    /// or evaluate the note's formula directly (the naive reference points).
+    const TRACKS_EXPONENTS: bool;
+
+    /// Zero at the given precision.
+    fn zero(precision: Self::Precision) -> Self;
+    /// Sets `self` to the binary64 number `x` (rounded if the type is narrower).
+    fn set_f64(&mut self, x: f64);
+    /// Copies `other` into `self` without allocating.
+    fn set(&mut self, other: &Self);
+    /// `self ← self · x`.
+    fn mul_f64(&mut self, x: f64);
+    /// `self ← self · other`.
+    fn mul(&mut self, other: &Self);
+    /// `self ← self²`.
+    fn square(&mut self);
+    /// `self ← self / other`, with `other > 0`.
+    fn div(&mut self, other: &Self);
+    /// `self ← self + other`.
+    fn add(&mut self, other: &Self);
+    /// `self ← √self`.
+    fn sqrt(&mut self);
+    /// `self ← self · 2^e`: exact except for underflow or overflow of the
+    /// type's own exponent range.
+    fn mul_pow2(&mut self, e: i64);
+}
+
+/// Splits a finite binary64 number into `(m, e)` with `x = m · 2^e` exactly
+/// and `m ∈ [1, 2)`, subnormals included; zero gives `(0, 0)`.
+pub fn split_f64(x: f64) -> (f64, i64) {
+    if x == 0.0 {
+        return (0.0, 0);
+    }
+    let (x, bias) = if x.abs() < f64::MIN_POSITIVE {
+        // Lift subnormals into the normal range first; 2^64 is exact.
+        (x * f64::from_bits(0x43f0_0000_0000_0000), -64)
+    } else {
+        (x, 0)
+    };
+    let bits = x.to_bits();
+    let biased = ((bits >> 52) & 0x7ff) as i64;
+    let mantissa = f64::from_bits((bits & !(0x7ff << 52)) | (1023 << 52));
+    (mantissa, biased - 1023 + bias)
+}
+
+/// `x · 2^e` with a single rounding, like C's `scalbn`, for any `e`.
+pub fn scale_f64(mut x: f64, mut e: i64) -> f64 {
+    let two_pow = |k: i64| f64::from_bits(((k + 1023) as u64) << 52);
+    if e > 1023 {
+        x *= two_pow(1023);
+        e -= 1023;
+        if e > 1023 {
+            x *= two_pow(1023);
+            e = (e - 1023).min(1023);
+        }
+    } else if e < -1022 {
+        // Scale by 2^-969 rather than 2^-1022 so the intermediate stays
+        // normal and the final multiplication is the only rounding.
+        x *= two_pow(-969);
+        e += 969;
+        if e < -1022 {
+            x *= two_pow(-969);
+            e = (e + 969).max(-1022);
+        }
+    }
+    x * two_pow(e)
+}

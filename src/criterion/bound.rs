@@ -1,0 +1,248 @@
+//! The one implementation of the bound (1.9), generic over [`Arith`].
+//!
+//! With the shared factor k = AB/(σν), the time scales are b = k·C·η·H and
+//! c = k·ρ·H³, and Δt = b/2 + √(b²/4 + c). For arithmetics that track
+//! exponents, every input is split into a mantissa in [1, 2) and a power of
+//! two; products are formed from mantissas only (they stay below 2⁷) and the
+//! exponents are summed as integers. A common scale 2ˢ, chosen from the
+//! exponents of b/2 and √c, brings the larger of the two near 1 before the
+//! square root, and the result is rescaled once at the end. So no
+//! intermediate overflows or underflows (b² and H³ never exist unscaled),
+//! the factor 2 is never lost when b² is negligible, and the only
+//! underflow or overflow is the final, correctly placed one of Δt itself.
+//! Without exponent tracking the same code is the note's formula as written.
+
+use super::arith::{split_f64, Arith};
+use super::params::Params;
+
+/// The outcome of evaluating (1.9).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Bound<T> {
+    /// A finite limit Δt < `dt`, with the time scales behind it.
+    Limited(Limit<T>),
+    /// σν = 0: no surface-tension limit on the time step at all.
+    NoLimit,
+}
+
+impl<T> Bound<T> {
+    /// The limit, if there is one.
+    pub fn limit(&self) -> Option<&Limit<T>> {
+        match self {
+            Bound::Limited(limit) => Some(limit),
+            Bound::NoLimit => None,
+        }
+    }
+
+    /// Applies `f` to every number in the result.
+    pub fn map<U>(self, mut f: impl FnMut(T) -> U) -> Bound<U> {
+        match self {
+            Bound::Limited(l) => Bound::Limited(Limit {
+                dt: f(l.dt),
+                b: f(l.b),
+                c: f(l.c),
+                z: f(l.z),
+            }),
+            Bound::NoLimit => Bound::NoLimit,
+        }
+    }
+}
+
+/// A finite bound with the two time scales of (1.8) and the regime number.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Limit<T> {
+    /// The largest stable time step: b/2 + √(b²/4 + c).
+    pub dt: T,
+    /// The viscous time scale b = ABCηH/(σν) (a time).
+    pub b: T,
+    /// The capillary scale c = ABρH³/(σν) (a time squared).
+    pub c: T,
+    /// The regime number Z = b/(2√c): Δt/√c = Z + √(Z² + 1).
+    pub z: T,
+}
+
+/// Which side of the family Δt/√c = Z + √(Z² + 1) a parameter set lies on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Regime {
+    /// Z < 0.1: surface tension dominates, Δt ≈ √c ∝ H^{3/2}.
+    Capillary,
+    /// 0.1 ≤ Z ≤ 10: both terms matter.
+    Mixed,
+    /// Z > 10: viscosity dominates, Δt ≈ b ∝ H.
+    Viscous,
+}
+
+impl Regime {
+    /// Classifies a regime number Z.
+    pub fn from_z(z: f64) -> Regime {
+        if z < 0.1 {
+            Regime::Capillary
+        } else if z > 10.0 {
+            Regime::Viscous
+        } else {
+            Regime::Mixed
+        }
+    }
+
+    /// Lower-case name: `capillary`, `mixed`, `viscous`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Regime::Capillary => "capillary",
+            Regime::Mixed => "mixed",
+            Regime::Viscous => "viscous",
+        }
+    }
+}
+
+/// Reusable storage for evaluating the bound many times in one arithmetic
+/// without allocating (what matters for MPFR).
+#[derive(Clone, Debug)]
+pub struct Workspace<T> {
+    /// After `evaluate_scaled`: b/2 · 2⁻ˢ.
+    half_b: T,
+    /// After `evaluate_scaled`: c · 2⁻²ˢ.
+    c: T,
+    /// After `evaluate_scaled`: Δt · 2⁻ˢ.
+    dt: T,
+    /// Scratch.
+    t: T,
+}
+
+impl<T: Arith> Workspace<T> {
+    /// Allocates the workspace once.
+    pub fn new(precision: T::Precision) -> Workspace<T> {
+        Workspace {
+            half_b: T::zero(precision),
+            c: T::zero(precision),
+            dt: T::zero(precision),
+            t: T::zero(precision),
+        }
+    }
+
+    /// Evaluates Δt only (the batch kernel), or `None` when σν = 0.
+    #[inline]
+    pub fn dt(&mut self, params: &Params) -> Option<T> {
+        let s = self.evaluate_scaled(params)?;
+        let mut dt = self.dt.clone();
+        dt.mul_pow2(s);
+        Some(dt)
+    }
+
+    /// Evaluates Δt into `out` without allocating; returns false when σν = 0
+    /// (and leaves `out` unchanged).
+    #[inline]
+    pub fn dt_into(&mut self, params: &Params, out: &mut T) -> bool {
+        match self.evaluate_scaled(params) {
+            Some(s) => {
+                out.set(&self.dt);
+                out.mul_pow2(s);
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Evaluates Δt together with b, c and Z.
+    pub fn bound(&mut self, params: &Params) -> Bound<T> {
+        let Some(s) = self.evaluate_scaled(params) else {
+            return Bound::NoLimit;
+        };
+        let mut dt = self.dt.clone();
+        dt.mul_pow2(s);
+        let mut b = self.half_b.clone();
+        b.mul_pow2(s + 1);
+        let mut c = self.c.clone();
+        c.mul_pow2(2 * s);
+        // Z = (b/2)/√c is scale-free, so it comes from the scaled values
+        // and exists even where b or c alone would overflow.
+        let mut z = self.c.clone();
+        z.sqrt();
+        let mut half_b = self.half_b.clone();
+        half_b.div(&z);
+        Bound::Limited(Limit {
+            dt,
+            b,
+            c,
+            z: half_b,
+        })
+    }
+
+    /// Δt·2⁻ˢ after `evaluate_scaled`.
+    pub(crate) fn scaled_dt(&self) -> &T {
+        &self.dt
+    }
+
+    /// The heart of the matter: leaves Δt·2⁻ˢ, (b/2)·2⁻ˢ and c·2⁻²ˢ in the
+    /// workspace and returns s, or `None` when σν = 0.
+    #[inline(always)]
+    pub(crate) fn evaluate_scaled(&mut self, p: &Params) -> Option<i64> {
+        if p.has_no_limit() {
+            return None;
+        }
+        let split = |x: f64| {
+            if T::TRACKS_EXPONENTS {
+                split_f64(x)
+            } else {
+                (x, 0)
+            }
+        };
+        let (a, ea) = split(p.a());
+        let (b, eb) = split(p.b());
+        let (cc, ec) = split(p.c());
+        let (h, eh) = split(p.h());
+        let (sigma, esigma) = split(p.sigma());
+        let (nu, enu) = split(f64::from(p.nu()));
+        let (eta, eeta) = split(p.eta());
+        let (rho, erho) = split(p.rho());
+
+        // k = AB/(σν), the factor b and c share.
+        let k = &mut self.dt;
+        k.set_f64(a);
+        k.mul_f64(b);
+        self.t.set_f64(sigma);
+        self.t.mul_f64(nu);
+        k.div(&self.t);
+        let e_k = ea + eb - esigma - enu;
+
+        // b = k·C·η·H and c = k·ρ·H³, as mantissa products.
+        self.half_b.set(k);
+        self.half_b.mul_f64(cc);
+        self.half_b.mul_f64(eta);
+        self.half_b.mul_f64(h);
+        self.c.set(k);
+        self.c.mul_f64(rho);
+        self.c.mul_f64(h);
+        self.c.mul_f64(h);
+        self.c.mul_f64(h);
+        let e_c = e_k + erho + 3 * eh;
+        // Without viscosity b is zero and its exponent must not steer s.
+        let e_half_b = if p.eta() == 0.0 {
+            e_c.div_euclid(2) - 2000
+        } else {
+            e_k + ec + eeta + eh - 1
+        };
+
+        let s = if T::TRACKS_EXPONENTS {
+            e_half_b.max(e_c.div_euclid(2))
+        } else {
+            0
+        };
+        // The smaller of the two may underflow here: it is then below
+        // 2⁻¹⁰²² relative to the larger and cannot affect Δt.
+        self.half_b.mul_pow2(e_half_b - s);
+        self.c.mul_pow2(e_c - 2 * s);
+
+        // Δt·2⁻ˢ = b'/2 + √((b'/2)² + c'): no cancellation, all terms ≥ 0.
+        self.dt.set(&self.half_b);
+        self.dt.square();
+        self.dt.add(&self.c);
+        self.dt.sqrt();
+        self.dt.add(&self.half_b);
+        Some(s)
+    }
+}
+
+/// Evaluates (1.9) once in arithmetic `T` (allocating a fresh workspace;
+/// use [`Workspace`] in loops).
+pub fn bound<T: Arith>(params: &Params, precision: T::Precision) -> Bound<T> {
+    Workspace::<T>::new(precision).bound(params)
+}

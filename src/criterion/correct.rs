@@ -1,0 +1,185 @@
+//! The correctly rounded binary64 value of the exact bound for binary64
+//! inputs (round to nearest, ties to even), by Ziv's strategy.
+//!
+//! 1. Fast path: the generic algorithm in double-double. Its relative error
+//!    is below 40u² ≈ 2⁻¹⁰⁰·⁷ (sum of the per-operation bounds in
+//!    [`super::dd::DD_OP_BOUNDS`] along the evaluation; products of errors
+//!    are far smaller), and [`FAST_PATH_ERROR`] allows 2⁻⁹⁶. If the whole
+//!    interval `hi + lo ± ε·hi` rounds to one binary64, that is the answer,
+//!    provided rescaling by 2ˢ keeps it normal (then rescaling commutes with
+//!    rounding). This decides all but about one point in 2⁴³.
+//! 2. Otherwise (subnormal or overflowing results, or a value within 2⁻⁹⁶
+//!    of a rounding boundary): MPFR interval arithmetic with directed
+//!    rounding at 128 bits, then 256, 512, …, until both ends round to the
+//!    same binary64.
+//! 3. Once the two ends round to adjacent binary64 numbers, the midpoint m
+//!    between them decides: Δt is the positive root of Δt² − bΔt − c, so
+//!    Δt > m exactly when σν·m² − ABCηH·m − ABρH³ < 0, which is evaluated
+//!    in exact rational arithmetic. This also settles exact ties, on which
+//!    escalating precision alone would never terminate.
+
+use super::arith::split_f64;
+use super::bound::{Bound, Workspace};
+use super::dd::DoubleDouble;
+use super::mpfr::{Interval, Precision};
+use super::native::Scaled;
+use super::params::Params;
+use rug::Rational;
+
+/// The relative error the fast path assumes for its double-double result.
+pub const FAST_PATH_ERROR: f64 = 1.262_177_448_353_618_9e-29; // 2^-96
+
+/// How often each stage of Ziv's strategy answered.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ZivStats {
+    /// Decided by the double-double fast path.
+    pub fast: u64,
+    /// Decided by an MPFR interval.
+    pub interval: u64,
+    /// Decided by the exact midpoint test.
+    pub exact: u64,
+}
+
+/// Reusable state for correctly rounded evaluation.
+#[derive(Debug)]
+pub struct CorrectWorkspace {
+    dd: Workspace<DoubleDouble>,
+    stable: Workspace<Scaled<f64>>,
+    intervals: Vec<(Precision, Workspace<Interval>)>,
+    stats: ZivStats,
+}
+
+impl Default for CorrectWorkspace {
+    fn default() -> Self {
+        CorrectWorkspace::new()
+    }
+}
+
+impl CorrectWorkspace {
+    /// An empty workspace; MPFR storage is created on first need.
+    pub fn new() -> CorrectWorkspace {
+        CorrectWorkspace {
+            dd: Workspace::new(()),
+            stable: Workspace::new(()),
+            intervals: Vec::new(),
+            stats: ZivStats::default(),
+        }
+    }
+
+    /// How the evaluations so far were decided.
+    pub fn stats(&self) -> ZivStats {
+        self.stats
+    }
+
+    /// Δt correctly rounded, with b, c and Z from the stable binary64 path
+    /// (those are not correctly rounded).
+    pub fn bound(&mut self, params: &Params) -> Bound<f64> {
+        let Some(dt) = self.dt(params) else {
+            return Bound::NoLimit;
+        };
+        match self.stable.bound(params) {
+            Bound::Limited(mut limit) => {
+                limit.dt = Scaled(dt);
+                Bound::Limited(limit).map(|x| x.0)
+            }
+            Bound::NoLimit => Bound::NoLimit,
+        }
+    }
+
+    /// Δt correctly rounded to binary64, or `None` when σν = 0.
+    pub fn dt(&mut self, params: &Params) -> Option<f64> {
+        let s = self.dd.evaluate_scaled(params)?;
+        if let Some(dt) = self.fast_path(s) {
+            self.stats.fast += 1;
+            return Some(dt);
+        }
+        Some(self.slow_path(params))
+    }
+
+    #[inline]
+    fn fast_path(&self, s: i64) -> Option<f64> {
+        let DoubleDouble { hi, lo } = *self.dd.scaled_dt();
+        // Twice the bound covers the rounding of lo ± ε (at most 2⁻¹⁰⁶·hi).
+        let eps = 2.0 * FAST_PATH_ERROR * hi;
+        let down = hi + (lo - eps);
+        let up = hi + (lo + eps);
+        if down != hi || up != hi {
+            return None;
+        }
+        let (_, e) = split_f64(hi);
+        let exponent = e + s;
+        if (-1022..=1023).contains(&exponent) {
+            Some(super::arith::scale_f64(hi, s))
+        } else {
+            None
+        }
+    }
+
+    #[cold]
+    fn slow_path(&mut self, params: &Params) -> f64 {
+        let mut bits = 128;
+        loop {
+            let precision = Precision::new(bits).expect("Ziv precisions stay in range");
+            let ws = match self.intervals.iter().position(|(p, _)| *p == precision) {
+                Some(i) => &mut self.intervals[i].1,
+                None => {
+                    self.intervals.push((precision, Workspace::new(precision)));
+                    &mut self.intervals.last_mut().expect("just pushed").1
+                }
+            };
+            let enclosure = ws.dt(params).expect("σν > 0 was checked by the fast path");
+            match enclosure.nearest_f64_if_decided() {
+                Ok(dt) => {
+                    self.stats.interval += 1;
+                    return dt;
+                }
+                Err((lo, hi)) if next_up(lo) == hi => {
+                    self.stats.exact += 1;
+                    return decide_by_midpoint(params, lo, hi);
+                }
+                Err(_) => bits *= 2,
+            }
+        }
+    }
+}
+
+/// The next binary64 above a non-negative finite `x` (infinity above MAX).
+fn next_up(x: f64) -> f64 {
+    f64::from_bits(x.to_bits() + 1)
+}
+
+/// Chooses between adjacent binary64 candidates `lo < hi` by the sign of the
+/// quadratic of (1.8) at their midpoint, exactly.
+fn decide_by_midpoint(p: &Params, lo: f64, hi: f64) -> f64 {
+    let exact = |x: f64| Rational::from_f64(x).expect("finite");
+    let upper = if hi.is_infinite() {
+        // Round to nearest overflows from MAX + ulp(MAX)/2 = 2¹⁰²⁴ − 2⁹⁷⁰ on.
+        exact(f64::MAX) + exact(2f64.powi(971))
+    } else {
+        exact(hi)
+    };
+    let m: Rational = (exact(lo) + upper) / 2u32;
+    let sigma_nu = exact(p.sigma()) * u32::from(p.nu());
+    let ab = exact(p.a()) * exact(p.b());
+    let h = exact(p.h());
+    let linear = ab.clone() * exact(p.c()) * exact(p.eta()) * &h;
+    let constant = ab * exact(p.rho()) * h.clone() * h.clone() * h;
+    let g: Rational = sigma_nu * m.clone() * &m - linear * &m - constant;
+    match g.cmp0() {
+        std::cmp::Ordering::Less => hi,
+        std::cmp::Ordering::Greater => lo,
+        std::cmp::Ordering::Equal => {
+            if lo.to_bits() % 2 == 0 {
+                lo
+            } else {
+                hi
+            }
+        }
+    }
+}
+
+/// Δt correctly rounded to binary64 (allocating a fresh workspace; use
+/// [`CorrectWorkspace`] in loops).
+pub fn correct_dt(params: &Params) -> Option<f64> {
+    CorrectWorkspace::new().dt(params)
+}

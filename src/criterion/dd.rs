@@ -1,0 +1,192 @@
+//! Double-double ("double-word") arithmetic: an unevaluated sum `hi + lo` of
+//! two binary64 numbers, about 106 bits of significand.
+//!
+//! The algorithms and their relative error bounds are those of Joldes,
+//! Muller and Popescu, "Tight and rigorous error bounds for basic building
+//! blocks of double-word arithmetic", ACM TOMS 44 (2017), with u = 2⁻⁵³.
+//! The bounds matter: the `correct` arithmetic relies on them to decide,
+//! without MPFR, that a double-double result rounds to a known binary64.
+//! Each operation's bound is stated next to it; [`DD_OP_BOUNDS`] collects
+//! them for the error analysis in `correct`.
+
+use super::arith::{scale_f64, Arith};
+
+/// A double-double number `hi + lo` with `|lo| ≤ ulp(hi)/2`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DoubleDouble {
+    /// The leading binary64 part, the value rounded to nearest.
+    pub hi: f64,
+    /// The remainder.
+    pub lo: f64,
+}
+
+/// Relative error bounds, in units of u² = 2⁻¹⁰⁶, of the operations as
+/// implemented here (rounded up): (dd × f64, dd × dd, dd ÷ dd, dd + dd, √dd).
+pub const DD_OP_BOUNDS: (f64, f64, f64, f64, f64) = (2.0, 7.0, 16.0, 4.0, 4.0);
+
+#[inline(always)]
+fn two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let bb = s - a;
+    (s, (a - (s - bb)) + (b - bb))
+}
+
+#[inline(always)]
+fn fast_two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    (s, b - (s - a))
+}
+
+/// Exact product `a·b = p + e`. Without a hardware FMA in the target,
+/// Dekker's splitting is far faster than the software `fma` of libm; it is
+/// exact as long as no intermediate overflows, which holds for the
+/// moderate mantissas the generic algorithm feeds it.
+#[inline(always)]
+fn two_prod(a: f64, b: f64) -> (f64, f64) {
+    let p = a * b;
+    #[cfg(target_feature = "fma")]
+    {
+        (p, a.mul_add(b, -p))
+    }
+    #[cfg(not(target_feature = "fma"))]
+    {
+        const SPLITTER: f64 = 134_217_729.0; // 2^27 + 1
+        let split = |x: f64| {
+            let t = SPLITTER * x;
+            let hi = t - (t - x);
+            (hi, x - hi)
+        };
+        let (ah, al) = split(a);
+        let (bh, bl) = split(b);
+        (p, ((ah * bh - p) + ah * bl + al * bh) + al * bl)
+    }
+}
+
+impl DoubleDouble {
+    /// The double-double nearest to the sum, from a binary64 number.
+    pub fn from_f64(x: f64) -> DoubleDouble {
+        DoubleDouble { hi: x, lo: 0.0 }
+    }
+
+    /// The value rounded to binary64 (`hi` itself, by normalisation).
+    pub fn to_f64(self) -> f64 {
+        self.hi
+    }
+
+    /// JMP Algorithm 7 (DWTimesFP1): relative error ≤ 1.5u² + 4u³.
+    #[inline(always)]
+    fn times_f64(self, y: f64) -> DoubleDouble {
+        let (ch, cl1) = two_prod(self.hi, y);
+        let cl2 = self.lo * y;
+        let (th, tl1) = fast_two_sum(ch, cl2);
+        let tl2 = tl1 + cl1;
+        let (hi, lo) = fast_two_sum(th, tl2);
+        DoubleDouble { hi, lo }
+    }
+
+    /// JMP Algorithm 10 (DWTimesDW1, no FMA): relative error ≤ 7u².
+    #[inline(always)]
+    fn times(self, y: DoubleDouble) -> DoubleDouble {
+        let (ch, cl1) = two_prod(self.hi, y.hi);
+        let tl = self.hi * y.lo;
+        let tl2 = self.lo * y.hi;
+        let cl2 = tl + tl2;
+        let cl3 = cl1 + cl2;
+        let (hi, lo) = fast_two_sum(ch, cl3);
+        DoubleDouble { hi, lo }
+    }
+
+    /// JMP Algorithm 17 (DWDivDW2): relative error ≤ 15u² + 56u³.
+    #[inline(always)]
+    fn divided_by(self, y: DoubleDouble) -> DoubleDouble {
+        let th = self.hi / y.hi;
+        let r = y.times_f64(th);
+        let pi_h = self.hi - r.hi;
+        let delta_l = self.lo - r.lo;
+        let delta = pi_h + delta_l;
+        let tl = delta / y.hi;
+        let (hi, lo) = fast_two_sum(th, tl);
+        DoubleDouble { hi, lo }
+    }
+
+    /// JMP Algorithm 6 (AccurateDWPlusDW): relative error ≤ 3u² + 13u³.
+    #[inline(always)]
+    fn plus(self, y: DoubleDouble) -> DoubleDouble {
+        let (sh, sl) = two_sum(self.hi, y.hi);
+        let (th, tl) = two_sum(self.lo, y.lo);
+        let c = sl + th;
+        let (vh, vl) = fast_two_sum(sh, c);
+        let w = tl + vl;
+        let (hi, lo) = fast_two_sum(vh, w);
+        DoubleDouble { hi, lo }
+    }
+
+    /// Square root by one Newton correction with an exact residual
+    /// (Lefèvre, Louvet, Muller et al. 2022): relative error ≤ 25/8 u².
+    #[inline(always)]
+    fn square_root(self) -> DoubleDouble {
+        if self.hi <= 0.0 {
+            return DoubleDouble::default();
+        }
+        let sh = self.hi.sqrt();
+        // sh² is within an ulp of hi, so hi − p is exact (Sterbenz) and the
+        // residual hi − sh² is obtained exactly, as with an FMA.
+        let (p, e) = two_prod(sh, sh);
+        let rho1 = (self.hi - p) - e;
+        let rho2 = self.lo + rho1;
+        let sl = rho2 / (2.0 * sh);
+        let (hi, lo) = fast_two_sum(sh, sl);
+        DoubleDouble { hi, lo }
+    }
+}
+
+impl Arith for DoubleDouble {
+    type Precision = ();
+    const TRACKS_EXPONENTS: bool = true;
+
+    #[inline(always)]
+    fn zero(_: ()) -> Self {
+        DoubleDouble::default()
+    }
+    #[inline(always)]
+    fn set_f64(&mut self, x: f64) {
+        *self = DoubleDouble::from_f64(x);
+    }
+    #[inline(always)]
+    fn set(&mut self, other: &Self) {
+        *self = *other;
+    }
+    #[inline(always)]
+    fn mul_f64(&mut self, x: f64) {
+        *self = self.times_f64(x);
+    }
+    #[inline(always)]
+    fn mul(&mut self, other: &Self) {
+        *self = self.times(*other);
+    }
+    #[inline(always)]
+    fn square(&mut self) {
+        *self = self.times(*self);
+    }
+    #[inline(always)]
+    fn div(&mut self, other: &Self) {
+        *self = self.divided_by(*other);
+    }
+    #[inline(always)]
+    fn add(&mut self, other: &Self) {
+        *self = self.plus(*other);
+    }
+    #[inline(always)]
+    fn sqrt(&mut self) {
+        *self = self.square_root();
+    }
+    #[inline(always)]
+    fn mul_pow2(&mut self, e: i64) {
+        if e != 0 {
+            // Exact while both parts stay normal; in the subnormal range the
+            // low part is what is lost, as for any double-double.
+            self.hi = scale_f64(self.hi, e);
+            self.lo = scale_f64(self.lo, e);
+        }
+    }
+}

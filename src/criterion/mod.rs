@@ -1,0 +1,40 @@
+//! The time-step bound (1.9) of the note, evaluated in any arithmetic.
+//!
+//! [`Params`] validates the eight physical inputs; [`Workspace`] holds the
+//! single generic implementation of the bound over the [`Arith`] trait and
+//! returns a [`Bound`]: either a finite [`Limit`] with the time scales b, c
+//! and the regime number Z, or [`Bound::NoLimit`] when σν = 0. The
+//! arithmetics are the naive reference points (`f32`, `f64-naive`), the
+//! stable binary64 default (`f64`), double-double, MPFR at any precision,
+//! MPFR intervals, and the correctly rounded binary64 (`correct`).
+//! [`Arithmetic`] names them and [`Evaluator`] dispatches by name. No I/O
+//! happens here.
+//!
+//! ```
+//! use dtcheck::criterion::{Bound, Params, RawParams, Scaled, Workspace};
+//! let water = Params::new(RawParams {
+//!     a: 0.5, b: 0.5, c: 4.0, h: 1e-3, sigma: 0.0728, nu: 2.0, eta: 1e-3, rho: 998.2,
+//! })?;
+//! let mut ws = Workspace::<Scaled<f64>>::new(());
+//! let Bound::Limited(limit) = ws.bound(&water) else { unreachable!() };
+//! assert!((limit.dt.0 - 6.0e-5).abs() < 1e-5);
+//! # Ok::<(), dtcheck::criterion::ParamError>(())
+//! ```
+
+mod arith;
+mod arithmetic;
+mod bound;
+mod correct;
+mod dd;
+mod mpfr;
+mod native;
+mod params;
+
+pub use arith::{scale_f64, split_f64, Arith};
+pub use arithmetic::{shortest_f64, Arithmetic, ArithmeticError, Evaluator, Value};
+pub use bound::{bound, Bound, Limit, Regime, Workspace};
+pub use correct::{correct_dt, CorrectWorkspace, ZivStats, FAST_PATH_ERROR};
+pub use dd::{DoubleDouble, DD_OP_BOUNDS};
+pub use mpfr::{Interval, Mpfr, Precision, PrecisionError, MAX_PRECISION, MIN_PRECISION};
+pub use native::{Naive, Scaled};
+pub use params::{ParamError, ParamName, Params, RawParams};
