@@ -140,6 +140,25 @@ impl Value {
     }
 }
 
+impl Value {
+    /// The value as an MPFR number of the given precision (the midpoint of
+    /// an interval), exact whenever the precision suffices.
+    pub fn to_mpfr(&self, precision: Precision) -> Mpfr {
+        let p = precision.bits();
+        let x = match self {
+            Value::F32(x) => Float::with_val(p, *x),
+            Value::F64(x) => Float::with_val(p, *x),
+            Value::DoubleDouble(x) => Float::with_val(p, x.hi) + x.lo,
+            Value::Mpfr(x) => Float::with_val(p, x.as_float()),
+            Value::Interval(x) => {
+                let (lo, hi) = x.floats();
+                Float::with_val(p, lo + hi) / 2u32
+            }
+        };
+        Mpfr::from_float(x)
+    }
+}
+
 impl fmt::Display for Value {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {

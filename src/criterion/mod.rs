@@ -17,10 +17,11 @@
 //! })?;
 //! let mut ws = Workspace::<Scaled<f64>>::new(());
 //! let Bound::Limited(limit) = ws.bound(&water) else { unreachable!() };
-//! assert!((limit.dt.0 - 6.0e-5).abs() < 1e-5);
+//! assert!((limit.dt.0 - 1.3126e-3).abs() < 1e-6);
 //! # Ok::<(), dtcheck::criterion::ParamError>(())
 //! ```
 
+mod accuracy;
 mod arith;
 mod arithmetic;
 mod bound;
@@ -29,7 +30,9 @@ mod dd;
 mod mpfr;
 mod native;
 mod params;
+mod sample;
 
+pub use accuracy::{encloses, relative_error, round_to_f64, ulp_error, ulp_error_f64};
 pub use arith::{scale_f64, split_f64, Arith};
 pub use arithmetic::{shortest_f64, Arithmetic, ArithmeticError, Evaluator, Value};
 pub use bound::{bound, Bound, Limit, Regime, Workspace};
@@ -38,3 +41,4 @@ pub use dd::{DoubleDouble, DD_OP_BOUNDS};
 pub use mpfr::{Interval, Mpfr, Precision, PrecisionError, MAX_PRECISION, MIN_PRECISION};
 pub use native::{Naive, Scaled};
 pub use params::{ParamError, ParamName, Params, RawParams};
+pub use sample::Sampler;

@@ -82,8 +82,29 @@ impl Mpfr {
         float_to_decimal(&self.0, digits, Round::Nearest)
     }
 
+    /// `self − other`, rounded to nearest at the larger of the two precisions.
+    pub fn minus(&self, other: &Mpfr) -> Mpfr {
+        let p = self.0.prec().max(other.0.prec());
+        Mpfr(Float::with_val(p, &self.0 - &other.0))
+    }
+
+    /// `√self`, rounded to nearest at the precision of `self`.
+    pub fn square_root(&self) -> Mpfr {
+        Mpfr(self.0.clone().sqrt())
+    }
+
+    /// `self / other`, rounded to nearest at the larger of the two precisions.
+    pub fn divided_by(&self, other: &Mpfr) -> Mpfr {
+        let p = self.0.prec().max(other.0.prec());
+        Mpfr(Float::with_val(p, &self.0 / &other.0))
+    }
+
     pub(crate) fn as_float(&self) -> &Float {
         &self.0
+    }
+
+    pub(crate) fn from_float(x: Float) -> Mpfr {
+        Mpfr(x)
     }
 }
 

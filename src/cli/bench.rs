@@ -1,0 +1,367 @@
+//! `dtcheck bench`: every arithmetic on one seeded sample, timed and
+//! compared with an MPFR reference.
+//!
+//! Timing runs each arithmetic's allocation-free kernel over chunks of the
+//! sample and reports the median time per evaluation over chunks (robust to
+//! interruptions on a shared machine). Accuracy is measured afterwards,
+//! outside the timed region, on every point the arithmetic was run on. Slow
+//! arithmetics run on a prefix of the sample sized to a time budget; the
+//! output says how many points each one saw.
+
+use super::{progress, CliError, Format};
+use dtcheck::criterion::{
+    relative_error, round_to_f64, ulp_error, Arith, Arithmetic, CorrectWorkspace, DoubleDouble,
+    Interval, Mpfr, Naive, Params, Precision, Sampler, Scaled, Value, Workspace,
+};
+use indicatif::ProgressBar;
+use std::hint::black_box;
+use std::io::Write;
+use std::time::Instant;
+
+/// Arguments of `dtcheck bench`.
+#[derive(Debug, clap::Args)]
+pub struct BenchArgs {
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+    /// Number of sample points (each with a representable exact bound).
+    #[arg(long, default_value_t = 100_000)]
+    pub points: usize,
+    /// Seed of the sample.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Precision of the reference, in bits (at least 2048).
+    #[arg(long, default_value_t = 2048)]
+    pub reference_bits: u64,
+}
+
+/// One line of the result.
+#[derive(Debug, serde::Serialize)]
+struct Row {
+    arith: String,
+    ns_per_eval: f64,
+    max_ulp: Option<f64>,
+    mean_ulp: Option<f64>,
+    failures: u64,
+    mismatches: u64,
+    points: usize,
+    note: String,
+}
+
+const CHUNK: usize = 512;
+/// Wall-clock budget per arithmetic, in nanoseconds: slower ones see fewer points.
+const BUDGET_NS: f64 = 2.5e9;
+
+/// Runs `dtcheck bench`.
+pub fn run(args: BenchArgs) -> Result<(), CliError> {
+    if args.reference_bits < 2048 {
+        return Err(CliError::usage(
+            format!("--reference-bits {} is below 2048", args.reference_bits),
+            None,
+        ));
+    }
+    let reference_precision =
+        Precision::new(args.reference_bits).map_err(|e| CliError::usage(e.to_string(), None))?;
+    let n = args.points.max(CHUNK);
+
+    let bar = progress(n as u64, "sampling");
+    let (sample, reference) = build_sample(n, args.seed, reference_precision, &bar);
+    bar.finish_and_clear();
+
+    let p = |bits| Precision::new(bits).expect("fixed precisions are in range");
+    let arithmetics = [
+        Arithmetic::F32,
+        Arithmetic::F64Naive,
+        Arithmetic::F64,
+        Arithmetic::DoubleDouble,
+        Arithmetic::Correct,
+        Arithmetic::Mpfr(p(53)),
+        Arithmetic::Mpfr(p(64)),
+        Arithmetic::Mpfr(p(128)),
+        Arithmetic::Mpfr(p(256)),
+        Arithmetic::Mpfr(p(1024)),
+        Arithmetic::Mpfr(p(4096)),
+        Arithmetic::Interval(p(53)),
+        Arithmetic::Interval(p(128)),
+    ];
+    let bar = progress(arithmetics.len() as u64 + 1, "benchmarking");
+    let mut rows = Vec::new();
+    for arithmetic in arithmetics {
+        rows.push(measure(arithmetic, &sample, &reference));
+        bar.inc(1);
+    }
+    rows.push(measure_straightforward_rug(&sample, &reference));
+    bar.finish_and_clear();
+
+    let mut out = std::io::stdout().lock();
+    let written = match args.format {
+        Format::Json => writeln!(
+            out,
+            "{}",
+            serde_json::to_string_pretty(&rows).expect("rows serialize")
+        ),
+        Format::Text => write_table(&mut out, &rows, n, args.seed, args.reference_bits),
+    };
+    written.map_err(|source| CliError::Io {
+        action: "write",
+        path: "<stdout>".into(),
+        source,
+    })
+}
+
+/// Draws points until `n` have an exact bound that is a positive, finite
+/// binary64 when rounded, and computes that reference once for all.
+fn build_sample(
+    n: usize,
+    seed: u64,
+    precision: Precision,
+    bar: &ProgressBar,
+) -> (Vec<Params>, Vec<Mpfr>) {
+    let mut ws = Workspace::<Mpfr>::new(precision);
+    let mut sample = Vec::with_capacity(n);
+    let mut reference = Vec::with_capacity(n);
+    for params in Sampler::new(seed) {
+        if sample.len() == n {
+            break;
+        }
+        let exact = ws.dt(&params).expect("the sampler draws σν > 0");
+        let rounded = round_to_f64(&exact);
+        if rounded > 0.0 && rounded.is_finite() {
+            sample.push(params);
+            reference.push(exact);
+            if sample.len() % 4096 == 0 {
+                bar.set_position(sample.len() as u64);
+            }
+        }
+    }
+    (sample, reference)
+}
+
+/// Times `kernel` over chunks of `points`, stopping when the budget is
+/// spent; returns (median ns per evaluation, number of points run).
+fn time_chunks(points: &[Params], mut kernel: impl FnMut(&[Params], usize)) -> (f64, usize) {
+    let mut per_eval = Vec::new();
+    let mut spent = 0.0;
+    let mut done = 0;
+    for (i, chunk) in points.chunks(CHUNK).enumerate() {
+        let start = Instant::now();
+        kernel(chunk, i * CHUNK);
+        let ns = start.elapsed().as_nanos() as f64;
+        per_eval.push(ns / chunk.len() as f64);
+        spent += ns;
+        done += chunk.len();
+        if spent > BUDGET_NS {
+            break;
+        }
+    }
+    per_eval.sort_by(f64::total_cmp);
+    (per_eval[per_eval.len() / 2], done)
+}
+
+fn generic_kernel<T: Arith>(precision: T::Precision, points: &[Params]) -> (f64, usize, Vec<T>) {
+    let mut ws = Workspace::<T>::new(precision);
+    let mut out: Vec<T> = (0..points.len()).map(|_| T::zero(precision)).collect();
+    // One untimed pass warms caches and branch predictors.
+    for (p, o) in points.iter().take(CHUNK).zip(out.iter_mut()) {
+        ws.dt_into(p, o);
+    }
+    let (ns, done) = time_chunks(points, |chunk, offset| {
+        for (p, o) in chunk.iter().zip(&mut out[offset..offset + chunk.len()]) {
+            ws.dt_into(black_box(p), o);
+        }
+    });
+    out.truncate(done);
+    (ns, done, out)
+}
+
+fn measure(arithmetic: Arithmetic, sample: &[Params], reference: &[Mpfr]) -> Row {
+    let (ns, values, note): (f64, Vec<Value>, String) = match arithmetic {
+        Arithmetic::F32 => {
+            let (ns, _, out) = generic_kernel::<Naive<f32>>((), sample);
+            (
+                ns,
+                out.into_iter().map(|x| Value::F32(x.0)).collect(),
+                String::new(),
+            )
+        }
+        Arithmetic::F64Naive => {
+            let (ns, _, out) = generic_kernel::<Naive<f64>>((), sample);
+            (
+                ns,
+                out.into_iter().map(|x| Value::F64(x.0)).collect(),
+                String::new(),
+            )
+        }
+        Arithmetic::F64 => {
+            let (ns, _, out) = generic_kernel::<Scaled<f64>>((), sample);
+            (
+                ns,
+                out.into_iter().map(|x| Value::F64(x.0)).collect(),
+                String::new(),
+            )
+        }
+        Arithmetic::DoubleDouble => {
+            let (ns, _, out) = generic_kernel::<DoubleDouble>((), sample);
+            (
+                ns,
+                out.into_iter().map(Value::DoubleDouble).collect(),
+                String::new(),
+            )
+        }
+        Arithmetic::Mpfr(p) => {
+            let (ns, _, out) = generic_kernel::<Mpfr>(p, sample);
+            (
+                ns,
+                out.into_iter().map(Value::Mpfr).collect(),
+                String::new(),
+            )
+        }
+        Arithmetic::Interval(p) => {
+            let (ns, _, out) = generic_kernel::<Interval>(p, sample);
+            (
+                ns,
+                out.into_iter().map(Value::Interval).collect(),
+                String::new(),
+            )
+        }
+        Arithmetic::Correct => {
+            let mut ws = CorrectWorkspace::new();
+            let mut out = vec![0.0; sample.len()];
+            let (ns, done) = time_chunks(sample, |chunk, offset| {
+                for (p, o) in chunk.iter().zip(&mut out[offset..offset + chunk.len()]) {
+                    *o = ws.dt(black_box(p)).unwrap_or(f64::INFINITY);
+                }
+            });
+            out.truncate(done);
+            let stats = ws.stats();
+            let note = format!(
+                "decided by double-double {}, MPFR interval {}, exact midpoint test {}",
+                stats.fast, stats.interval, stats.exact
+            );
+            (ns, out.into_iter().map(Value::F64).collect(), note)
+        }
+    };
+    score(arithmetic.to_string(), ns, &values, reference, note)
+}
+
+/// The baseline the issue compares `correct` with: the note's formula as
+/// a straightforward rug loop at 53 bits, a fresh `Float` per intermediate.
+/// It is a measuring stick only, not one of the arithmetics.
+fn measure_straightforward_rug(sample: &[Params], reference: &[Mpfr]) -> Row {
+    use rug::Float;
+    let mut out = Vec::with_capacity(sample.len());
+    let (ns, done) = time_chunks(sample, |chunk, _| {
+        for p in chunk {
+            let p = black_box(p);
+            let f = |x: f64| Float::with_val(53, x);
+            let sigma_nu = f(p.sigma()) * f64::from(p.nu());
+            let k = f(p.a()) * f(p.b()) / sigma_nu;
+            let half_b = Float::with_val(53, &k * p.c()) * p.eta() * p.h() / 2u32;
+            let h = f(p.h());
+            let c = Float::with_val(53, &k * p.rho()) * &h * &h * &h;
+            let root = (Float::with_val(53, half_b.square_ref()) + c).sqrt();
+            out.push((half_b + root).to_f64());
+        }
+    });
+    out.truncate(done);
+    let values: Vec<Value> = out.into_iter().map(Value::F64).collect();
+    score(
+        "rug-plain:53".to_string(),
+        ns,
+        &values,
+        reference,
+        "baseline: straightforward rug loop, fresh Floats, to_f64 at the end".to_string(),
+    )
+}
+
+fn score(arith: String, ns: f64, values: &[Value], reference: &[Mpfr], note: String) -> Row {
+    let mut max_ulp: f64 = 0.0;
+    let mut sum_ulp = 0.0;
+    let mut counted = 0u64;
+    let mut failures = 0u64;
+    let mut mismatches = 0u64;
+    for (value, exact) in values.iter().zip(reference) {
+        let failed = match value {
+            Value::Interval(iv) => !dtcheck::criterion::encloses(iv, exact),
+            other => {
+                let x = other.to_f64();
+                !x.is_finite() || x == 0.0 || relative_error(other, exact) > 0.01
+            }
+        };
+        if failed {
+            failures += 1;
+        }
+        if value.to_f64() != round_to_f64(exact) {
+            mismatches += 1;
+        }
+        let err = ulp_error(value, exact);
+        if err.is_finite() {
+            max_ulp = max_ulp.max(err);
+            sum_ulp += err;
+            counted += 1;
+        }
+    }
+    let mut note = note;
+    if values.len() < reference.len() {
+        if !note.is_empty() {
+            note.push_str("; ");
+        }
+        note.push_str(&format!(
+            "time budget: first {} of {} points",
+            values.len(),
+            reference.len()
+        ));
+    }
+    Row {
+        arith,
+        ns_per_eval: ns,
+        max_ulp: (counted > 0).then_some(max_ulp),
+        mean_ulp: (counted > 0).then(|| sum_ulp / counted as f64),
+        failures,
+        mismatches,
+        points: values.len(),
+        note,
+    }
+}
+
+fn write_table(
+    out: &mut impl Write,
+    rows: &[Row],
+    n: usize,
+    seed: u64,
+    reference_bits: u64,
+) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "{n} points, seed {seed}, reference MPFR at {reference_bits} bits; errors in binary64 ulps of the exact bound"
+    )?;
+    writeln!(
+        out,
+        "failures: non-finite, zero or >1 % off (intervals: not enclosing); mismatches: nearest binary64 differs from the correctly rounded one"
+    )?;
+    writeln!(
+        out,
+        "{:<14} {:>10} {:>12} {:>12} {:>9} {:>10} {:>8}  note",
+        "arith", "ns/eval", "max ulp", "mean ulp", "failures", "mismatches", "points"
+    )?;
+    let show = |x: Option<f64>| match x {
+        Some(x) if x >= 1e6 => format!("{x:.3e}"),
+        Some(x) => format!("{x:.3}"),
+        None => "-".to_string(),
+    };
+    for row in rows {
+        writeln!(
+            out,
+            "{:<14} {:>10.1} {:>12} {:>12} {:>9} {:>10} {:>8}  {}",
+            row.arith,
+            row.ns_per_eval,
+            show(row.max_ulp),
+            show(row.mean_ulp),
+            row.failures,
+            row.mismatches,
+            row.points,
+            row.note
+        )?;
+    }
+    Ok(())
+}

@@ -1,0 +1,170 @@
+//! `dtcheck limits`: the two asymptotic regimes of (1.9) as numbers.
+//!
+//! For η → 0 the bound tends to √c and the correction Δt − √c ≈ b/2 is what
+//! viscosity contributes; once b/2 falls below half an ulp of √c, a binary64
+//! Δt equals √c and the correction is lost, while MPFR at higher precision
+//! still resolves it. For η → ∞ the bound tends to b and the correction
+//! Δt − b ≈ c/b. Each row shows the exact correction (MPFR at 1024 bits),
+//! its first asymptotic term, and the relative error of the correction as
+//! each arithmetic's Δt implies it (Δt_arith minus the exact √c or b).
+
+use super::{CliError, Format};
+use dtcheck::criterion::{
+    relative_error, Arithmetic, Bound, Evaluator, Params, Precision, RawParams, Value,
+};
+use std::io::Write;
+
+/// Arguments of `dtcheck limits`.
+#[derive(Debug, clap::Args)]
+pub struct LimitsArgs {
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}
+
+#[derive(Debug, serde::Serialize)]
+struct Line {
+    limit: &'static str,
+    eta: f64,
+    exact_correction: f64,
+    first_term: f64,
+    relative_error: Vec<(String, f64)>,
+}
+
+/// Runs `dtcheck limits`.
+pub fn run(args: LimitsArgs) -> Result<(), CliError> {
+    let reference = Precision::new(1024).expect("in range");
+    let arithmetics: Vec<Arithmetic> = ["f64-naive", "f64", "dd", "mpfr:128", "mpfr:256"]
+        .iter()
+        .map(|name| name.parse().expect("known names"))
+        .collect();
+    let water = |eta: f64| {
+        Params::new(RawParams {
+            a: 0.5,
+            b: 0.5,
+            c: 4.0,
+            h: 1e-3,
+            sigma: 0.0728,
+            nu: 2.0,
+            eta,
+            rho: 998.2,
+        })
+        .expect("valid scene")
+    };
+    let mut lines = Vec::new();
+    let small: Vec<f64> = (0..=12).map(|k| 10f64.powi(-2 - 4 * k)).collect();
+    let large: Vec<f64> = (0..=8).map(|k| 10f64.powi(2 + 4 * k)).collect();
+    for (limit, etas) in [("eta->0", small), ("eta->inf", large)] {
+        for eta in etas {
+            let params = water(eta);
+            let mut exact = Evaluator::new(Arithmetic::Mpfr(reference));
+            let Bound::Limited(l) = exact.bound(&params) else {
+                unreachable!("σν > 0")
+            };
+            let dt = l.dt.to_mpfr(reference);
+            let b = l.b.to_mpfr(reference);
+            let c = l.c.to_mpfr(reference);
+            // The leading term the correction is measured from.
+            let leading = if limit == "eta->0" {
+                c.square_root()
+            } else {
+                b.clone()
+            };
+            let correction = dt.minus(&leading);
+            let first_term = if limit == "eta->0" {
+                b.to_f64() / 2.0
+            } else {
+                c.divided_by(&b).to_f64()
+            };
+            let relative = arithmetics
+                .iter()
+                .map(|&arith| {
+                    let dt = Evaluator::new(arith)
+                        .dt(&params)
+                        .expect("σν > 0")
+                        .to_mpfr(reference);
+                    let implied = dt.minus(&leading);
+                    (
+                        arith.to_string(),
+                        relative_error(&Value::Mpfr(implied), &correction),
+                    )
+                })
+                .collect();
+            lines.push(Line {
+                limit,
+                eta,
+                exact_correction: correction.to_f64(),
+                first_term,
+                relative_error: relative,
+            });
+        }
+    }
+    let mut out = std::io::stdout().lock();
+    let written = match args.format {
+        Format::Json => {
+            let json: Vec<_> = lines
+                .iter()
+                .map(|l| {
+                    serde_json::json!({
+                        "limit": l.limit,
+                        "eta": l.eta,
+                        "exact_correction": l.exact_correction,
+                        "first_term": l.first_term,
+                        "relative_error": l.relative_error.iter()
+                            .map(|(k, v)| (k.clone(), serde_json::json!(v)))
+                            .collect::<serde_json::Map<_, _>>(),
+                    })
+                })
+                .collect();
+            writeln!(
+                out,
+                "{}",
+                serde_json::to_string_pretty(&json).expect("serializes")
+            )
+        }
+        Format::Text => write_text(&mut out, &lines, &arithmetics),
+    };
+    written.map_err(|source| CliError::Io {
+        action: "write",
+        path: "<stdout>".into(),
+        source,
+    })
+}
+
+fn write_text(
+    out: &mut impl Write,
+    lines: &[Line],
+    arithmetics: &[Arithmetic],
+) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "water-like scene A=0.5 B=0.5 C=4 H=1e-3 sigma=0.0728 nu=2 rho=998.2, varying eta"
+    )?;
+    writeln!(
+        out,
+        "correction = dt - sqrt(c) for eta->0 (first term b/2), dt - b for eta->inf (first term c/b)"
+    )?;
+    writeln!(
+        out,
+        "columns per arithmetic: relative error of the correction its dt implies (>= 1: lost)"
+    )?;
+    let mut header = format!(
+        "{:<9} {:>9} {:>13} {:>13}",
+        "limit", "eta", "correction", "first term"
+    );
+    for a in arithmetics {
+        header.push_str(&format!(" {:>10}", a.to_string()));
+    }
+    writeln!(out, "{header}")?;
+    for l in lines {
+        let mut row = format!(
+            "{:<9} {:>9.0e} {:>13.6e} {:>13.6e}",
+            l.limit, l.eta, l.exact_correction, l.first_term
+        );
+        for (_, e) in &l.relative_error {
+            row.push_str(&format!(" {:>10.1e}", e));
+        }
+        writeln!(out, "{row}")?;
+    }
+    Ok(())
+}

@@ -1,0 +1,123 @@
+//! The command line around the library: argument structs for clap, reading
+//! and writing files, progress bars and exit codes. The library itself does
+//! no I/O; everything that touches a file or a terminal lives here.
+
+pub mod bench;
+pub mod eval;
+pub mod limits;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+
+/// How results are printed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    /// Human-readable text.
+    #[default]
+    Text,
+    /// JSON for programs.
+    Json,
+}
+
+/// Everything that can make a command fail.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// The command line itself is wrong.
+    #[error("{message}")]
+    Usage {
+        /// What is wrong.
+        message: String,
+        /// How to fix it, when known.
+        hint: Option<String>,
+    },
+    /// A parameter value is out of its domain.
+    #[error("invalid parameters")]
+    Params(#[from] dtcheck::criterion::ParamError),
+    /// A row of a CSV input cannot be evaluated.
+    #[error("{path}: row {row} (line {line}), column `{column}`: {message}")]
+    BadRow {
+        /// The input file.
+        path: String,
+        /// The data row, counting from 1 after the header.
+        row: u64,
+        /// The line in the file.
+        line: u64,
+        /// The column at fault.
+        column: String,
+        /// What is wrong with its value.
+        message: String,
+    },
+    /// The CSV input is malformed (or its header lacks columns).
+    #[error("{path}: {message}")]
+    BadInput {
+        /// The input file.
+        path: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A CSV reading or writing failure.
+    #[error("CSV error in {path}")]
+    Csv {
+        /// The file involved.
+        path: String,
+        /// The underlying error.
+        #[source]
+        source: csv::Error,
+    },
+    /// Reading or writing a file failed.
+    #[error("cannot {action} {path}")]
+    Io {
+        /// What was being done ("read", "write", …).
+        action: &'static str,
+        /// The file involved.
+        path: PathBuf,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+impl CliError {
+    /// 2 for bad input or usage, 1 for anything else (I/O failures).
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            CliError::Io { .. } => 1,
+            CliError::Csv { source, .. } if source.is_io_error() => 1,
+            _ => 2,
+        }
+    }
+
+    /// A suggestion to print after the error, if any.
+    pub fn hint(&self) -> Option<&str> {
+        match self {
+            CliError::Usage { hint, .. } => hint.as_deref(),
+            _ => None,
+        }
+    }
+
+    pub(crate) fn usage(message: impl Into<String>, hint: Option<String>) -> CliError {
+        CliError::Usage {
+            message: message.into(),
+            hint,
+        }
+    }
+}
+
+/// A progress bar on a terminal, or a hidden one when stderr is piped, so
+/// that logs and test output stay clean.
+pub(crate) fn progress(len: u64, what: &str) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let style = ProgressStyle::with_template(&format!(
+        "{what} {{bar:40}} {{percent:>3}}% {{elapsed_precise}} eta {{eta}}"
+    ))
+    .unwrap_or_else(|_| ProgressStyle::default_bar());
+    ProgressBar::new(len).with_style(style)
+}
+
+/// Whether stdout is a terminal (richer text output).
+pub(crate) fn stdout_is_terminal() -> bool {
+    std::io::stdout().is_terminal()
+}
