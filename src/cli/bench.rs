@@ -285,7 +285,11 @@ fn score(arith: String, ns: f64, values: &[Value], reference: &[Mpfr], note: Str
             Value::Interval(iv) => !dtcheck::criterion::encloses(iv, exact),
             other => {
                 let x = other.to_f64();
-                !x.is_finite() || x == 0.0 || relative_error(other, exact) > 0.01
+                // Subnormal results have few significant bits, so a large
+                // relative error only counts when it is also beyond an ulp.
+                !x.is_finite()
+                    || x == 0.0
+                    || (relative_error(other, exact) > 0.01 && ulp_error(other, exact) > 1.0)
             }
         };
         if failed {
@@ -337,7 +341,7 @@ fn write_table(
     )?;
     writeln!(
         out,
-        "failures: non-finite, zero or >1 % off (intervals: not enclosing); mismatches: nearest binary64 differs from the correctly rounded one"
+        "failures: non-finite, zero, or >1 % and >1 ulp off (intervals: not enclosing); mismatches: nearest binary64 differs from the correctly rounded one"
     )?;
     writeln!(
         out,

@@ -32,6 +32,19 @@ pub trait Arith: Clone {
     fn square(&mut self);
     /// `self ← self / other`, with `other > 0`.
     fn div(&mut self, other: &Self);
+    /// `self ← self / x`, with `x > 0`.
+    fn div_f64(&mut self, x: f64);
+    /// `self ← (f₀·f₁·…) / divisor` for binary64 factors, left to right.
+    /// Types that can form the product more accurately than one rounding per
+    /// factor (the stable binary64 uses 64-bit integer mantissas) override it.
+    #[inline(always)]
+    fn set_ratio(&mut self, factors: &[f64], divisor: f64) {
+        self.set_f64(factors[0]);
+        for &f in &factors[1..] {
+            self.mul_f64(f);
+        }
+        self.div_f64(divisor);
+    }
     /// `self ← self + other`.
     fn add(&mut self, other: &Self);
     /// `self ← √self`.

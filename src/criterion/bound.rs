@@ -103,8 +103,6 @@ pub struct Workspace<T> {
     c: T,
     /// After `evaluate_scaled`: Δt · 2⁻ˢ.
     dt: T,
-    /// Scratch.
-    t: T,
 }
 
 impl<T: Arith> Workspace<T> {
@@ -114,7 +112,6 @@ impl<T: Arith> Workspace<T> {
             half_b: T::zero(precision),
             c: T::zero(precision),
             dt: T::zero(precision),
-            t: T::zero(precision),
         }
     }
 
@@ -194,31 +191,19 @@ impl<T: Arith> Workspace<T> {
         let (eta, eeta) = split(p.eta());
         let (rho, erho) = split(p.rho());
 
-        // k = AB/(σν), the factor b and c share.
-        let k = &mut self.dt;
-        k.set_f64(a);
-        k.mul_f64(b);
-        self.t.set_f64(sigma);
-        self.t.mul_f64(nu);
-        k.div(&self.t);
-        let e_k = ea + eb - esigma - enu;
-
-        // b = k·C·η·H and c = k·ρ·H³, as mantissa products.
-        self.half_b.set(k);
-        self.half_b.mul_f64(cc);
-        self.half_b.mul_f64(eta);
-        self.half_b.mul_f64(h);
-        self.c.set(k);
-        self.c.mul_f64(rho);
-        self.c.mul_f64(h);
-        self.c.mul_f64(h);
-        self.c.mul_f64(h);
-        let e_c = e_k + erho + 3 * eh;
+        // b = AB·CηH/(σν) and c = AB·ρH³/(σν) share the factor AB/(σν);
+        // their mantissas are formed from mantissas only and the powers of
+        // two of the shared factor enter both exponents.
+        let divisor = sigma * nu;
+        let e_shared = ea + eb - esigma - enu;
+        self.half_b.set_ratio(&[a, b, cc, eta, h], divisor);
+        self.c.set_ratio(&[a, b, rho, h, h, h], divisor);
+        let e_c = e_shared + erho + 3 * eh;
         // Without viscosity b is zero and its exponent must not steer s.
         let e_half_b = if p.eta() == 0.0 {
             e_c.div_euclid(2) - 2000
         } else {
-            e_k + ec + eeta + eh - 1
+            e_shared + ec + eeta + eh - 1
         };
 
         let s = if T::TRACKS_EXPONENTS {

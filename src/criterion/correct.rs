@@ -2,9 +2,11 @@
 //! inputs (round to nearest, ties to even), by Ziv's strategy.
 //!
 //! 1. Fast path: the generic algorithm in double-double. Its relative error
-//!    is below 40u² ≈ 2⁻¹⁰⁰·⁷ (sum of the per-operation bounds in
-//!    [`super::dd::DD_OP_BOUNDS`] along the evaluation; products of errors
-//!    are far smaller), and [`FAST_PATH_ERROR`] allows 2⁻⁹⁶. If the whole
+//!    is below 40u² ≈ 2⁻¹⁰⁰·⁷, u = 2⁻⁵³: with the per-operation bounds of
+//!    [`super::dd::DD_OP_BOUNDS`], b/2 carries 4 products and a division
+//!    (24u²), c 5 products and a division (26u²), (b/2)² 2·24 + 7 = 55u²,
+//!    the sum 59u², its square root 59/2 + 4 ≤ 34u² and the final sum
+//!    38u²; products of errors are far smaller, and [`FAST_PATH_ERROR`] allows 2⁻⁹⁶. If the whole
 //!    interval `hi + lo ± ε·hi` rounds to one binary64, that is the answer,
 //!    provided rescaling by 2ˢ keeps it normal (then rescaling commutes with
 //!    rounding). This decides all but about one point in 2⁴³.

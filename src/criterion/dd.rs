@@ -173,6 +173,10 @@ impl Arith for DoubleDouble {
         *self = self.divided_by(*other);
     }
     #[inline(always)]
+    fn div_f64(&mut self, x: f64) {
+        *self = self.divided_by(DoubleDouble::from_f64(x));
+    }
+    #[inline(always)]
     fn add(&mut self, other: &Self) {
         *self = self.plus(*other);
     }

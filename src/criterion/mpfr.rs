@@ -151,6 +151,9 @@ impl Arith for Mpfr {
     fn div(&mut self, other: &Self) {
         self.0 /= &other.0;
     }
+    fn div_f64(&mut self, x: f64) {
+        self.0 /= x;
+    }
     fn add(&mut self, other: &Self) {
         self.0 += &other.0;
     }
@@ -258,6 +261,10 @@ impl Arith for Interval {
     fn div(&mut self, other: &Self) {
         self.lo.div_assign_round(&other.hi, Round::Down);
         self.hi.div_assign_round(&other.lo, Round::Up);
+    }
+    fn div_f64(&mut self, x: f64) {
+        self.lo.div_assign_round(x, Round::Down);
+        self.hi.div_assign_round(x, Round::Up);
     }
     fn add(&mut self, other: &Self) {
         self.lo.add_assign_round(&other.lo, Round::Down);
