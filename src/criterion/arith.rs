@@ -72,25 +72,16 @@ pub fn split_f64(x: f64) -> (f64, i64) {
     (mantissa, biased - 1023 + bias)
 }
 
-/// `x · 2^e` with a single rounding, like C's `scalbn`, for any `e`.
-pub fn scale_f64(mut x: f64, mut e: i64) -> f64 {
+/// `x · 2^e` for any `e`, like C's `scalbn`, with a single rounding whenever
+/// |x| ≥ 2⁻⁵³ (always the case where the bound uses it).
+///
+/// Branch-free: e is cut into two steps, the first never below 2⁻⁹⁶⁹ so
+/// that for |x| ≥ 2⁻⁵³ the intermediate stays normal and only the second
+/// multiplication rounds (into the subnormal range if need be).
+#[inline(always)]
+pub fn scale_f64(x: f64, e: i64) -> f64 {
     let two_pow = |k: i64| f64::from_bits(((k + 1023) as u64) << 52);
-    if e > 1023 {
-        x *= two_pow(1023);
-        e -= 1023;
-        if e > 1023 {
-            x *= two_pow(1023);
-            e = (e - 1023).min(1023);
-        }
-    } else if e < -1022 {
-        // Scale by 2^-969 rather than 2^-1022 so the intermediate stays
-        // normal and the final multiplication is the only rounding.
-        x *= two_pow(-969);
-        e += 969;
-        if e < -1022 {
-            x *= two_pow(-969);
-            e = (e + 969).max(-1022);
-        }
-    }
-    x * two_pow(e)
+    let first = e.clamp(-969, 1023);
+    let second = (e - first).clamp(-1022, 1023);
+    x * two_pow(first) * two_pow(second)
 }

@@ -201,7 +201,7 @@ impl<T: Arith> Workspace<T> {
         let e_c = e_shared + erho + 3 * eh;
         // Without viscosity b is zero and its exponent must not steer s.
         let e_half_b = if p.eta() == 0.0 {
-            e_c.div_euclid(2) - 2000
+            e_c.div_euclid(2) - 1000
         } else {
             e_shared + ec + eeta + eh - 1
         };

@@ -29,7 +29,7 @@ use super::params::Params;
 use rug::Rational;
 
 /// The relative error the fast path assumes for its double-double result.
-pub const FAST_PATH_ERROR: f64 = 1.262_177_448_353_618_9e-29; // 2^-96
+pub const FAST_PATH_ERROR: f64 = f64::from_bits((1023 - 96) << 52); // 2^-96
 
 /// How often each stage of Ziv's strategy answered.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

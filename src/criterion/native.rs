@@ -93,29 +93,68 @@ fn significand_u64(m: f64) -> u64 {
     ((m.to_bits() & ((1 << 52) - 1)) | (1 << 52)) << 11
 }
 
-/// The product of mantissas in [1, 2) rounded once to binary64: the running
-/// product keeps 64 bits (truncation loses less than 2⁻⁶³ relative per
-/// factor, 2⁻⁶⁰ for six factors, far below the final rounding).
+/// `x·y` for significands with leading bit 63, keeping the top 64 bits
+/// (truncation loses less than 2⁻⁶³ relative); returns the carry (0 or 1)
+/// into the exponent.
+#[inline(always)]
+fn mul_significands(x: u64, y: u64) -> (u64, i64) {
+    let p = (x as u128) * (y as u128);
+    // p ∈ [2¹²⁶, 2¹²⁸). Both candidate shifts are constants and the choice
+    // is a conditional move: the top bit is a coin flip the branch
+    // predictor cannot learn.
+    let top = (p >> 127) as u64;
+    let high = (p >> 64) as u64;
+    let low = (p >> 63) as u64;
+    (if top == 1 { high } else { low }, top as i64)
+}
+
+/// The product of mantissas in [1, 2) rounded once to binary64. The 64-bit
+/// running products lose less than 2⁻⁶⁰ relative for six factors, far below
+/// the final rounding; the factors are paired so that the dependency chain
+/// is three multiplications deep rather than five.
 #[inline(always)]
 fn mantissa_product(factors: &[f64]) -> f64 {
     if factors.contains(&0.0) {
         return 0.0;
     }
-    let mut acc = significand_u64(factors[0]);
-    let mut carry = 0i64;
-    for &f in &factors[1..] {
-        let p = (acc as u128) * (significand_u64(f) as u128);
-        // p ∈ [2¹²⁶, 2¹²⁸): keep the top 64 bits, leading bit at 63.
-        // Branch-free: the top bit is a coin flip the predictor cannot learn.
-        let top = (p >> 127) as u32;
-        acc = (p >> (63 + top)) as u64;
-        carry += top as i64;
-    }
-    // acc·2⁻⁶³ ∈ [1, 2): one rounding to 53 bits, then an exact scaling.
-    let scale = f64::from_bits(((carry + 1023 - 63) as u64) << 52);
-    acc as f64 * scale
+    let m = |i: usize| significand_u64(factors[i]);
+    let (product, carry) = match factors.len() {
+        // b: (AB)(Cη)·H; c: (AB)(ρH)(HH). Written out so that the tree
+        // survives optimisation.
+        5 => {
+            let (ab, c1) = mul_significands(m(0), m(1));
+            let (ce, c2) = mul_significands(m(2), m(3));
+            let (abce, c3) = mul_significands(ab, ce);
+            let (all, c4) = mul_significands(abce, m(4));
+            (all, c1 + c2 + c3 + c4)
+        }
+        6 => {
+            let (ab, c1) = mul_significands(m(0), m(1));
+            let (rh, c2) = mul_significands(m(2), m(3));
+            let (hh, c3) = mul_significands(m(4), m(5));
+            let (abrh, c4) = mul_significands(ab, rh);
+            let (all, c5) = mul_significands(abrh, hh);
+            (all, c1 + c2 + c3 + c4 + c5)
+        }
+        _ => {
+            let mut acc = m(0);
+            let mut carry = 0;
+            for i in 1..factors.len() {
+                let (p, c) = mul_significands(acc, m(i));
+                acc = p;
+                carry += c;
+            }
+            (acc, carry)
+        }
+    };
+    // product·2⁻⁶³ ∈ [1, 2). Dropping the last bit keeps it below 2⁶³, so
+    // the conversion is the single signed instruction and one rounding.
+    let scale = f64::from_bits(((carry + 1023 - 62) as u64) << 52);
+    ((product >> 1) as i64) as f64 * scale
 }
 
+// The operations are shared with `Naive<F>`, whose `Float` bound has no `*=`.
+#[allow(clippy::assign_op_pattern)]
 impl Arith for Scaled<f64> {
     type Precision = ();
     const TRACKS_EXPONENTS: bool = true;
