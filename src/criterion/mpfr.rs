@@ -88,6 +88,12 @@ impl Mpfr {
         Mpfr(Float::with_val(p, &self.0 - &other.0))
     }
 
+    /// `self · other`, rounded to nearest at the larger of the two precisions.
+    pub fn times(&self, other: &Mpfr) -> Mpfr {
+        let p = self.0.prec().max(other.0.prec());
+        Mpfr(Float::with_val(p, &self.0 * &other.0))
+    }
+
     /// `√self`, rounded to nearest at the precision of `self`.
     pub fn square_root(&self) -> Mpfr {
         Mpfr(self.0.clone().sqrt())
