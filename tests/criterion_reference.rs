@@ -8,6 +8,8 @@ use dtcheck::criterion::{
     Precision, RawParams, Value,
 };
 
+/// The eight parameters in the order of the note.
+#[allow(clippy::too_many_arguments)]
 fn params(a: f64, b: f64, c: f64, h: f64, sigma: f64, nu: f64, eta: f64, rho: f64) -> Params {
     Params::new(RawParams {
         a,
