@@ -85,3 +85,39 @@ pub fn scale_f64(x: f64, e: i64) -> f64 {
     let second = (e - first).clamp(-1022, 1023);
     x * two_pow(first) * two_pow(second)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn split_is_exact_and_normalised() {
+        for x in [
+            1.0,
+            1.5,
+            3.0,
+            1e-300,
+            1e300,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            5e-324,
+            1e-310,
+        ] {
+            let (m, e) = split_f64(x);
+            assert!((1.0..2.0).contains(&m), "{x:e} → {m}");
+            assert_eq!(scale_f64(m, e), x, "{x:e}");
+        }
+        assert_eq!(split_f64(0.0), (0.0, 0));
+    }
+
+    #[test]
+    fn scaling_rounds_once_into_the_subnormals() {
+        // 1.5·2⁻¹⁰⁷⁴ is a tie between 2⁻¹⁰⁷⁴ (odd) and 2⁻¹⁰⁷³ (even).
+        assert_eq!(scale_f64(1.5, -1074), f64::from_bits(2));
+        assert_eq!(scale_f64(1.25, -1074), f64::from_bits(1));
+        assert_eq!(scale_f64(1.0, -1075), 0.0);
+        assert_eq!(scale_f64(1.0, 1024), f64::INFINITY);
+        assert_eq!(scale_f64(1.0, 1023), 2f64.powi(1023));
+        assert_eq!(scale_f64(3.0, -2000), 0.0);
+    }
+}

@@ -244,3 +244,61 @@ impl Evaluator {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_round_trip() {
+        for name in [
+            "f32",
+            "f64-naive",
+            "f64",
+            "dd",
+            "correct",
+            "mpfr:2",
+            "mpfr:1000000",
+            "interval:77",
+        ] {
+            let a: Arithmetic = name.parse().unwrap();
+            assert_eq!(a.to_string(), name);
+        }
+    }
+
+    #[test]
+    fn bad_names_are_explained() {
+        assert!(matches!(
+            "mpfr:1".parse::<Arithmetic>(),
+            Err(ArithmeticError::Precision(_))
+        ));
+        assert!(matches!(
+            "mpfr:1000001".parse::<Arithmetic>(),
+            Err(ArithmeticError::Precision(_))
+        ));
+        assert!(matches!(
+            "mpfr:many".parse::<Arithmetic>(),
+            Err(ArithmeticError::BadBits(_))
+        ));
+        assert!(matches!(
+            "f128".parse::<Arithmetic>(),
+            Err(ArithmeticError::Unknown(_))
+        ));
+    }
+
+    #[test]
+    fn binary64_prints_the_shortest_round_trip() {
+        for x in [
+            1.3126147641194415e-3,
+            0.1,
+            1e-320,
+            1.7976931348623157e308,
+            6.0,
+        ] {
+            let text = shortest_f64(x);
+            assert_eq!(text.parse::<f64>().unwrap(), x);
+        }
+        assert_eq!(shortest_f64(0.1), "0.1");
+        assert_eq!(shortest_f64(1e-320), "1e-320");
+    }
+}

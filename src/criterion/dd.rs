@@ -194,3 +194,43 @@ impl Arith for DoubleDouble {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rug::Float;
+
+    fn exact(x: DoubleDouble) -> Float {
+        Float::with_val(300, x.hi) + x.lo
+    }
+
+    fn relative(got: DoubleDouble, want: &Float) -> f64 {
+        let d = Float::with_val(300, &exact(got) - want) / want;
+        d.to_f64().abs() / 2f64.powi(-106)
+    }
+
+    /// Each operation stays within its stated bound on a spread of operands.
+    #[test]
+    fn operations_respect_their_error_bounds() {
+        let (fp, dw, div, add, sqrt) = DD_OP_BOUNDS;
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            1.0 + (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..2000 {
+            let x = DoubleDouble::from_f64(next()).times_f64(next() * 8.0);
+            let y = DoubleDouble::from_f64(next()).times_f64(next());
+            let z = next();
+            let ex = exact(x);
+            let ey = exact(y);
+            assert!(relative(x.times_f64(z), &Float::with_val(300, &ex * z)) <= fp);
+            assert!(relative(x.times(y), &Float::with_val(300, &ex * &ey)) <= dw);
+            assert!(relative(x.divided_by(y), &Float::with_val(300, &ex / &ey)) <= div);
+            assert!(relative(x.plus(y), &Float::with_val(300, &ex + &ey)) <= add);
+            assert!(relative(x.square_root(), &Float::with_val(300, ex.sqrt_ref())) <= sqrt);
+        }
+    }
+}

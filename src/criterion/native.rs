@@ -165,3 +165,33 @@ impl Arith for Scaled<f64> {
         self.0 = mantissa_product(factors) / divisor;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rug::Float;
+
+    #[test]
+    fn mantissa_products_are_rounded_once() {
+        let factors = [
+            1.999_999_999_999_999_8,
+            1.5,
+            1.25,
+            1.000_000_000_000_000_2,
+            1.75,
+            1.1,
+        ];
+        for n in 1..=factors.len() {
+            let mut exact = Float::with_val(512, 1);
+            for &f in &factors[..n] {
+                exact *= f;
+            }
+            let got = mantissa_product(&factors[..n]);
+            // Within half an ulp plus the 2⁻⁶⁰ truncation, i.e. the nearest
+            // binary64 or, at worst, its neighbour near a tie.
+            let err = (Float::with_val(512, got) - &exact).abs() / &exact;
+            assert!(err.to_f64() <= 2f64.powi(-53) * 1.01, "n = {n}");
+        }
+        assert_eq!(mantissa_product(&[1.5, 0.0, 1.25]), 0.0);
+    }
+}
