@@ -34,7 +34,8 @@ pub trait Arith: Clone {
     fn div(&mut self, other: &Self);
     /// `self ← self / x`, with `x > 0`.
     fn div_f64(&mut self, x: f64);
-    /// `self ← (f₀·f₁·…) / divisor` for binary64 factors, left to right.
+    /// `self ← (f₀·f₁·…) / divisor` for non-zero binary64 factors, left to
+    /// right.
     /// Types that can form the product more accurately than one rounding per
     /// factor (the stable binary64 uses 64-bit integer mantissas) override it.
     #[inline(always)]
@@ -56,20 +57,26 @@ pub trait Arith: Clone {
 
 /// Splits a finite binary64 number into `(m, e)` with `x = m · 2^e` exactly
 /// and `m ∈ [1, 2)`, subnormals included; zero gives `(0, 0)`.
+#[inline(always)]
 pub fn split_f64(x: f64) -> (f64, i64) {
+    let bits = x.to_bits();
+    let biased = ((bits >> 52) & 0x7ff) as i64;
+    if biased == 0 {
+        return split_zero_or_subnormal(x);
+    }
+    let mantissa = f64::from_bits((bits & !(0x7ff << 52)) | (1023 << 52));
+    (mantissa, biased - 1023)
+}
+
+#[cold]
+#[inline(never)]
+fn split_zero_or_subnormal(x: f64) -> (f64, i64) {
     if x == 0.0 {
         return (0.0, 0);
     }
-    let (x, bias) = if x.abs() < f64::MIN_POSITIVE {
-        // Lift subnormals into the normal range first; 2^64 is exact.
-        (x * f64::from_bits(0x43f0_0000_0000_0000), -64)
-    } else {
-        (x, 0)
-    };
-    let bits = x.to_bits();
-    let biased = ((bits >> 52) & 0x7ff) as i64;
-    let mantissa = f64::from_bits((bits & !(0x7ff << 52)) | (1023 << 52));
-    (mantissa, biased - 1023 + bias)
+    // Lift into the normal range first; 2^64 is exact.
+    let (m, e) = split_f64(x * f64::from_bits(0x43f0_0000_0000_0000));
+    (m, e - 64)
 }
 
 /// `x · 2^e` for any `e`, like C's `scalbn`, with a single rounding whenever

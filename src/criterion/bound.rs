@@ -196,7 +196,11 @@ impl<T: Arith> Workspace<T> {
         // two of the shared factor enter both exponents.
         let divisor = sigma * nu;
         let e_shared = ea + eb - esigma - enu;
-        self.half_b.set_ratio(&[a, b, cc, eta, h], divisor);
+        if eta == 0.0 {
+            self.half_b.set_f64(0.0);
+        } else {
+            self.half_b.set_ratio(&[a, b, cc, eta, h], divisor);
+        }
         self.c.set_ratio(&[a, b, rho, h, h, h], divisor);
         let e_c = e_shared + erho + 3 * eh;
         // Without viscosity b is zero and its exponent must not steer s.

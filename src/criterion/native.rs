@@ -108,15 +108,13 @@ fn mul_significands(x: u64, y: u64) -> (u64, i64) {
     (if top == 1 { high } else { low }, top as i64)
 }
 
-/// The product of mantissas in [1, 2) rounded once to binary64. The 64-bit
+/// The product of non-zero mantissas in [1, 2) rounded once to binary64. The 64-bit
 /// running products lose less than 2⁻⁶⁰ relative for six factors, far below
 /// the final rounding; the factors are paired so that the dependency chain
 /// is three multiplications deep rather than five.
 #[inline(always)]
 fn mantissa_product(factors: &[f64]) -> f64 {
-    if factors.contains(&0.0) {
-        return 0.0;
-    }
+    debug_assert!(!factors.contains(&0.0), "the caller handles zero factors");
     let m = |i: usize| significand_u64(factors[i]);
     let (product, carry) = match factors.len() {
         // b: (AB)(Cη)·H; c: (AB)(ρH)(HH). Written out so that the tree
@@ -192,6 +190,5 @@ mod tests {
             let err = (Float::with_val(512, got) - &exact).abs() / &exact;
             assert!(err.to_f64() <= 2f64.powi(-53) * 1.01, "n = {n}");
         }
-        assert_eq!(mantissa_product(&[1.5, 0.0, 1.25]), 0.0);
     }
 }
