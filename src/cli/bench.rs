@@ -100,13 +100,35 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
             "{}",
             serde_json::to_string_pretty(&rows).expect("rows serialize")
         ),
-        Format::Text => write_table(&mut out, &rows, n, args.seed, args.reference_bits),
+        Format::Text => write_table(&mut out, &rows, n, args.seed, args.reference_bits)
+            .and_then(|()| write_coverage(&mut out, &sample, &reference)),
     };
     written.map_err(|source| CliError::Io {
         action: "write",
         path: "<stdout>".into(),
         source,
     })
+}
+
+/// What the sample spans: how many results are subnormal, inviscid, and
+/// the smallest and largest exact bounds.
+fn write_coverage(
+    out: &mut impl Write,
+    sample: &[Params],
+    reference: &[Mpfr],
+) -> std::io::Result<()> {
+    let rounded: Vec<f64> = reference.iter().map(round_to_f64).collect();
+    let subnormal = rounded.iter().filter(|x| **x < f64::MIN_POSITIVE).count();
+    let inviscid = sample.iter().filter(|p| p.eta() == 0.0).count();
+    let (lo, hi) = rounded
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), &x| {
+            (lo.min(x), hi.max(x))
+        });
+    writeln!(
+        out,
+        "sample: {subnormal} subnormal results, {inviscid} with eta = 0, exact dt from {lo:e} to {hi:e}"
+    )
 }
 
 /// Draws points until `n` have an exact bound that is a positive, finite
