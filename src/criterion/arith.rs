@@ -82,12 +82,16 @@ fn split_zero_or_subnormal(x: f64) -> (f64, i64) {
 /// `x · 2^e` for any `e`, like C's `scalbn`, with a single rounding whenever
 /// |x| ≥ 2⁻⁵³ (always the case where the bound uses it).
 ///
-/// Branch-free: e is cut into two steps, the first never below 2⁻⁹⁶⁹ so
+/// Outside the normal exponent range, e is cut into two steps, the first never below 2⁻⁹⁶⁹ so
 /// that for |x| ≥ 2⁻⁵³ the intermediate stays normal and only the second
 /// multiplication rounds (into the subnormal range if need be).
 #[inline(always)]
 pub fn scale_f64(x: f64, e: i64) -> f64 {
     let two_pow = |k: i64| f64::from_bits(((k + 1023) as u64) << 52);
+    if (-1022..=1023).contains(&e) {
+        // The common case: one exact power of two, one rounding.
+        return x * two_pow(e);
+    }
     let first = e.clamp(-969, 1023);
     let second = (e - first).clamp(-1022, 1023);
     x * two_pow(first) * two_pow(second)
