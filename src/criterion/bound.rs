@@ -3,14 +3,16 @@
 //! With the shared factor k = AB/(σν), the time scales are b = k·C·η·H and
 //! c = k·ρ·H³, and Δt = b/2 + √(b²/4 + c). For arithmetics that track
 //! exponents, every input is split into a mantissa in [1, 2) and a power of
-//! two; products are formed from mantissas only (they stay below 2⁷) and the
-//! exponents are summed as integers. A common scale 2ˢ, chosen from the
+//! two; the mantissas of b and c are formed from mantissas only (each ratio
+//! stays within (2⁻¹, 2⁶)) by [`Arith::set_ratio`], and the exponents,
+//! those of k shared by both, are summed as integers. A common scale 2ˢ, chosen from the
 //! exponents of b/2 and √c, brings the larger of the two near 1 before the
 //! square root, and the result is rescaled once at the end. So no
 //! intermediate overflows or underflows (b² and H³ never exist unscaled),
 //! the factor 2 is never lost when b² is negligible, and the only
 //! underflow or overflow is the final, correctly placed one of Δt itself.
-//! Without exponent tracking the same code is the note's formula as written.
+//! Without exponent tracking the same code is the note's formula as written,
+//! evaluated left to right: ½·(ABCηH/(σν)) + √((½·ABCηH/(σν))² + ABρH³/(σν)).
 
 use super::arith::{split_f64, Arith};
 use super::params::Params;
