@@ -88,6 +88,12 @@ impl CliError {
         }
     }
 
+    /// Whether the reader of standard output went away (`dtcheck … | head`),
+    /// which is not worth an error message.
+    pub fn is_broken_pipe(&self) -> bool {
+        matches!(self, CliError::Io { source, .. } if source.kind() == std::io::ErrorKind::BrokenPipe)
+    }
+
     /// A suggestion to print after the error, if any.
     pub fn hint(&self) -> Option<&str> {
         match self {
