@@ -200,3 +200,19 @@ fn next_to_the_validation_boundaries() {
         1.0,
     ));
 }
+
+#[test]
+fn exact_ties_round_to_even() {
+    // A = B = (2⁵³ + 1)/3 and ρ = 9 make c = (2⁵³ + 1)², so with η = 0 the
+    // exact bound is 2⁵³ + 1, halfway between the binary64 numbers 2⁵³ and
+    // 2⁵³ + 2. Raising the precision never settles a tie; the exact test
+    // must, choosing the even 2⁵³.
+    let third = 3_002_399_751_580_331.0;
+    assert_eq!(third * 3.0, 9_007_199_254_740_992.0); // 2⁵³ + 1 rounds to 2⁵³
+    let p = params(third, third, 4.0, 1.0, 1.0, 1.0, 0.0, 9.0);
+    assert_eq!(dt("correct", &p).to_f64(), 2f64.powi(53));
+    // Scaled by 2⁻¹⁰⁵⁰ (H = 2⁻⁷⁰⁰), the tie is still decided exactly.
+    let tiny = params(third, third, 4.0, 2f64.powi(-700), 1.0, 1.0, 0.0, 9.0);
+    let exact = reference(&tiny);
+    assert_eq!(dt("correct", &tiny).to_f64(), round_to_f64(&exact));
+}
