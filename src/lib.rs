@@ -5,5 +5,6 @@
 
 pub mod algebra;
 pub mod check;
+pub mod criterion;
 pub mod render;
 pub mod syntax;

@@ -1,13 +1,60 @@
-//! The `dtcheck` command line: reads files, calls the library, renders the
-//! results and sets the exit code (0 success, 1 a step is not certified,
-//! 2 bad input or usage).
+//! The `dtcheck` command line: argument parsing and exit codes only; the
+//! commands live in `cli`. Exit codes: 0 success, 1 a step is not certified
+//! (or an I/O failure), 2 bad input or usage.
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
 
 mod cli;
 
-use clap::Parser;
-use std::process::ExitCode;
+#[derive(Parser)]
+#[command(name = "dtcheck", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Certify every step of a derivation (default: the note, built in).
+    Verify(cli::verify::VerifyArgs),
+    /// Evaluate the time-step bound (1.9) for one parameter set or a CSV file.
+    Eval(cli::eval::EvalArgs),
+    /// Time every arithmetic and measure its error against MPFR.
+    Bench(cli::bench::BenchArgs),
+    /// Show the approach to eta -> 0 and eta -> inf at several precisions.
+    Limits(cli::limits::LimitsArgs),
+}
 
 fn main() -> ExitCode {
-    let args = cli::Cli::parse();
-    cli::run(args)
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            // clap uses 0 for --help/--version and 2 for usage errors.
+            return ExitCode::from(e.exit_code() as u8);
+        }
+    };
+    let result = match cli.command {
+        Command::Verify(args) => return cli::verify::run(&args),
+        Command::Eval(args) => cli::eval::run(args),
+        Command::Bench(args) => cli::bench::run(args),
+        Command::Limits(args) => cli::limits::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) if error.is_broken_pipe() => ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {error}");
+            let mut cause = std::error::Error::source(&error);
+            while let Some(e) = cause {
+                eprintln!("  caused by: {e}");
+                cause = e.source();
+            }
+            if let Some(hint) = error.hint() {
+                eprintln!("  hint: {hint}");
+            }
+            ExitCode::from(error.exit_code() as u8)
+        }
+    }
 }

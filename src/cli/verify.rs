@@ -1,7 +1,7 @@
 //! `dtcheck verify`: certify a derivation and print the report.
 
-use super::{EXIT_BAD_INPUT, EXIT_NOT_CERTIFIED};
-use clap::{Args, ValueEnum};
+use super::Format;
+use clap::Args;
 use dtcheck::check::{check, Options};
 use dtcheck::render::{render_diagnostics, render_report};
 use std::io::IsTerminal;
@@ -13,21 +13,17 @@ pub const BUILTIN_NOTE: &str = include_str!("../../derivation/surface-tension.de
 /// The name the built-in note is reported under.
 pub const BUILTIN_NAME: &str = "derivation/surface-tension.deriv";
 
-/// Output format.
-#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
-pub enum Format {
-    /// A table for people.
-    Text,
-    /// One JSON document (schema in docs/verify-json.md).
-    Json,
-}
+/// Exit code for bad input or usage.
+pub const EXIT_BAD_INPUT: u8 = 2;
+/// Exit code when some step is refuted or unproved.
+pub const EXIT_NOT_CERTIFIED: u8 = 1;
 
 /// Arguments of `dtcheck verify`.
 #[derive(Args, Debug)]
 pub struct VerifyArgs {
     /// Derivation file (default: the note, built in).
     pub file: Option<PathBuf>,
-    /// Output format.
+    /// Output format (`json`: schema in docs/verify-json.md).
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
     /// Precision of the numeric cross-check, in bits (53 to 65536).
