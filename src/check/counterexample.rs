@@ -133,6 +133,14 @@ fn solve_plan(setup: &Setup<'_>, premises: &[Normal]) -> Option<Vec<(usize, Var)
     Some(plan)
 }
 
+/// Whether variable `v` occurs in any of the relations.
+fn mentioned(premises: &[Normal], conclusion: &Normal, v: Var) -> bool {
+    premises
+        .iter()
+        .chain(std::iter::once(conclusion))
+        .any(|n| n.d.num.contains(v) || n.d.den.contains(v))
+}
+
 /// A point where every premise holds and `conclusion` fails, if one is found.
 pub fn search(
     setup: &mut Setup<'_>,
@@ -149,7 +157,9 @@ pub fn search(
         setup.lowerer().lower(&step.relation.rhs).ok(),
     );
     let mut rng = ChaCha8Rng::seed_from_u64(seed(&step.id.value));
-    let symbols: Vec<Var> = setup.vars.values().copied().collect();
+    // Declaration order, so the same seed gives the same point on every run.
+    let mut symbols: Vec<Var> = setup.vars.values().copied().collect();
+    symbols.sort_unstable();
     'attempt: for _ in 0..ATTEMPTS {
         let mut point: HashMap<Var, Interval> = HashMap::new();
         let solved: Vec<Var> = plan.iter().map(|(_, v)| *v).collect();
@@ -208,6 +218,7 @@ pub fn search(
         let rhs = side(&mut ev, &sides.1);
         let mut values: Vec<(String, String)> = point
             .iter()
+            .filter(|(v, _)| mentioned(premises, conclusion, **v))
             .map(|(v, x)| {
                 let text = if x.lo == x.hi {
                     rational_text(&x.lo)

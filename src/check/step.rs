@@ -520,14 +520,24 @@ fn square_roots(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outc
         }
     };
     let c_sign = setup.cx.sign(&c);
-    if c_sign != SignSet::POS {
-        return Outcome::unproved(format!(
-            "cannot certify that the premise is a positive multiple of x² − y (multiple {c_sign})"
-        ));
-    }
     let premise_strict = premise.kind == Kind::Lt;
-    if strict && !premise_strict {
-        return Outcome::unproved("a non-strict premise cannot give a strict root bound");
+    let failure = if c_sign != SignSet::POS {
+        Some(format!(
+            "cannot certify that the premise is a positive multiple of x² − y (multiple {c_sign})"
+        ))
+    } else if strict && !premise_strict {
+        Some("a non-strict premise cannot give a strict root bound".to_string())
+    } else {
+        None
+    };
+    if let Some(reason) = failure {
+        let mut o = Outcome::unproved(reason);
+        o.conditions = outcome.conditions;
+        o.counterexample = counterexample::search(setup, &[premise], &conclusion, step);
+        if o.counterexample.is_some() {
+            o.verdict = Verdict::Refuted;
+        }
+        return o;
     }
     outcome.orientation = Some(1);
     outcome.implication = Some(Implication::Implies);

@@ -5,6 +5,7 @@
 //! [`crate::syntax`] and [`crate::check`].
 
 mod diagnostics;
+pub mod mathml;
 mod terminal;
 
 pub use diagnostics::{render_diagnostic_line, render_diagnostics};
