@@ -5,5 +5,6 @@
 
 pub mod algebra;
 pub mod check;
+pub mod mutate;
 pub mod render;
 pub mod syntax;

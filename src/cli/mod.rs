@@ -1,6 +1,7 @@
 //! Subcommands of the `dtcheck` binary. Each lives in its own file with its
 //! clap arguments; this file only dispatches and maps errors to exit codes.
 
+mod mutate;
 mod verify;
 
 use clap::{Parser, Subcommand};
@@ -19,6 +20,8 @@ pub struct Cli {
 enum Command {
     /// Certify every step of a derivation (default: the built-in note).
     Verify(verify::VerifyArgs),
+    /// Mutate the derivation and report how many mutants the checker catches.
+    Mutate(mutate::MutateArgs),
 }
 
 /// Exit code for bad input or usage.
@@ -30,5 +33,6 @@ pub const EXIT_NOT_CERTIFIED: u8 = 1;
 pub fn run(cli: Cli) -> ExitCode {
     match cli.command {
         Command::Verify(args) => verify::run(&args),
+        Command::Mutate(args) => mutate::run(&args),
     }
 }

@@ -1,0 +1,75 @@
+//! `dtcheck mutate`: the mutation self-test of the checker on a derivation.
+//!
+//! Exit code 0 when the derivation itself is certified and the score (caught
+//! over the mutants that could be caught) reaches 98%, 1 otherwise, 2 for
+//! bad input.
+
+use super::verify::read_source;
+use super::{EXIT_BAD_INPUT, EXIT_NOT_CERTIFIED};
+use clap::{Args, ValueEnum};
+use dtcheck::mutate::{mutate, text, MutateOptions};
+use dtcheck::render::render_diagnostics;
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Output format.
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum Format {
+    /// Summary, tables and survivors for people.
+    Text,
+    /// One JSON document (fields in derivation/README.md).
+    Json,
+}
+
+/// Arguments of `dtcheck mutate`.
+#[derive(Args, Debug)]
+pub struct MutateArgs {
+    /// Derivation file (default: the note, built in).
+    pub file: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+    /// Largest number of mutants to check (1 to 100000).
+    #[arg(long, default_value_t = 400, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    pub max_mutants: u64,
+}
+
+/// Run `dtcheck mutate`.
+pub fn run(args: &MutateArgs) -> ExitCode {
+    let (name, source) = match read_source(&args.file) {
+        Ok(v) => v,
+        Err(e) => {
+            eprintln!("{e}");
+            return ExitCode::from(EXIT_BAD_INPUT);
+        }
+    };
+    let derivation = match dtcheck::syntax::parse(&source) {
+        Ok(d) => d,
+        Err(diags) => {
+            let color = std::io::stderr().is_terminal();
+            eprint!("{}", render_diagnostics(&name, &source, &diags, color));
+            return ExitCode::from(EXIT_BAD_INPUT);
+        }
+    };
+    let options = MutateOptions {
+        max_mutants: args.max_mutants as usize,
+        ..MutateOptions::default()
+    };
+    let report = mutate(&derivation, &options);
+    match args.format {
+        Format::Text => print!("{}", text::render(&report)),
+        Format::Json => match serde_json::to_string_pretty(&report) {
+            Ok(s) => println!("{s}"),
+            Err(e) => {
+                eprintln!("error: cannot encode the report: {e}");
+                return ExitCode::from(EXIT_BAD_INPUT);
+            }
+        },
+    }
+    if report.passed() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(EXIT_NOT_CERTIFIED)
+    }
+}

@@ -1,0 +1,155 @@
+//! Judging one mutant: did the checker flag it, and if not, why not.
+//!
+//! A mutant is caught when a step the unmutated derivation certifies stops
+//! being certified (refuted or unproved), or a step whose dimensions agreed
+//! no longer does. A survivor is *equivalent* when its relation says exactly
+//! what the original says — decided with the algebra engine, never guessed:
+//! both relations go to normal form `d ⋈ 0` and the new `d` must be a
+//! positive multiple of the old (any nonzero multiple for an equation), the
+//! multiple certified by exact sign reasoning under the declared domains. A
+//! survivor in a given step that no step uses as a premise is
+//! *unconstrained*; anything else is a miss.
+
+use super::report::{Catch, SurvivorClass};
+use crate::check::setup::{Kind, Setup};
+use crate::check::{Report, Verdict};
+use crate::syntax::ast::{Derivation, Justification, Relation};
+use std::collections::HashSet;
+
+/// Every step where `mutated` flags something `baseline` did not.
+pub fn catches(baseline: &Report, mutated: &Report) -> Vec<Catch> {
+    let mut out = Vec::new();
+    for (before, after) in baseline.steps.iter().zip(&mutated.steps) {
+        let verdict_fell = before.verdict == Verdict::Certified
+            && matches!(after.verdict, Verdict::Refuted | Verdict::Unproved);
+        let dimension_broke = before.dimension.consistent && !after.dimension.consistent;
+        if verdict_fell || dimension_broke {
+            out.push(Catch {
+                step: after.id.clone(),
+                verdict: after.verdict,
+                reason: verdict_fell.then(|| after.reason.clone()).flatten(),
+                counterexample: after.counterexample.is_some(),
+                dimension: after.dimension.mismatch.clone(),
+            });
+        }
+    }
+    out
+}
+
+/// Why `mutated` states the same as `original`, if it provably does.
+///
+/// `setup` must be built over a derivation declaring the same symbols.
+pub fn equivalence(
+    setup: &mut Setup<'_>,
+    original: &Relation,
+    mutated: &Relation,
+) -> Option<String> {
+    let old = setup.normal(original).ok()?;
+    let new = setup.normal(mutated).ok()?;
+    if old.kind != new.kind {
+        return None;
+    }
+    let cx = &setup.cx;
+    if old.d.is_zero() && new.d.is_zero() {
+        return Some("both are identities: lhs − rhs is 0 for all values, before and after".into());
+    }
+    if old.d.is_zero() || new.d.is_zero() {
+        return None;
+    }
+    if cx.equal(&new.d, &old.d).ok()? {
+        return Some("same normal form: lhs − rhs is unchanged as a rational function".into());
+    }
+    // The multiple new/old: a constant, or a function whose sign the
+    // assumptions certify.
+    let ratio = cx.normalize(cx.div(&new.d, &old.d).ok()?).ok()?;
+    let needed = if old.kind == Kind::Eq {
+        crate::algebra::sign::SignSet::NONZERO
+    } else {
+        crate::algebra::sign::SignSet::POS
+    };
+    if let Some(c) = ratio.as_constant() {
+        let ok = if old.kind == Kind::Eq { c != 0 } else { c > 0 };
+        return ok.then(|| {
+            format!(
+                "lhs − rhs is {} times the original's{}",
+                crate::check::counterexample::rational_text(&c),
+                if old.kind == Kind::Eq {
+                    " in an equation"
+                } else {
+                    ""
+                }
+            )
+        });
+    }
+    let sign = cx.sign(&ratio);
+    if sign != crate::algebra::sign::SignSet::EMPTY && sign.within(needed) {
+        let because = setup.because(&ratio);
+        return Some(format!(
+            "lhs − rhs is the original's times a factor {} under the assumptions ({})",
+            sign.relation(),
+            because.join(", ")
+        ));
+    }
+    None
+}
+
+/// The ids of the steps some step names as a premise.
+pub fn used_steps(derivation: &Derivation) -> HashSet<String> {
+    derivation
+        .steps
+        .iter()
+        .filter_map(|s| match &s.justification {
+            Justification::Derived { premises, .. } => Some(premises),
+            Justification::Given { .. } => None,
+        })
+        .flatten()
+        .map(|p| p.value.clone())
+        .collect()
+}
+
+/// The class of a survivor and the one-line reason.
+pub fn survivor_class(
+    derivation: &Derivation,
+    used: &HashSet<String>,
+    step: usize,
+    equivalent: Option<String>,
+    mutated: &Report,
+) -> (SurvivorClass, String) {
+    if let Some(why) = equivalent {
+        return (SurvivorClass::Equivalent, why);
+    }
+    let s = &derivation.steps[step];
+    let id = &s.id.value;
+    let given = matches!(s.justification, Justification::Given { .. });
+    if given && !used.contains(id) {
+        return (
+            SurvivorClass::Unconstrained,
+            format!(
+                "step {id} is given and no step uses it as a premise: only its dimensions could \
+                 contradict it, and they still agree"
+            ),
+        );
+    }
+    // Say what accepted the change, so a reader can see which check is weak.
+    let users: Vec<String> = mutated
+        .steps
+        .iter()
+        .filter(|r| r.premises.iter().any(|p| p == id))
+        .map(|r| format!("{} ({}, {:?})", r.id, r.rule, r.verdict).to_lowercase())
+        .collect();
+    let own = if given {
+        format!("step {id} is given and")
+    } else {
+        format!("step {id} is still certified from its premises, and")
+    };
+    let why = if users.is_empty() {
+        format!("{own} no step uses it; the relation is not equivalent to the original")
+    } else {
+        format!(
+            "{own} the steps using it still pass: {}; the relation is not equivalent to the \
+             original",
+            users.join("; ")
+        )
+    };
+    (SurvivorClass::Missed, why)
+}

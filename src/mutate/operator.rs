@@ -1,0 +1,327 @@
+//! The mutation operators and the systematic list of mutants of a derivation.
+//!
+//! Each operator rewrites one place of one step's relation: a node of the
+//! expression tree (a sign, an exponent, a factor, a number, an occurrence of
+//! a symbol) or the relation as a whole (its operator, or a pair of symbols
+//! exchanged throughout it). The operators only look at the shape of the
+//! syntax tree, never at what a step means, so any derivation in the format
+//! gets the same treatment. Mutants come out in a fixed order: steps in file
+//! order, then operators in [`Operator::ALL`] order, then places in
+//! pre-order (left-hand side first).
+
+use crate::syntax::ast::{Derivation, Expr, ExprKind, RelOp, Relation};
+use crate::syntax::span::Spanned;
+use rug::Rational;
+use serde::Serialize;
+
+/// A way of changing a relation at one place.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Operator {
+    /// `a + b → a − b`, `a − b → a + b`, `−x → x`.
+    FlipSign,
+    /// `x^n → x^(n+1)` and `x^(n−1)`, skipping exponent 0.
+    Exponent,
+    /// `a·b → a`, `a·b → b`, `a/b → a`.
+    DropFactor,
+    /// `a/b → b/a`.
+    SwapQuotient,
+    /// `< ↔ >`, `≤ ↔ ≥`.
+    ReverseInequality,
+    /// `n → n+1` for integers, `1/n → 1/(n+1)`, other `q → q+1`.
+    Constant,
+    /// Two distinct symbols of the relation exchanged everywhere in it.
+    SwapSymbols,
+    /// One occurrence of a symbol `x` replaced by `x + 1`.
+    PlusOne,
+}
+
+impl Operator {
+    /// Every operator, in the order mutants are generated.
+    pub const ALL: [Operator; 8] = [
+        Operator::FlipSign,
+        Operator::Exponent,
+        Operator::DropFactor,
+        Operator::SwapQuotient,
+        Operator::ReverseInequality,
+        Operator::Constant,
+        Operator::SwapSymbols,
+        Operator::PlusOne,
+    ];
+
+    /// The operator's name in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Operator::FlipSign => "flip-sign",
+            Operator::Exponent => "exponent",
+            Operator::DropFactor => "drop-factor",
+            Operator::SwapQuotient => "swap-quotient",
+            Operator::ReverseInequality => "reverse-inequality",
+            Operator::Constant => "constant",
+            Operator::SwapSymbols => "swap-symbols",
+            Operator::PlusOne => "plus-one",
+        }
+    }
+}
+
+/// One mutant: a single step's relation changed at one place.
+#[derive(Clone, Debug)]
+pub struct Mutant {
+    /// Index of the mutated step in [`Derivation::steps`].
+    pub step: usize,
+    /// The operator applied.
+    pub operator: Operator,
+    /// What changed, e.g. ``a + b` → `a - b``.
+    pub change: String,
+    /// The step's relation after the change.
+    pub relation: Relation,
+}
+
+impl Mutant {
+    /// The derivation with this mutant's step replaced.
+    pub fn apply(&self, derivation: &Derivation) -> Derivation {
+        let mut d = derivation.clone();
+        d.steps[self.step].relation = self.relation.clone();
+        d
+    }
+}
+
+/// Every mutant of every step, in the documented order.
+pub fn generate(derivation: &Derivation) -> Vec<Mutant> {
+    let mut out = Vec::new();
+    for (i, step) in derivation.steps.iter().enumerate() {
+        for op in Operator::ALL {
+            for (relation, change) in mutate_relation(&step.relation, op) {
+                out.push(Mutant {
+                    step: i,
+                    operator: op,
+                    change,
+                    relation,
+                });
+            }
+        }
+    }
+    out
+}
+
+/// At most `cap` of `mutants`, spread evenly over (step, operator) groups.
+///
+/// Groups take turns giving up their next mutant, so a cap never silences a
+/// whole step or operator; the survivors of the cut keep their order.
+pub fn select(mutants: Vec<Mutant>, cap: usize) -> Vec<Mutant> {
+    if mutants.len() <= cap {
+        return mutants;
+    }
+    let mut groups: Vec<((usize, Operator), Vec<usize>)> = Vec::new();
+    for (i, m) in mutants.iter().enumerate() {
+        let key = (m.step, m.operator);
+        match groups.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, members)) => members.push(i),
+            None => groups.push((key, vec![i])),
+        }
+    }
+    let mut keep = vec![false; mutants.len()];
+    let mut taken = 0;
+    let mut round = 0;
+    while taken < cap {
+        let mut any = false;
+        for (_, members) in &groups {
+            if let Some(&i) = members.get(round) {
+                any = true;
+                if taken < cap {
+                    keep[i] = true;
+                    taken += 1;
+                }
+            }
+        }
+        if !any {
+            break;
+        }
+        round += 1;
+    }
+    mutants
+        .into_iter()
+        .zip(keep)
+        .filter_map(|(m, k)| k.then_some(m))
+        .collect()
+}
+
+/// The mutants of one relation under one operator, with their descriptions.
+fn mutate_relation(r: &Relation, op: Operator) -> Vec<(Relation, String)> {
+    match op {
+        Operator::ReverseInequality => {
+            let reversed = match r.op.value {
+                RelOp::Eq => return Vec::new(),
+                RelOp::Lt => RelOp::Gt,
+                RelOp::Gt => RelOp::Lt,
+                RelOp::Le => RelOp::Ge,
+                RelOp::Ge => RelOp::Le,
+            };
+            let mut m = r.clone();
+            m.op = Spanned::new(reversed, r.op.span);
+            let change = format!("`{}` → `{}`", r.op.value.ascii(), reversed.ascii());
+            vec![(m, change)]
+        }
+        Operator::SwapSymbols => {
+            let mut names = Vec::new();
+            symbols_in(&r.lhs, &mut names);
+            symbols_in(&r.rhs, &mut names);
+            let mut out = Vec::new();
+            for (i, a) in names.iter().enumerate() {
+                for b in &names[i + 1..] {
+                    let mut m = r.clone();
+                    m.lhs = swap_symbols(&r.lhs, a, b);
+                    m.rhs = swap_symbols(&r.rhs, a, b);
+                    out.push((m, format!("swap `{a}` and `{b}`")));
+                }
+            }
+            out
+        }
+        _ => {
+            let mut out = Vec::new();
+            for (lhs, change) in variants(&r.lhs, op) {
+                let mut m = r.clone();
+                m.lhs = lhs;
+                out.push((m, change));
+            }
+            for (rhs, change) in variants(&r.rhs, op) {
+                let mut m = r.clone();
+                m.rhs = rhs;
+                out.push((m, change));
+            }
+            out
+        }
+    }
+}
+
+/// Distinct symbol names in first-occurrence order.
+fn symbols_in(e: &Expr, names: &mut Vec<String>) {
+    match &e.kind {
+        ExprKind::Symbol(s) => {
+            if !names.contains(s) {
+                names.push(s.clone());
+            }
+        }
+        ExprKind::Number(_) => {}
+        ExprKind::Neg(a) | ExprKind::Pow(a, _) | ExprKind::Call(_, a) => symbols_in(a, names),
+        ExprKind::Add(a, b) | ExprKind::Sub(a, b) | ExprKind::Mul(a, b) | ExprKind::Div(a, b) => {
+            symbols_in(a, names);
+            symbols_in(b, names);
+        }
+    }
+}
+
+fn swap_symbols(e: &Expr, a: &str, b: &str) -> Expr {
+    map_children(e, &|c| swap_symbols(c, a, b), |kind| match kind {
+        ExprKind::Symbol(s) if s == a => Some(ExprKind::Symbol(b.to_string())),
+        ExprKind::Symbol(s) if s == b => Some(ExprKind::Symbol(a.to_string())),
+        _ => None,
+    })
+}
+
+/// `e` with `f` applied to every child; a leaf is replaced by `leaf(kind)`
+/// when that gives something.
+fn map_children(
+    e: &Expr,
+    f: &dyn Fn(&Expr) -> Expr,
+    leaf: impl Fn(&ExprKind) -> Option<ExprKind>,
+) -> Expr {
+    let b = |x: &Expr| Box::new(f(x));
+    let kind = match &e.kind {
+        k @ (ExprKind::Number(_) | ExprKind::Symbol(_)) => leaf(k).unwrap_or_else(|| k.clone()),
+        ExprKind::Neg(a) => ExprKind::Neg(b(a)),
+        ExprKind::Pow(a, n) => ExprKind::Pow(b(a), n.clone()),
+        ExprKind::Call(func, a) => ExprKind::Call(func.clone(), b(a)),
+        ExprKind::Add(x, y) => ExprKind::Add(b(x), b(y)),
+        ExprKind::Sub(x, y) => ExprKind::Sub(b(x), b(y)),
+        ExprKind::Mul(x, y) => ExprKind::Mul(b(x), b(y)),
+        ExprKind::Div(x, y) => ExprKind::Div(b(x), b(y)),
+    };
+    Expr { kind, span: e.span }
+}
+
+/// Every way of applying `op` at one node of `e`: the node itself first,
+/// then its children left to right.
+fn variants(e: &Expr, op: Operator) -> Vec<(Expr, String)> {
+    let mut out: Vec<(Expr, String)> = local(e, op)
+        .into_iter()
+        .map(|n| {
+            let change = format!("`{e}` → `{n}`");
+            (n, change)
+        })
+        .collect();
+    let rebuild = |kind: ExprKind| Expr { kind, span: e.span };
+    match &e.kind {
+        ExprKind::Number(_) | ExprKind::Symbol(_) => {}
+        ExprKind::Neg(a) => {
+            for (a, c) in variants(a, op) {
+                out.push((rebuild(ExprKind::Neg(Box::new(a))), c));
+            }
+        }
+        ExprKind::Pow(a, n) => {
+            for (a, c) in variants(a, op) {
+                out.push((rebuild(ExprKind::Pow(Box::new(a), n.clone())), c));
+            }
+        }
+        ExprKind::Call(func, a) => {
+            for (a, c) in variants(a, op) {
+                out.push((rebuild(ExprKind::Call(func.clone(), Box::new(a))), c));
+            }
+        }
+        ExprKind::Add(x, y) | ExprKind::Sub(x, y) | ExprKind::Mul(x, y) | ExprKind::Div(x, y) => {
+            let with = |x: Expr, y: Expr| {
+                let (x, y) = (Box::new(x), Box::new(y));
+                rebuild(match &e.kind {
+                    ExprKind::Add(..) => ExprKind::Add(x, y),
+                    ExprKind::Sub(..) => ExprKind::Sub(x, y),
+                    ExprKind::Mul(..) => ExprKind::Mul(x, y),
+                    _ => ExprKind::Div(x, y),
+                })
+            };
+            for (x2, c) in variants(x, op) {
+                out.push((with(x2, (**y).clone()), c));
+            }
+            for (y2, c) in variants(y, op) {
+                out.push((with((**x).clone(), y2), c));
+            }
+        }
+    }
+    out
+}
+
+/// The rewrites of `op` at the node `e` itself.
+fn local(e: &Expr, op: Operator) -> Vec<Expr> {
+    let node = |kind: ExprKind| Expr { kind, span: e.span };
+    let boxed = |x: &Expr| Box::new(x.clone());
+    match (op, &e.kind) {
+        (Operator::FlipSign, ExprKind::Add(a, b)) => vec![node(ExprKind::Sub(boxed(a), boxed(b)))],
+        (Operator::FlipSign, ExprKind::Sub(a, b)) => vec![node(ExprKind::Add(boxed(a), boxed(b)))],
+        (Operator::FlipSign, ExprKind::Neg(a)) => vec![(**a).clone()],
+        (Operator::Exponent, ExprKind::Pow(a, n)) => [n.value + 1, n.value - 1]
+            .into_iter()
+            .filter(|&k| k != 0)
+            .map(|k| node(ExprKind::Pow(boxed(a), Spanned::new(k, n.span))))
+            .collect(),
+        (Operator::DropFactor, ExprKind::Mul(a, b)) => vec![(**a).clone(), (**b).clone()],
+        (Operator::DropFactor, ExprKind::Div(a, _)) => vec![(**a).clone()],
+        (Operator::SwapQuotient, ExprKind::Div(a, b)) => {
+            vec![node(ExprKind::Div(boxed(b), boxed(a)))]
+        }
+        (Operator::Constant, ExprKind::Number(q)) => vec![node(ExprKind::Number(next_constant(q)))],
+        (Operator::PlusOne, ExprKind::Symbol(_)) => vec![node(ExprKind::Add(
+            Box::new(e.clone()),
+            Box::new(node(ExprKind::Number(Rational::from(1)))),
+        ))],
+        _ => Vec::new(),
+    }
+}
+
+/// The changed constant: integers and unit fractions move to their
+/// neighbour (`2 → 3`, `1/2 → 1/3`), anything else gains 1.
+fn next_constant(q: &Rational) -> Rational {
+    if *q.numer() == 1 && *q.denom() > 1 {
+        Rational::from((1, q.denom().clone() + 1u32))
+    } else {
+        q.clone() + 1u32
+    }
+}

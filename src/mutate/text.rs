@@ -1,0 +1,117 @@
+//! The mutation report as plain text: a summary line, a table per operator
+//! and per step, then every survivor, misses first.
+
+use super::report::{MutationReport, SurvivorClass, Tally, PASS_SCORE};
+use std::fmt::Write;
+
+/// Render `report` for a terminal (no colour).
+pub fn render(report: &MutationReport) -> String {
+    let mut out = String::new();
+    if let Some(t) = &report.title {
+        let _ = writeln!(out, "{t}: mutation self-test");
+    }
+    let _ = writeln!(
+        out,
+        "{} mutants ({} generated), {} caught, {} equivalent, {} unconstrained, {} missed: \
+         score {:.1}% (pass at {:.0}%)",
+        report.mutants,
+        report.generated,
+        report.caught,
+        report.equivalent,
+        report.unconstrained,
+        report.missed,
+        report.score * 100.0,
+        PASS_SCORE * 100.0
+    );
+    if !report.baseline_certified {
+        let _ = writeln!(
+            out,
+            "warning: the derivation itself is not certified; mutants are judged against it \
+             as it is"
+        );
+    }
+    out.push('\n');
+    table(&mut out, "operator", &report.by_operator);
+    out.push('\n');
+    table(&mut out, "step", &report.by_step);
+
+    for class in [
+        SurvivorClass::Missed,
+        SurvivorClass::Unconstrained,
+        SurvivorClass::Equivalent,
+    ] {
+        let list: Vec<_> = report
+            .survivors
+            .iter()
+            .filter(|s| s.class == class)
+            .collect();
+        if list.is_empty() {
+            continue;
+        }
+        let _ = writeln!(out, "\nSurvivors: {} ({})", class.name(), list.len());
+        for s in list {
+            let _ = writeln!(
+                out,
+                "- step {} [{}] {}",
+                s.step,
+                s.operator.name(),
+                s.change
+            );
+            let _ = writeln!(out, "    mutated: {}", s.mutated);
+            let _ = writeln!(out, "    why: {}", s.why);
+        }
+    }
+    let alarms: Vec<_> = report
+        .caught_details
+        .iter()
+        .filter(|c| c.equivalent.is_some() && c.caught_at.iter().any(|a| a.dimension.is_none()))
+        .collect();
+    if !alarms.is_empty() {
+        let _ = writeln!(
+            out,
+            "\nRejected although equivalent (the checker refuses a correct step): {}",
+            alarms.len()
+        );
+        for c in alarms {
+            let at: Vec<&str> = c.caught_at.iter().map(|a| a.step.as_str()).collect();
+            let _ = writeln!(
+                out,
+                "- step {} [{}] {}",
+                c.step,
+                c.operator.name(),
+                c.change
+            );
+            let _ = writeln!(out, "    mutated: {}", c.mutated);
+            let _ = writeln!(
+                out,
+                "    flagged at {}; equivalent: {}",
+                at.join(", "),
+                c.equivalent.as_deref().unwrap_or_default()
+            );
+        }
+    }
+    if report.missed == 0 {
+        out.push_str("\nno mutant was missed\n");
+    }
+    out
+}
+
+fn table(out: &mut String, heading: &str, rows: &[Tally]) {
+    let width = rows
+        .iter()
+        .map(|r| r.name.chars().count())
+        .chain([heading.len()])
+        .max()
+        .unwrap_or(0);
+    let _ = writeln!(
+        out,
+        "{heading:<width$}  mutants  caught  equivalent  unconstrained  missed"
+    );
+    for r in rows {
+        let _ = writeln!(
+            out,
+            "{:<width$}  {:>7}  {:>6}  {:>10}  {:>13}  {:>6}",
+            r.name, r.mutants, r.caught, r.equivalent, r.unconstrained, r.missed
+        );
+    }
+}
