@@ -104,45 +104,53 @@ pub fn generate(derivation: &Derivation) -> Vec<Mutant> {
     out
 }
 
-/// At most `cap` of `mutants`, spread evenly over (step, operator) groups.
+/// At most `cap` of `mutants`, spread evenly over steps and, within a
+/// step, over operators.
 ///
-/// Groups take turns giving up their next mutant, so a cap never silences a
-/// whole step or operator; the survivors of the cut keep their order.
+/// Steps take turns giving up a mutant, and each step takes its operators in
+/// turn, so a cap never silences a whole step or operator while others keep
+/// many; the mutants kept stay in generation order.
 pub fn select(mutants: Vec<Mutant>, cap: usize) -> Vec<Mutant> {
     if mutants.len() <= cap {
         return mutants;
     }
-    let mut groups: Vec<((usize, Operator), Vec<usize>)> = Vec::new();
-    for (i, m) in mutants.iter().enumerate() {
-        let key = (m.step, m.operator);
-        match groups.iter_mut().find(|(k, _)| *k == key) {
-            Some((_, members)) => members.push(i),
-            None => groups.push((key, vec![i])),
+    // For each step, its mutants' indices interleaved across operators.
+    let mut steps: Vec<(usize, Vec<usize>)> = Vec::new();
+    let mut start = 0;
+    while start < mutants.len() {
+        let step = mutants[start].step;
+        let end = mutants[start..]
+            .iter()
+            .position(|m| m.step != step)
+            .map_or(mutants.len(), |n| start + n);
+        let mut by_op: Vec<Vec<usize>> = Vec::new();
+        for op in Operator::ALL {
+            by_op.push(
+                (start..end)
+                    .filter(|&i| mutants[i].operator == op)
+                    .collect(),
+            );
         }
+        steps.push((step, interleave(&by_op)));
+        start = end;
     }
+    let lists: Vec<Vec<usize>> = steps.into_iter().map(|(_, l)| l).collect();
     let mut keep = vec![false; mutants.len()];
-    let mut taken = 0;
-    let mut round = 0;
-    while taken < cap {
-        let mut any = false;
-        for (_, members) in &groups {
-            if let Some(&i) = members.get(round) {
-                any = true;
-                if taken < cap {
-                    keep[i] = true;
-                    taken += 1;
-                }
-            }
-        }
-        if !any {
-            break;
-        }
-        round += 1;
+    for i in interleave(&lists).into_iter().take(cap) {
+        keep[i] = true;
     }
     mutants
         .into_iter()
         .zip(keep)
         .filter_map(|(m, k)| k.then_some(m))
+        .collect()
+}
+
+/// The first element of every list, then every second one, and so on.
+fn interleave(lists: &[Vec<usize>]) -> Vec<usize> {
+    let longest = lists.iter().map(Vec::len).max().unwrap_or(0);
+    (0..longest)
+        .flat_map(|round| lists.iter().filter_map(move |l| l.get(round).copied()))
         .collect()
 }
 
