@@ -2,8 +2,8 @@
 //! the catchable mutants of the note, and the machinery that says so must
 //! be able to say otherwise.
 
+use dtcheck::check::check;
 use dtcheck::check::setup::Setup;
-use dtcheck::check::{check, Options};
 use dtcheck::mutate::classify::{catches, equivalence};
 use dtcheck::mutate::operator::generate;
 use dtcheck::mutate::{mutate, MutateOptions, Operator, SurvivorClass, PASS_SCORE};

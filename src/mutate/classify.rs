@@ -135,21 +135,35 @@ pub fn survivor_class(
         .steps
         .iter()
         .filter(|r| r.premises.iter().any(|p| p == id))
-        .map(|r| format!("{} ({}, {:?})", r.id, r.rule, r.verdict).to_lowercase())
+        .map(|r| format!("{} ({}, {})", r.id, r.rule, verdict_word(r.verdict)))
         .collect();
-    let own = if given {
-        format!("step {id} is given and")
-    } else {
-        format!("step {id} is still certified from its premises, and")
+    let verdict = mutated.steps.get(step).map(|r| r.verdict);
+    let own = match verdict {
+        Some(Verdict::Given) | None => format!("step {id} is given and"),
+        Some(Verdict::Certified) => format!("step {id} is still certified from its premises, and"),
+        Some(v) => format!(
+            "step {id} was not certified even before the change ({} now), so no verdict of \
+             it can fall; and",
+            verdict_word(v)
+        ),
     };
     let why = if users.is_empty() {
         format!("{own} no step uses it; the relation is not equivalent to the original")
     } else {
         format!(
-            "{own} the steps using it still pass: {}; the relation is not equivalent to the \
+            "{own} the steps using it flag nothing new: {}; the relation is not equivalent to the \
              original",
             users.join("; ")
         )
     };
     (SurvivorClass::Missed, why)
+}
+
+fn verdict_word(v: Verdict) -> &'static str {
+    match v {
+        Verdict::Certified => "certified",
+        Verdict::Refuted => "refuted",
+        Verdict::Unproved => "unproved",
+        Verdict::Given => "given",
+    }
 }
