@@ -11,6 +11,8 @@
 //! *unconstrained*; anything else is a miss.
 
 use super::report::{Catch, SurvivorClass};
+use crate::algebra::sign::SignSet;
+use crate::check::counterexample::rational_text;
 use crate::check::setup::{Kind, Setup};
 use crate::check::{Report, Verdict};
 use crate::syntax::ast::{Derivation, Justification, Relation};
@@ -51,7 +53,16 @@ pub fn equivalence(
     }
     let cx = &setup.cx;
     if old.d.is_zero() && new.d.is_zero() {
-        return Some("both are identities: lhs − rhs is 0 for all values, before and after".into());
+        // `0 = 0` and `0 <= 0` hold everywhere, `0 < 0` nowhere: the same
+        // truth either way.
+        let truth = if old.kind == Kind::Lt {
+            "nowhere"
+        } else {
+            "everywhere"
+        };
+        return Some(format!(
+            "lhs − rhs is identically 0 before and after: both hold {truth}"
+        ));
     }
     if old.d.is_zero() || new.d.is_zero() {
         return None;
@@ -63,16 +74,16 @@ pub fn equivalence(
     // assumptions certify.
     let ratio = cx.normalize(cx.div(&new.d, &old.d).ok()?).ok()?;
     let needed = if old.kind == Kind::Eq {
-        crate::algebra::sign::SignSet::NONZERO
+        SignSet::NONZERO
     } else {
-        crate::algebra::sign::SignSet::POS
+        SignSet::POS
     };
     if let Some(c) = ratio.as_constant() {
         let ok = if old.kind == Kind::Eq { c != 0 } else { c > 0 };
         return ok.then(|| {
             format!(
                 "lhs − rhs is {} times the original's{}",
-                crate::check::counterexample::rational_text(&c),
+                rational_text(&c),
                 if old.kind == Kind::Eq {
                     " in an equation"
                 } else {
@@ -82,7 +93,7 @@ pub fn equivalence(
         });
     }
     let sign = cx.sign(&ratio);
-    if sign != crate::algebra::sign::SignSet::EMPTY && sign.within(needed) {
+    if sign != SignSet::EMPTY && sign.within(needed) {
         let because = setup.because(&ratio);
         return Some(format!(
             "lhs − rhs is the original's times a factor {} under the assumptions ({})",
