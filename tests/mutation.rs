@@ -48,6 +48,7 @@ fn the_note_passes_its_mutation_self_test() {
     // Every operator and every step is exercised.
     assert!(report.by_operator.iter().all(|t| t.mutants > 0));
     assert_eq!(report.by_step.len(), 19);
+    assert!(report.by_step.iter().all(|t| t.counts.mutants > 0));
     // A caught mutant names where it was caught.
     assert!(report
         .caught_details
@@ -193,6 +194,7 @@ fn the_cap_spreads_over_steps_and_operators() {
     assert_eq!(report.mutants, 60);
     assert!(report.generated > 60);
     assert_eq!(report.by_step.len(), 19);
+    assert!(report.by_step.iter().all(|t| t.counts.mutants >= 3));
 }
 
 fn dtcheck(args: &[&str]) -> std::process::Output {

@@ -22,7 +22,9 @@ use crate::check::setup::Setup;
 use crate::check::{check, Options};
 use crate::syntax::ast::Derivation;
 pub use operator::{Mutant, Operator};
-pub use report::{Catch, CaughtDetail, MutationReport, Survivor, SurvivorClass, Tally, PASS_SCORE};
+pub use report::{
+    Catch, CaughtDetail, MutationReport, StepTally, Survivor, SurvivorClass, Tally, PASS_SCORE,
+};
 
 /// Settings of a mutation run.
 #[derive(Clone, Debug)]
@@ -64,12 +66,15 @@ pub fn mutate(derivation: &Derivation, options: &MutateOptions) -> MutationRepor
             ..Tally::default()
         })
         .collect();
-    let mut by_step: Vec<Tally> = derivation
+    let mut by_step: Vec<StepTally> = derivation
         .steps
         .iter()
-        .map(|s| Tally {
-            name: s.id.value.clone(),
-            ..Tally::default()
+        .map(|s| StepTally {
+            counts: Tally {
+                name: s.id.value.clone(),
+                ..Tally::default()
+            },
+            caught_here: 0,
         })
         .collect();
     let mut survivors = Vec::new();
@@ -84,11 +89,16 @@ pub fn mutate(derivation: &Derivation, options: &MutateOptions) -> MutationRepor
             .iter()
             .position(|o| *o == m.operator)
             .unwrap_or(0);
-        let tallies = [&mut by_operator[op_index], &mut by_step[m.step]];
+        let tallies = [&mut by_operator[op_index], &mut by_step[m.step].counts];
         if !caught_at.is_empty() {
             for t in tallies {
                 t.mutants += 1;
                 t.caught += 1;
+            }
+            for c in &caught_at {
+                if let Some(t) = by_step.iter_mut().find(|t| t.counts.name == c.step) {
+                    t.caught_here += 1;
+                }
             }
             caught_details.push(CaughtDetail {
                 step: original.id.value.clone(),
@@ -143,7 +153,7 @@ pub fn mutate(derivation: &Derivation, options: &MutateOptions) -> MutationRepor
             caught as f64 / catchable as f64
         },
         by_operator,
-        by_step: by_step.into_iter().filter(|t| t.mutants > 0).collect(),
+        by_step,
         survivors,
         caught_details,
     }

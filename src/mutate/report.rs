@@ -109,6 +109,17 @@ pub struct Tally {
     pub missed: usize,
 }
 
+/// Counts for one step: of the mutants of this step, and of the catches made
+/// here (a wrong premise is usually caught at the step that uses it).
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct StepTally {
+    /// The mutants of this step.
+    #[serde(flatten)]
+    pub counts: Tally,
+    /// Caught mutants, of any step, that this step flagged.
+    pub caught_here: usize,
+}
+
 /// The whole result of a mutation run.
 #[derive(Clone, Debug, Serialize)]
 pub struct MutationReport {
@@ -134,8 +145,8 @@ pub struct MutationReport {
     pub score: f64,
     /// Counts per operator, in operator order.
     pub by_operator: Vec<Tally>,
-    /// Counts per mutated step, in file order.
-    pub by_step: Vec<Tally>,
+    /// Counts per step, in file order.
+    pub by_step: Vec<StepTally>,
     /// Every mutant the checker did not flag.
     pub survivors: Vec<Survivor>,
     /// Every mutant the checker flagged.

@@ -31,9 +31,16 @@ pub fn render(report: &MutationReport) -> String {
         );
     }
     out.push('\n');
-    table(&mut out, "operator", &report.by_operator);
+    let operators: Vec<(&Tally, Option<usize>)> =
+        report.by_operator.iter().map(|t| (t, None)).collect();
+    table(&mut out, "operator", &operators);
     out.push('\n');
-    table(&mut out, "step", &report.by_step);
+    let steps: Vec<(&Tally, Option<usize>)> = report
+        .by_step
+        .iter()
+        .map(|t| (&t.counts, Some(t.caught_here)))
+        .collect();
+    table(&mut out, "step", &steps);
 
     for class in [
         SurvivorClass::Missed,
@@ -96,22 +103,32 @@ pub fn render(report: &MutationReport) -> String {
     out
 }
 
-fn table(out: &mut String, heading: &str, rows: &[Tally]) {
+/// One row per tally; the last column (catches made at the row's step) only
+/// when the rows have it.
+fn table(out: &mut String, heading: &str, rows: &[(&Tally, Option<usize>)]) {
     let width = rows
         .iter()
-        .map(|r| r.name.chars().count())
+        .map(|(r, _)| r.name.chars().count())
         .chain([heading.len()])
         .max()
         .unwrap_or(0);
+    let here = rows.iter().any(|(_, h)| h.is_some());
     let _ = writeln!(
         out,
-        "{heading:<width$}  mutants  caught  equivalent  unconstrained  missed"
+        "{heading:<width$}  mutants  caught  equivalent  unconstrained  missed{}",
+        if here { "  caught here" } else { "" }
     );
-    for r in rows {
-        let _ = writeln!(
+    for (r, h) in rows {
+        let _ = write!(
             out,
             "{:<width$}  {:>7}  {:>6}  {:>10}  {:>13}  {:>6}",
             r.name, r.mutants, r.caught, r.equivalent, r.unconstrained, r.missed
         );
+        match h {
+            Some(h) => {
+                let _ = writeln!(out, "  {h:>11}");
+            }
+            None => out.push('\n'),
+        }
     }
 }
