@@ -6,5 +6,6 @@
 pub mod algebra;
 pub mod check;
 pub mod criterion;
+pub mod mutate;
 pub mod render;
 pub mod syntax;

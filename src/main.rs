@@ -18,6 +18,8 @@ struct Cli {
 enum Command {
     /// Certify every step of a derivation (default: the note, built in).
     Verify(cli::verify::VerifyArgs),
+    /// Mutate the derivation and report how many mutants the checker catches.
+    Mutate(cli::mutate::MutateArgs),
     /// Evaluate the time-step bound (1.9) for one parameter set or a CSV file.
     Eval(cli::eval::EvalArgs),
     /// Time every arithmetic and measure its error against MPFR.
@@ -37,6 +39,7 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Verify(args) => return cli::verify::run(&args),
+        Command::Mutate(args) => return cli::mutate::run(&args),
         Command::Eval(args) => cli::eval::run(args),
         Command::Bench(args) => cli::bench::run(args),
         Command::Limits(args) => cli::limits::run(args),

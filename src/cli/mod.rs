@@ -5,6 +5,7 @@
 pub mod bench;
 pub mod eval;
 pub mod limits;
+pub mod mutate;
 pub mod verify;
 
 use indicatif::{ProgressBar, ProgressStyle};

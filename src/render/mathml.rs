@@ -54,7 +54,10 @@ fn mo(op: &str) -> String {
 fn number(q: &Rational) -> String {
     if *q.denom() == 1 {
         if *q < 0 {
-            return format!("<mrow><mo>−</mo><mn>{}</mn></mrow>", q.numer().clone().abs());
+            return format!(
+                "<mrow><mo>−</mo><mn>{}</mn></mrow>",
+                q.numer().clone().abs()
+            );
         }
         return format!("<mn>{}</mn>", q.numer());
     }
@@ -100,10 +103,20 @@ impl<'a> MathMl<'a> {
             ExprKind::Symbol(s) => self.symbol(s),
             ExprKind::Neg(a) => format!("<mrow>{}{}</mrow>", mo("−"), self.wrap(a, 3)),
             ExprKind::Add(a, b) => {
-                format!("<mrow>{}{}{}</mrow>", self.wrap(a, 1), mo("+"), self.wrap(b, 2))
+                format!(
+                    "<mrow>{}{}{}</mrow>",
+                    self.wrap(a, 1),
+                    mo("+"),
+                    self.wrap(b, 2)
+                )
             }
             ExprKind::Sub(a, b) => {
-                format!("<mrow>{}{}{}</mrow>", self.wrap(a, 1), mo("−"), self.wrap(b, 2))
+                format!(
+                    "<mrow>{}{}{}</mrow>",
+                    self.wrap(a, 1),
+                    mo("−"),
+                    self.wrap(b, 2)
+                )
             }
             ExprKind::Mul(a, b) => {
                 // A product with a number on the right, or two numbers, needs a
@@ -114,7 +127,12 @@ impl<'a> MathMl<'a> {
                         (ExprKind::Number(_), ExprKind::Number(_))
                     );
                 let op = if visible { "·" } else { "\u{2062}" };
-                format!("<mrow>{}{}{}</mrow>", self.wrap(a, 2), mo(op), self.wrap(b, 3))
+                format!(
+                    "<mrow>{}{}{}</mrow>",
+                    self.wrap(a, 2),
+                    mo(op),
+                    self.wrap(b, 3)
+                )
             }
             ExprKind::Div(a, b) => {
                 format!("<mfrac>{}{}</mfrac>", self.as_row(a), self.as_row(b))
