@@ -316,7 +316,7 @@ impl Context {
             den = self.mul_reduced(&den, &conjugate)?;
         }
         if let Some(c) = den.as_constant() {
-            return Ok(RatFun::poly(num.scale(&Rational::from(1 / c))));
+            return Ok(RatFun::poly(num.scale(&(1 / c))));
         }
         let g = num.monomial_content().gcd(&den.monomial_content());
         if !g.is_one() {
@@ -339,7 +339,7 @@ impl Context {
         if lead_negative {
             content = -content;
         }
-        let inverse = Rational::from(1 / content);
+        let inverse = 1 / content;
         Ok(RatFun {
             num: num.scale(&inverse),
             den: den.scale(&inverse),
@@ -646,7 +646,7 @@ fn normal_form(p: &Poly) -> Option<(Poly, bool)> {
     if flip {
         c = -c;
     }
-    Some((p.scale(&Rational::from(1 / c)), flip))
+    Some((p.scale(&(1 / c)), flip))
 }
 
 /// Split `n > 0` as `k² · f` with small prime squares taken out of `f`

@@ -343,8 +343,8 @@ mod tests {
         let mut ex = Expander::new(&mut cx, x, Point::Zero, 6);
         let s = ex.ratfun(&root).unwrap();
         assert_eq!(s.valuation(), Some(0));
-        assert!(s.terms.get(&1).is_none());
-        assert!(s.terms.get(&2).is_some());
+        assert!(!s.terms.contains_key(&1));
+        assert!(s.terms.contains_key(&2));
         assert!(s.end >= 5);
         // the x² coefficient times 2√c is 1
         let sqrt_c = ex.cx.sqrt(&RatFun::poly(Poly::var(c))).unwrap();

@@ -13,6 +13,10 @@ use std::fmt;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 pub struct SignSet(u8);
 
+// `add`, `mul` and `neg` combine *sets* of signs (the signs a sum or product
+// may have); they are not arithmetic on values, so the operator traits would
+// mislead.
+#[allow(clippy::should_implement_trait)]
 impl SignSet {
     /// Only negative values.
     pub const NEG: SignSet = SignSet(1);

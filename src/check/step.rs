@@ -527,7 +527,8 @@ fn square_roots(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outc
         _ => {
             let mut o = Outcome::unproved("the premise is not of the form c·(x² − y) ⋈ 0");
             o.conditions = outcome.conditions;
-            o.counterexample = counterexample::search(setup, &[premise.clone()], &conclusion, step);
+            o.counterexample =
+                counterexample::search(setup, std::slice::from_ref(&premise), &conclusion, step);
             if o.counterexample.is_some() {
                 o.verdict = Verdict::Refuted;
             }

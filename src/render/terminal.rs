@@ -178,9 +178,8 @@ pub fn render_report(report: &Report, color: bool) -> String {
             };
             let _ = writeln!(
                 out,
-                "- {} ({} of {}, {}): {}",
+                "- {} ({}, {}): {}",
                 st.paint("1", &l.name),
-                "side",
                 l.of,
                 l.approach,
                 mark
