@@ -1,0 +1,190 @@
+//! Golden tests of the checker: one fixture per failure mode, its rendered
+//! report snapshotted.
+//!
+//! Each `tests/fixtures/check/NAME.deriv` parses but is not fully certified;
+//! the plain-text rendering of its report (all layers, default options, so
+//! the numeric cross-check runs with its fixed seed) is compared with
+//! `snapshots/`. The fixtures declare at most one symbol that the
+//! counterexample search draws at random, so the counterexamples shown are
+//! the same on every run.
+//!
+//! A missing premise is a resolve error, not a checker verdict: it is the
+//! parse golden `tests/fixtures/parse/missing_premise.deriv`
+//! (`snapshots/parse_errors__missing_premise.snap`); the test at the end of
+//! this file only makes sure that fixture still exercises it.
+
+use dtcheck::check::{check, Options, Report, Verdict};
+use dtcheck::render::render_report;
+use dtcheck::syntax::parse;
+
+fn fixture(name: &str) -> String {
+    let path = format!(
+        "{}/tests/fixtures/check/{name}.deriv",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+fn report(name: &str) -> Report {
+    let source = fixture(name);
+    let derivation = match parse(&source) {
+        Ok(d) => d,
+        Err(diags) => panic!("{name}.deriv does not parse: {diags:?}"),
+    };
+    check(&derivation, &Options::default())
+}
+
+fn rendered(name: &str) -> String {
+    let report = report(name);
+    assert!(
+        !report.all_certified(),
+        "{name}.deriv is certified, but every fixture is a failure"
+    );
+    render_report(&report, false)
+}
+
+macro_rules! golden {
+    ($($name:ident),* $(,)?) => {
+        $(
+            #[test]
+            fn $name() {
+                insta::assert_snapshot!(rendered(stringify!($name)));
+            }
+        )*
+        const FIXTURES: &[&str] = &[$(stringify!($name)),*];
+    };
+}
+
+golden! {
+    refuted_step,
+    dimension_mismatch,
+    unprovable_sign,
+    uncertified_divisor,
+    wrong_solve,
+    square_root_of_wrong_form,
+    false_identity,
+}
+
+#[test]
+fn every_fixture_has_a_test() {
+    let dir = format!("{}/tests/fixtures/check", env!("CARGO_MANIFEST_DIR"));
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .expect("fixture directory")
+        .filter_map(|e| e.ok())
+        .filter_map(|e| {
+            e.file_name()
+                .to_str()
+                .and_then(|n| n.strip_suffix(".deriv"))
+                .map(String::from)
+        })
+        .collect();
+    names.sort();
+    let mut tested: Vec<String> = FIXTURES.iter().map(|s| s.to_string()).collect();
+    tested.sort();
+    assert_eq!(names, tested);
+}
+
+/// The snapshots are only meaningful if the report does not change from run
+/// to run.
+#[test]
+fn reports_are_reproducible() {
+    for name in FIXTURES {
+        let first = rendered(name);
+        for _ in 0..3 {
+            assert_eq!(rendered(name), first, "{name}.deriv");
+        }
+    }
+}
+
+/// The verdicts behind the snapshots, so that a snapshot accepted by mistake
+/// cannot hide a wrong verdict.
+#[test]
+fn verdicts_of_the_failing_steps() {
+    let verdict = |name: &str, id: &str| {
+        let r = report(name);
+        let s = r
+            .steps
+            .iter()
+            .find(|s| s.id == id)
+            .unwrap_or_else(|| panic!("{name}: no step {id}"))
+            .clone();
+        (s.verdict, s.counterexample.is_some(), s.reason.clone())
+    };
+    let refuted = |name: &str, id: &str| {
+        let (v, cx, _) = verdict(name, id);
+        assert_eq!(v, Verdict::Refuted, "{name} {id}");
+        assert!(cx, "{name} {id}: a refuted step needs its counterexample");
+    };
+    let unproved = |name: &str, id: &str, why: &str| {
+        let (v, cx, reason) = verdict(name, id);
+        assert_eq!(v, Verdict::Unproved, "{name} {id}");
+        assert!(!cx, "{name} {id}: an unproved step has no counterexample");
+        let reason = reason.unwrap_or_default();
+        assert!(reason.contains(why), "{name} {id}: {reason}");
+    };
+    refuted("refuted_step", "r.2");
+    refuted("wrong_solve", "w.2");
+    refuted("false_identity", "i.1");
+    unproved(
+        "unprovable_sign",
+        "s.2",
+        "cannot certify the sign of the multiplier u",
+    );
+    unproved("uncertified_divisor", "u.2", "cannot show that q ≠ 0");
+    // Both square-root steps are false, but the checker stops at the shape
+    // of the premise; see `false_square_roots_are_refuted` below.
+    unproved(
+        "square_root_of_wrong_form",
+        "t.2",
+        "positive multiple of x² − y (multiple of unknown sign)",
+    );
+    unproved(
+        "square_root_of_wrong_form",
+        "t.4",
+        "positive multiple of x² − y (multiple < 0)",
+    );
+
+    let r = report("dimension_mismatch");
+    let d2 = r.steps.iter().find(|s| s.id == "d.2").expect("d.2");
+    assert_eq!(
+        d2.verdict,
+        Verdict::Certified,
+        "the algebra of d.2 is right"
+    );
+    assert!(!d2.dimension.consistent);
+    let mismatch = d2.dimension.mismatch.as_deref().unwrap_or_default();
+    assert!(mismatch.contains("m s^-1"), "{mismatch}");
+    assert!(r
+        .findings
+        .iter()
+        .any(|f| f.kind == dtcheck::check::FindingKind::Dimension && f.steps == ["d.2"]));
+}
+
+/// `take square roots` from a premise that is not a positive multiple of
+/// `x^2 - y < 0` gives up without searching for a counterexample, unlike the
+/// other rules: the false steps t.2 (from `x < 4`) and t.4 (from `x^2 > 4`)
+/// are left unproved although x = 3 refutes both.
+#[test]
+#[ignore = "bug: a false `take square roots` step is unproved, never refuted: no counterexample search when the premise is not a positive multiple of x^2 - y"]
+fn false_square_roots_are_refuted() {
+    let r = report("square_root_of_wrong_form");
+    for id in ["t.2", "t.4"] {
+        let s = r.steps.iter().find(|s| s.id == id).expect("step");
+        assert_eq!(s.verdict, Verdict::Refuted, "{id}");
+        assert!(s.counterexample.is_some(), "{id}");
+    }
+}
+
+#[test]
+fn missing_premise_is_the_parse_golden() {
+    let path = format!(
+        "{}/tests/fixtures/parse/missing_premise.deriv",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let source = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let diags = parse(&source).expect_err("a missing premise is refused before checking");
+    assert!(
+        diags.iter().any(|d| d.code == "missing-premise"),
+        "{diags:?}"
+    );
+}
