@@ -291,3 +291,51 @@ fn help_lists_verify() {
         assert!(out.contains(option), "{option}: {out}");
     }
 }
+
+#[test]
+fn a_dimension_mismatch_exits_1_although_the_algebra_is_certified() {
+    let o = dtcheck(&[
+        "verify",
+        "tests/fixtures/check/dimension_mismatch.deriv",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let v = json(&o);
+    assert_eq!(v["steps"][1]["verdict"], "certified");
+    assert_eq!(v["steps"][1]["dimension"]["consistent"], false);
+    assert_eq!(v["findings"][0]["kind"], "dimension");
+    assert_eq!(v["findings"][0]["steps"], serde_json::json!(["d.2"]));
+}
+
+#[test]
+fn a_false_limit_is_reported_as_not_certified() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    std::fs::write(
+        dir.path().join("limit.deriv"),
+        "symbol x \"a ratio\" sign positive dim 1\n\
+         symbol y \"a ratio\" sign positive dim 1\n\
+         step 1 y = x + 1 given\n\
+         limit \"wrong limit\" rhs of 1 as x -> 0: 2\n\
+         limit \"right limit\" rhs of 1 as x -> inf: x\n",
+    )
+    .expect("write");
+    let o = dtcheck_in(
+        Some(dir.path()),
+        &["verify", "limit.deriv", "--format", "json"],
+    );
+    assert!(matches!(o.status.code(), Some(0 | 1)), "{}", stderr(&o));
+    let v = json(&o);
+    let limits = v["limits"].as_array().expect("limits[]");
+    assert_eq!(limits.len(), 2);
+    assert_eq!(limits[0]["certified"], false);
+    assert!(limits[0]["reason"].is_string());
+    assert_eq!(limits[0]["error_order"], 0);
+    assert_eq!(limits[1]["certified"], true);
+    assert_eq!(limits[1]["error_order"], 1);
+    let out = stdout(&dtcheck_in(Some(dir.path()), &["verify", "limit.deriv"]));
+    assert!(
+        out.contains("wrong limit (side of rhs of 1, x → 0): not certified"),
+        "{out}"
+    );
+}
