@@ -188,3 +188,78 @@ fn missing_premise_is_the_parse_golden() {
         "{diags:?}"
     );
 }
+
+// Defects found while writing these tests. Each test states the expected
+// behaviour and is ignored while it fails.
+
+fn report_of(source: &str) -> Report {
+    let derivation = parse(source).unwrap_or_else(|d| panic!("does not parse: {d:?}"));
+    check(&derivation, &Options::default())
+}
+
+/// `identity` of an inequality is certified exactly, but the numeric layer
+/// evaluates it as if `lhs − rhs` had to vanish, so a true inequality gives
+/// an internal-error finding and exit code 1.
+#[test]
+#[ignore = "bug: a certified inequality `by identity` is flagged as an internal error by the numeric cross-check"]
+fn an_inequality_identity_is_certified_without_internal_error() {
+    let r = report_of(
+        "symbol x \"a ratio\" sign real dim 1\n\
+         step 1 x^2 + 1 > 0 by identity\n\
+         step 2 x^2 >= 0 by identity\n",
+    );
+    for s in &r.steps {
+        assert_eq!(s.verdict, Verdict::Certified, "{}", s.id);
+        assert!(s.numeric.as_ref().is_some_and(|n| n.agrees), "{}", s.id);
+    }
+    assert!(r.all_certified(), "{:?}", r.findings);
+}
+
+/// The certificate of `x^2 + 1 > 0 by identity` reads "multiplier lhs − rhs
+/// < 0": the sign shown is that of rhs − lhs (the normal form of `>`), so
+/// the certificate states something false.
+#[test]
+#[ignore = "bug: the certificate of an inequality identity with > or >= shows the sign of rhs − lhs under the label lhs − rhs"]
+fn the_certificate_of_an_inequality_identity_has_the_right_sign() {
+    let r = report_of(
+        "symbol x \"a ratio\" sign real dim 1\n\
+         step 1 x^2 + 1 > 0 by identity\n",
+    );
+    let m = &r.steps[0]
+        .certificate
+        .as_ref()
+        .expect("certificate")
+        .multiplier;
+    assert_eq!(
+        (m.expression.as_str(), m.sign.as_str()),
+        ("lhs − rhs", "> 0")
+    );
+}
+
+/// `take square roots` of an equation to a strict bound, or to `x = √y`
+/// for an x of unknown sign, is rightly not certified; but the numeric
+/// layer then flags an internal error (the premise is exactly x² − y, so
+/// the numbers "confirm" the rejected shape), and the steps, which are
+/// false (x = y = 1, resp. x = −1, y = 1), are not refuted.
+#[test]
+#[ignore = "bug: an unproved `take square roots` of an equation raises a spurious internal error and is not refuted"]
+fn false_square_roots_of_an_equation_are_refuted_without_internal_error() {
+    let r = report_of(
+        "symbol x \"a ratio\" sign real dim 1\n\
+         symbol y \"a ratio\" sign positive dim 1\n\
+         step 1 x^2 = y given\n\
+         step 2 x < sqrt(y) from 1 by take square roots\n\
+         step 3 x = sqrt(y) from 1 by take square roots\n",
+    );
+    assert!(
+        r.findings
+            .iter()
+            .all(|f| f.kind != dtcheck::check::FindingKind::Internal),
+        "{:?}",
+        r.findings
+    );
+    for id in ["2", "3"] {
+        let s = r.steps.iter().find(|s| s.id == id).expect("step");
+        assert_eq!(s.verdict, Verdict::Refuted, "{id}");
+    }
+}
