@@ -339,3 +339,23 @@ fn a_false_limit_is_reported_as_not_certified() {
         "{out}"
     );
 }
+
+#[test]
+fn the_report_of_the_note_is_reproducible() {
+    let args = ["verify", "--format", "json"];
+    let first = dtcheck(&args);
+    let second = dtcheck(&args);
+    assert_eq!(first.status.code(), Some(0));
+    assert_eq!(stdout(&first), stdout(&second));
+    // Another seed draws other points: the verdicts stay.
+    let other = json(&dtcheck(&["verify", "--format", "json", "--seed", "2"]));
+    let verdicts = |v: &Value| -> Vec<String> {
+        v["steps"]
+            .as_array()
+            .expect("steps[]")
+            .iter()
+            .map(|s| s["verdict"].to_string())
+            .collect()
+    };
+    assert_eq!(verdicts(&other), verdicts(&json(&first)));
+}
