@@ -131,18 +131,10 @@ fn verdicts_of_the_failing_steps() {
         "cannot certify the sign of the multiplier u",
     );
     unproved("uncertified_divisor", "u.2", "cannot show that q ≠ 0");
-    // Both square-root steps are false, but the checker stops at the shape
-    // of the premise; see `false_square_roots_are_refuted` below.
-    unproved(
-        "square_root_of_wrong_form",
-        "t.2",
-        "positive multiple of x² − y (multiple of unknown sign)",
-    );
-    unproved(
-        "square_root_of_wrong_form",
-        "t.4",
-        "positive multiple of x² − y (multiple < 0)",
-    );
+    // Both square-root steps are false: the premise is not of the form
+    // c·(x² − y) < 0 with c > 0, and a counterexample shows it.
+    refuted("square_root_of_wrong_form", "t.2");
+    refuted("square_root_of_wrong_form", "t.4");
 
     let r = report("dimension_mismatch");
     let d2 = r.steps.iter().find(|s| s.id == "d.2").expect("d.2");
@@ -161,11 +153,9 @@ fn verdicts_of_the_failing_steps() {
 }
 
 /// `take square roots` from a premise that is not a positive multiple of
-/// `x^2 - y < 0` gives up without searching for a counterexample, unlike the
-/// other rules: the false steps t.2 (from `x < 4`) and t.4 (from `x^2 > 4`)
-/// are left unproved although x = 3 refutes both.
+/// `x^2 - y < 0` is searched for a counterexample like every other rule:
+/// the false steps t.2 (from `x < 4`) and t.4 (from `x^2 > 4`) are refuted.
 #[test]
-#[ignore = "bug: a false `take square roots` step is unproved, never refuted: no counterexample search when the premise is not a positive multiple of x^2 - y"]
 fn false_square_roots_are_refuted() {
     let r = report("square_root_of_wrong_form");
     for id in ["t.2", "t.4"] {
@@ -189,8 +179,8 @@ fn missing_premise_is_the_parse_golden() {
     );
 }
 
-// Defects found while writing these tests. Each test states the expected
-// behaviour and is ignored while it fails.
+// Defects found while writing these tests, now fixed: each test states the
+// expected behaviour.
 
 fn report_of(source: &str) -> Report {
     let derivation = parse(source).unwrap_or_else(|d| panic!("does not parse: {d:?}"));
@@ -201,7 +191,6 @@ fn report_of(source: &str) -> Report {
 /// evaluates it as if `lhs − rhs` had to vanish, so a true inequality gives
 /// an internal-error finding and exit code 1.
 #[test]
-#[ignore = "bug: a certified inequality `by identity` is flagged as an internal error by the numeric cross-check"]
 fn an_inequality_identity_is_certified_without_internal_error() {
     let r = report_of(
         "symbol x \"a ratio\" sign real dim 1\n\
@@ -219,7 +208,6 @@ fn an_inequality_identity_is_certified_without_internal_error() {
 /// < 0": the sign shown is that of rhs − lhs (the normal form of `>`), so
 /// the certificate states something false.
 #[test]
-#[ignore = "bug: the certificate of an inequality identity with > or >= shows the sign of rhs − lhs under the label lhs − rhs"]
 fn the_certificate_of_an_inequality_identity_has_the_right_sign() {
     let r = report_of(
         "symbol x \"a ratio\" sign real dim 1\n\
@@ -242,7 +230,6 @@ fn the_certificate_of_an_inequality_identity_has_the_right_sign() {
 /// the numbers "confirm" the rejected shape), and the steps, which are
 /// false (x = y = 1, resp. x = −1, y = 1), are not refuted.
 #[test]
-#[ignore = "bug: an unproved `take square roots` of an equation raises a spurious internal error and is not refuted"]
 fn false_square_roots_of_an_equation_are_refuted_without_internal_error() {
     let r = report_of(
         "symbol x \"a ratio\" sign real dim 1\n\

@@ -277,7 +277,6 @@ fn the_wrong_division_is_refuted_at_a_point_where_its_premise_holds() {
 /// are drawn in the iteration order of a `HashMap` (`Setup::vars`), which
 /// changes from one map to the next, so x and y trade their random values.
 #[test]
-#[ignore = "bug: the counterexample of a step with two random symbols changes from run to run (HashMap order)"]
 fn the_wrong_division_counterexample_is_reproducible() {
     let first = run(WRONG_DIVISION).steps[2].counterexample.clone();
     for _ in 0..16 {

@@ -324,7 +324,8 @@ fn a_false_limit_is_reported_as_not_certified() {
         Some(dir.path()),
         &["verify", "limit.deriv", "--format", "json"],
     );
-    assert!(matches!(o.status.code(), Some(0 | 1)), "{}", stderr(&o));
+    // A declared limit that is not certified fails the run like a step.
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     let v = json(&o);
     let limits = v["limits"].as_array().expect("limits[]");
     assert_eq!(limits.len(), 2);
@@ -335,7 +336,8 @@ fn a_false_limit_is_reported_as_not_certified() {
     assert_eq!(limits[1]["error_order"], 1);
     let out = stdout(&dtcheck_in(Some(dir.path()), &["verify", "limit.deriv"]));
     assert!(
-        out.contains("wrong limit (side of rhs of 1, x → 0): not certified"),
+        out.contains("wrong limit (rhs of 1, x → 0): not certified")
+            && out.contains("a declared limit is not"),
         "{out}"
     );
 }

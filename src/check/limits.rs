@@ -74,6 +74,7 @@ fn failure(l: &LimitDecl, approach: String, reason: String) -> LimitReport {
         statement: String::new(),
         expansion: Vec::new(),
         error_order: None,
+        error_measure: String::new(),
         convergence: Vec::new(),
         reason: Some(reason),
     }
@@ -185,6 +186,10 @@ pub fn check_limit(setup: &mut Setup<'_>, l: &LimitDecl, options: &Options) -> L
             Point::Zero => v_diff,
             Point::Infinity => v_diff - v_expected,
         }),
+        error_measure: match point {
+            Point::Zero => "|side − expected|".into(),
+            Point::Infinity => "|side/expected − 1|".into(),
+        },
         convergence,
         reason: (!certified)
             .then(|| "the side and the expected expression differ at leading order".into()),

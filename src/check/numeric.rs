@@ -332,6 +332,17 @@ pub fn cross_check(
             }
             continue;
         }
+        if matches!(rule.kind, RuleKind::Identity) && step.relation.op.value != RelOp::Eq {
+            // An inequality that holds everywhere: its sign is what to check.
+            if let Some(d) = difference(&step.relation, &env, prec) {
+                evaluated += 1;
+                let strict = matches!(step.relation.op.value, RelOp::Lt | RelOp::Gt);
+                let ok = d.value.is_sign_negative() && !d.value.is_zero()
+                    || (!strict && d.value.is_zero());
+                holds_everywhere &= ok;
+            }
+            continue;
+        }
         let k = outcome.orientation.unwrap_or(1);
         let r = residual(step, &premises, k, &env, prec);
         let r_other = if outcome.orientation.is_none() {
@@ -356,8 +367,13 @@ pub fn cross_check(
             sign_ok &= multiplier_positive(step, &premises, rule, k, &env, prec).unwrap_or(true);
         }
     }
+    let shape_only = matches!(rule.kind, RuleKind::TakeSquareRoots)
+        || (matches!(rule.kind, RuleKind::Identity) && step.relation.op.value != RelOp::Eq);
     let agrees = match (outcome.verdict, outcome.orientation) {
         (Verdict::Certified, _) => holds_everywhere && sign_ok,
+        // For these rules the numbers test a sign pattern, which a rejected
+        // step may or may not show at random points: nothing to compare.
+        _ if shape_only => true,
         // The identity holds but a sign condition failed: the numbers must
         // confirm the identity.
         (_, Some(_)) => holds_everywhere || evaluated == 0,

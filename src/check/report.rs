@@ -177,7 +177,8 @@ pub struct Finding {
 /// One term of an expansion.
 #[derive(Clone, Debug, Serialize)]
 pub struct SeriesTerm {
-    /// The power of the expansion variable (`t = x` at 0, `t = 1/x` at ∞).
+    /// The power of the limit variable itself in this term (at ∞ these are
+    /// negative after the leading term: η, 1/η, 1/η³, …).
     pub order: i32,
     /// The term, as text.
     pub term: String,
@@ -202,7 +203,7 @@ pub struct LimitReport {
     pub name: String,
     /// `rhs of 1.9` etc.
     pub of: String,
-    /// `eta -> 0`.
+    /// The approach, e.g. `eta → 0`.
     pub approach: String,
     /// The expected expression, as written.
     pub expected: String,
@@ -214,6 +215,9 @@ pub struct LimitReport {
     pub expansion: Vec<SeriesTerm>,
     /// The first order at which side and expected differ.
     pub error_order: Option<i32>,
+    /// What the convergence rows measure: `|side − expected|` at 0,
+    /// `|side/expected − 1|` at ∞.
+    pub error_measure: String,
     /// High-precision numbers showing the approach.
     pub convergence: Vec<ConvergenceRow>,
     /// Why not certified, if not.
@@ -253,11 +257,13 @@ pub struct Report {
 }
 
 impl Report {
-    /// Whether every derived step is certified.
+    /// Whether every derived step and every declared limit is certified,
+    /// with consistent dimensions and no internal disagreement.
     pub fn all_certified(&self) -> bool {
         self.steps
             .iter()
             .all(|s| matches!(s.verdict, Verdict::Certified | Verdict::Given))
+            && self.limits.iter().all(|l| l.certified)
             && self
                 .findings
                 .iter()

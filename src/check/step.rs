@@ -183,7 +183,8 @@ fn rule_multiplier(
             });
             conditions.extend(cs);
             if x.is_zero() {
-                return Ok((one(), format!("1/({e})")));
+                // The failed condition above reports the division by zero.
+                return Ok((one(), "1".into()));
             }
             let m = l
                 .context()
@@ -444,6 +445,13 @@ fn decide(
                 } else {
                     return Outcome::unproved("a non-strict relation cannot give a strict one");
                 });
+            } else if sign == SignSet::ZERO {
+                let mut o = Outcome::unproved(format!(
+                    "the multiplier {m_text} is zero: both sides become 0 and the relation is lost"
+                ));
+                o.certificate = outcome.certificate;
+                o.orientation = Some(k);
+                return o;
             } else if sign.within(SignSet::NONPOS) {
                 let mut o = Outcome::unproved(format!(
                     "the multiplier {} is {} here: the relation must be reversed",
@@ -661,6 +669,10 @@ fn square_roots_of_equation(setup: &mut Setup<'_>, step: &Step, premise_step: &S
             "{x} may be negative, so x² = y gives |x| = √y, not x = √y: write abs({x})"
         ));
         o.conditions = conditions;
+        o.counterexample = counterexample::search(setup, &[premise], &conclusion, step);
+        if o.counterexample.is_some() {
+            o.verdict = Verdict::Refuted;
+        }
         return o;
     }
     let mut o = Outcome::new(Verdict::Certified);
@@ -711,6 +723,12 @@ fn identity(setup: &mut Setup<'_>, step: &Step) -> Outcome {
         o.implication = Some(Implication::Equivalent);
         o.orientation = Some(1);
         let sign = setup.cx.sign(&n.d);
+        // The normal form of `>` is rhs − lhs; the reader wrote lhs first.
+        let sign = if matches!(step.relation.op.value, RelOp::Gt | RelOp::Ge) {
+            sign.neg()
+        } else {
+            sign
+        };
         o.certificate = Some(Certificate {
             identity: "lhs − rhs has a certified sign".into(),
             multiplier: SignFact {

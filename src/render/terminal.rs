@@ -201,22 +201,30 @@ pub fn render_report(report: &Report, color: bool) -> String {
             for row in &l.convergence {
                 let _ = writeln!(
                     out,
-                    "    at {:<10} |side − expected| = {:<12} observed order {}",
+                    "    at {:<10} {} = {:<12} observed order {}",
                     row.at,
+                    l.error_measure,
                     row.error,
                     row.observed_order.map_or("–".into(), |o| format!("{o:.2}"))
                 );
             }
         }
     }
-    let _ = writeln!(
-        out,
-        "\n{}",
-        if report.all_certified() {
-            st.paint("32;1", "every derived step is certified")
-        } else {
-            st.paint("31;1", "some steps are not certified")
-        }
-    );
+    let closing = if report.all_certified() {
+        st.paint("32;1", "every derived step is certified")
+    } else if report.limits.iter().any(|l| !l.certified)
+        && report
+            .steps
+            .iter()
+            .all(|s| matches!(s.verdict, Verdict::Certified | Verdict::Given))
+    {
+        st.paint(
+            "31;1",
+            "every derived step is certified, but a declared limit is not",
+        )
+    } else {
+        st.paint("31;1", "some steps are not certified")
+    };
+    let _ = writeln!(out, "\n{closing}");
     out
 }

@@ -1,0 +1,208 @@
+//! The HTML report: the page model and its rendering with tera.
+//!
+//! [`Page`] gathers everything the report shows, already computed: the
+//! checker's [`Report`], the mutation self-test, the speed/accuracy table,
+//! the figures and how the run was made. [`render`] turns it into one
+//! self-contained `index.html` from tera templates (the built-in ones under
+//! `reports/templates/`, or a user's copy). Equations are MathML made from
+//! the checked syntax trees ([`crate::render::mathml`]); all other text goes
+//! through tera's autoescaping, so whatever a user wrote in a derivation or a
+//! scene file reaches the page escaped. The module does no I/O: the command
+//! line reads templates and writes files.
+
+use crate::check::{Report, Verdict};
+use crate::mutate::MutationReport;
+use crate::render::mathml::MathMl;
+use crate::syntax::ast::Derivation;
+use serde::Serialize;
+use std::collections::HashMap;
+
+/// The built-in page template.
+pub const INDEX_TEMPLATE: &str = include_str!("../../reports/templates/index.html");
+/// The built-in style sheet, embedded into the page.
+pub const STYLE_SHEET: &str = include_str!("../../reports/templates/style.css");
+
+/// One row of the speed/accuracy trade.
+#[derive(Clone, Debug, Serialize)]
+pub struct TradeRow {
+    /// Arithmetic name as `--arith` takes it.
+    pub arith: String,
+    /// Median nanoseconds per evaluation.
+    pub ns_per_eval: f64,
+    /// Largest error in ulp (`None` for intervals, measured by width).
+    pub max_ulp: Option<f64>,
+    /// Mean error in ulp.
+    pub mean_ulp: Option<f64>,
+    /// Failures (non-finite, zero or wrong by a factor).
+    pub failures: u64,
+    /// Points this arithmetic was run on.
+    pub points: usize,
+    /// Remarks.
+    pub note: String,
+}
+
+/// A figure written beside the page.
+#[derive(Clone, Debug, Serialize)]
+pub struct FigureRef {
+    /// Stable identifier, also the file stem.
+    pub id: String,
+    /// Title.
+    pub title: String,
+    /// Caption.
+    pub caption: String,
+    /// Path of the SVG relative to the page.
+    pub svg: String,
+    /// Path of the PNG relative to the page.
+    pub png: String,
+}
+
+/// How long one part of the run took.
+#[derive(Clone, Debug, Serialize)]
+pub struct Timing {
+    /// The part.
+    pub part: String,
+    /// Milliseconds.
+    pub ms: f64,
+}
+
+/// The settings of the run, shown at the end of the page.
+#[derive(Clone, Debug, Serialize)]
+pub struct Settings {
+    /// dtcheck's version.
+    pub version: String,
+    /// The derivation file, as named on the command line.
+    pub derivation: String,
+    /// Precision of the numeric cross-check, bits.
+    pub check_precision: u32,
+    /// Points per step of the numeric cross-check.
+    pub check_points: usize,
+    /// Seed of the numeric cross-check.
+    pub check_seed: u64,
+    /// Mutants checked.
+    pub mutants: usize,
+    /// Points of the speed/accuracy sample.
+    pub bench_points: usize,
+    /// Seed of that sample.
+    pub bench_seed: u64,
+    /// Precision of its reference, bits.
+    pub reference_bits: u64,
+}
+
+/// Everything the page shows.
+#[derive(Clone, Debug, Serialize)]
+pub struct Page {
+    /// The checker's report.
+    pub verify: Report,
+    /// The mutation self-test, when run.
+    pub mutation: Option<MutationReport>,
+    /// The speed/accuracy table.
+    pub trade: Vec<TradeRow>,
+    /// Figures beside the page.
+    pub figures: Vec<FigureRef>,
+    /// Settings.
+    pub settings: Settings,
+    /// Time per part.
+    pub timings: Vec<Timing>,
+}
+
+/// The templates to render with.
+pub struct Templates {
+    /// The page (tera syntax; autoescaped).
+    pub index: String,
+    /// The style sheet embedded into the page.
+    pub style: String,
+}
+
+impl Default for Templates {
+    fn default() -> Self {
+        Templates {
+            index: INDEX_TEMPLATE.to_string(),
+            style: STYLE_SHEET.to_string(),
+        }
+    }
+}
+
+/// Why the page could not be rendered.
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    /// The template does not parse or fails while rendering.
+    #[error("the report template is invalid: {0}")]
+    Template(String),
+}
+
+/// Per-step presentation data that is not part of the JSON report.
+#[derive(Serialize)]
+struct StepView {
+    mathml: String,
+    verdict_class: &'static str,
+}
+
+/// Render the page.
+pub fn render(
+    page: &Page,
+    derivation: &Derivation,
+    templates: &Templates,
+) -> Result<String, RenderError> {
+    let names: HashMap<String, String> = derivation
+        .symbols
+        .iter()
+        .map(|s| {
+            (
+                s.name.value.clone(),
+                crate::check::setup::display_name(s),
+            )
+        })
+        .collect();
+    let math = MathMl::new(&names);
+    let views: Vec<StepView> = derivation
+        .steps
+        .iter()
+        .zip(&page.verify.steps)
+        .map(|(s, r)| StepView {
+            mathml: math.relation(&s.relation),
+            verdict_class: match r.verdict {
+                Verdict::Certified => "certified",
+                Verdict::Refuted => "refuted",
+                Verdict::Unproved => "unproved",
+                Verdict::Given => "given",
+            },
+        })
+        .collect();
+    let limit_math: Vec<String> = derivation
+        .limits
+        .iter()
+        .map(|l| math.inline(&l.expected))
+        .collect();
+    let (certified, refuted, unproved, given) = crate::render::verdict_counts(&page.verify);
+    let mut context = tera::Context::new();
+    context.insert("page", page);
+    context.insert("views", &views);
+    context.insert("limit_math", &limit_math);
+    context.insert(
+        "counts",
+        &HashMap::from([
+            ("certified", certified),
+            ("refuted", refuted),
+            ("unproved", unproved),
+            ("given", given),
+        ]),
+    );
+    context.insert("all_certified", &page.verify.all_certified());
+    context.insert("style", &templates.style);
+    let mut tera = tera::Tera::new();
+    tera.add_raw_template("index.html", &templates.index)
+        .map_err(|e| RenderError::Template(error_chain(&e)))?;
+    tera.render("index.html", &context)
+        .map_err(|e| RenderError::Template(error_chain(&e)))
+}
+
+fn error_chain(e: &dyn std::error::Error) -> String {
+    let mut text = e.to_string();
+    let mut cause = e.source();
+    while let Some(c) = cause {
+        text.push_str(": ");
+        text.push_str(&c.to_string());
+        cause = c.source();
+    }
+    text
+}
