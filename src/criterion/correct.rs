@@ -1,7 +1,8 @@
 //! The correctly rounded binary64 value of the exact bound for binary64
 //! inputs (round to nearest, ties to even), by Ziv's strategy.
 //!
-//! 1. Fast path: the generic algorithm in double-double. Its relative error
+//! 1. Fast path: the generic algorithm in double-double (with fused
+//!    multiply-add for the exact products when the CPU has it). Its relative error
 //!    is below 40u² ≈ 2⁻¹⁰⁰·⁷, u = 2⁻⁵³: with the per-operation bounds of
 //!    [`super::dd::DD_OP_BOUNDS`], b/2 carries 4 products and a division
 //!    (24u²), c 5 products and a division (26u²), (b/2)² 2·24 + 7 = 55u²,
@@ -22,7 +23,7 @@
 
 use super::arith::split_f64;
 use super::bound::{Bound, Workspace};
-use super::dd::DoubleDouble;
+use super::dd::{DoubleDouble, Fused};
 use super::mpfr::{Interval, Precision};
 use super::native::Scaled;
 use super::params::Params;
@@ -46,6 +47,9 @@ pub struct ZivStats {
 #[derive(Debug)]
 pub struct CorrectWorkspace {
     dd: Workspace<DoubleDouble>,
+    fused: Workspace<Fused>,
+    /// The CPU has fused multiply-add: the fast path may use it.
+    has_fma: bool,
     stable: Workspace<Scaled<f64>>,
     intervals: Vec<(Precision, Workspace<Interval>)>,
     stats: ZivStats,
@@ -62,6 +66,8 @@ impl CorrectWorkspace {
     pub fn new() -> CorrectWorkspace {
         CorrectWorkspace {
             dd: Workspace::new(()),
+            fused: Workspace::new(()),
+            has_fma: cpu_has_fma(),
             stable: Workspace::new(()),
             intervals: Vec::new(),
             stats: ZivStats::default(),
@@ -90,8 +96,14 @@ impl CorrectWorkspace {
 
     /// Δt correctly rounded to binary64, or `None` when σν = 0.
     pub fn dt(&mut self, params: &Params) -> Option<f64> {
-        let s = self.dd.evaluate_scaled(params)?;
-        if let Some(dt) = self.fast_path(s) {
+        let (scaled, s) = if self.has_fma {
+            // SAFETY: `has_fma` is only true when the CPU reports FMA.
+            unsafe { fused_fast_path(&mut self.fused, params)? }
+        } else {
+            let s = self.dd.evaluate_scaled(params)?;
+            (*self.dd.scaled_dt(), s)
+        };
+        if let Some(dt) = Self::fast_path(scaled, s) {
             self.stats.fast += 1;
             return Some(dt);
         }
@@ -99,8 +111,8 @@ impl CorrectWorkspace {
     }
 
     #[inline]
-    fn fast_path(&self, s: i64) -> Option<f64> {
-        let DoubleDouble { hi, lo } = *self.dd.scaled_dt();
+    fn fast_path(scaled: DoubleDouble, s: i64) -> Option<f64> {
+        let DoubleDouble { hi, lo } = scaled;
         // Twice the bound covers the rounding of lo ± ε (at most 2⁻¹⁰⁶·hi).
         let eps = 2.0 * FAST_PATH_ERROR * hi;
         let down = hi + (lo - eps);
@@ -143,6 +155,39 @@ impl CorrectWorkspace {
             }
         }
     }
+}
+
+/// Whether fused multiply-add may be used, decided once per workspace.
+fn cpu_has_fma() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// The double-double evaluation compiled with FMA, so that every exact
+/// product is one instruction instead of Dekker's seventeen.
+///
+/// # Safety
+/// The CPU must support the `fma` target feature.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "fma")]
+unsafe fn fused_fast_path(
+    ws: &mut Workspace<Fused>,
+    params: &Params,
+) -> Option<(DoubleDouble, i64)> {
+    let s = ws.evaluate_scaled(params)?;
+    Some((ws.scaled_dt().0, s))
+}
+
+/// Never called: `cpu_has_fma` is false off x86-64.
+#[cfg(not(target_arch = "x86_64"))]
+unsafe fn fused_fast_path(_: &mut Workspace<Fused>, _: &Params) -> Option<(DoubleDouble, i64)> {
+    None
 }
 
 /// The next binary64 above a non-negative finite `x` (infinity above MAX).

@@ -37,19 +37,18 @@ fn fast_two_sum(a: f64, b: f64) -> (f64, f64) {
     (s, b - (s - a))
 }
 
-/// Exact product `a·b = p + e`. Without a hardware FMA in the target,
-/// Dekker's splitting is far faster than the software `fma` of libm; it is
-/// exact as long as no intermediate overflows, which holds for the
-/// moderate mantissas the generic algorithm feeds it.
+/// Exact product `a·b = p + e`. With `FUSED` (or a target with FMA) one
+/// fused multiply-add gives the error term; otherwise Dekker's splitting,
+/// which is far faster than libm's software `fma` and exact as long as no
+/// intermediate overflows, which holds for the moderate mantissas the
+/// generic algorithm feeds it. `FUSED` may only be set in code compiled
+/// with the `fma` target feature (see `correct`).
 #[inline(always)]
-fn two_prod(a: f64, b: f64) -> (f64, f64) {
+fn two_prod<const FUSED: bool>(a: f64, b: f64) -> (f64, f64) {
     let p = a * b;
-    #[cfg(target_feature = "fma")]
-    {
+    if FUSED || cfg!(target_feature = "fma") {
         (p, a.mul_add(b, -p))
-    }
-    #[cfg(not(target_feature = "fma"))]
-    {
+    } else {
         const SPLITTER: f64 = 134_217_729.0; // 2^27 + 1
         let split = |x: f64| {
             let t = SPLITTER * x;
@@ -75,8 +74,8 @@ impl DoubleDouble {
 
     /// JMP Algorithm 7 (DWTimesFP1): relative error ≤ 1.5u² + 4u³.
     #[inline(always)]
-    fn times_f64(self, y: f64) -> DoubleDouble {
-        let (ch, cl1) = two_prod(self.hi, y);
+    fn times_f64<const FUSED: bool>(self, y: f64) -> DoubleDouble {
+        let (ch, cl1) = two_prod::<FUSED>(self.hi, y);
         let cl2 = self.lo * y;
         let (th, tl1) = fast_two_sum(ch, cl2);
         let tl2 = tl1 + cl1;
@@ -86,8 +85,8 @@ impl DoubleDouble {
 
     /// JMP Algorithm 10 (DWTimesDW1, no FMA): relative error ≤ 7u².
     #[inline(always)]
-    fn times(self, y: DoubleDouble) -> DoubleDouble {
-        let (ch, cl1) = two_prod(self.hi, y.hi);
+    fn times<const FUSED: bool>(self, y: DoubleDouble) -> DoubleDouble {
+        let (ch, cl1) = two_prod::<FUSED>(self.hi, y.hi);
         let tl = self.hi * y.lo;
         let tl2 = self.lo * y.hi;
         let cl2 = tl + tl2;
@@ -98,9 +97,9 @@ impl DoubleDouble {
 
     /// JMP Algorithm 17 (DWDivDW2): relative error ≤ 15u² + 56u³.
     #[inline(always)]
-    fn divided_by(self, y: DoubleDouble) -> DoubleDouble {
+    fn divided_by<const FUSED: bool>(self, y: DoubleDouble) -> DoubleDouble {
         let th = self.hi / y.hi;
-        let r = y.times_f64(th);
+        let r = y.times_f64::<FUSED>(th);
         let pi_h = self.hi - r.hi;
         let delta_l = self.lo - r.lo;
         let delta = pi_h + delta_l;
@@ -124,14 +123,14 @@ impl DoubleDouble {
     /// Square root by one Newton correction with an exact residual
     /// (Lefèvre, Louvet, Muller et al. 2022): relative error ≤ 25/8 u².
     #[inline(always)]
-    fn square_root(self) -> DoubleDouble {
+    fn square_root<const FUSED: bool>(self) -> DoubleDouble {
         if self.hi <= 0.0 {
             return DoubleDouble::default();
         }
         let sh = self.hi.sqrt();
         // sh² is within an ulp of hi, so hi − p is exact (Sterbenz) and the
         // residual hi − sh² is obtained exactly, as with an FMA.
-        let (p, e) = two_prod(sh, sh);
+        let (p, e) = two_prod::<FUSED>(sh, sh);
         let rho1 = (self.hi - p) - e;
         let rho2 = self.lo + rho1;
         let sl = rho2 / (2.0 * sh);
@@ -140,60 +139,106 @@ impl DoubleDouble {
     }
 }
 
-impl Arith for DoubleDouble {
-    type Precision = ();
-    const TRACKS_EXPONENTS: bool = true;
+/// Double-double with a fused multiply-add in the exact product: the same
+/// algorithms and error bounds as [`DoubleDouble`], for code compiled with
+/// the `fma` target feature only (the `correct` fast path checks the CPU).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Fused(pub(crate) DoubleDouble);
 
+/// Access to the double-double inside either type, so one macro writes
+/// both `Arith` implementations.
+trait Word: Copy {
+    fn get(self) -> DoubleDouble;
+    fn put(&mut self, x: DoubleDouble);
+}
+
+impl Word for DoubleDouble {
     #[inline(always)]
-    fn zero(_: ()) -> Self {
-        DoubleDouble::default()
+    fn get(self) -> DoubleDouble {
+        self
     }
     #[inline(always)]
-    fn set_f64(&mut self, x: f64) {
-        *self = DoubleDouble::from_f64(x);
-    }
-    #[inline(always)]
-    fn set(&mut self, other: &Self) {
-        *self = *other;
-    }
-    #[inline(always)]
-    fn mul_f64(&mut self, x: f64) {
-        *self = self.times_f64(x);
-    }
-    #[inline(always)]
-    fn mul(&mut self, other: &Self) {
-        *self = self.times(*other);
-    }
-    #[inline(always)]
-    fn square(&mut self) {
-        *self = self.times(*self);
-    }
-    #[inline(always)]
-    fn div(&mut self, other: &Self) {
-        *self = self.divided_by(*other);
-    }
-    #[inline(always)]
-    fn div_f64(&mut self, x: f64) {
-        *self = self.divided_by(DoubleDouble::from_f64(x));
-    }
-    #[inline(always)]
-    fn add(&mut self, other: &Self) {
-        *self = self.plus(*other);
-    }
-    #[inline(always)]
-    fn sqrt(&mut self) {
-        *self = self.square_root();
-    }
-    #[inline(always)]
-    fn mul_pow2(&mut self, e: i64) {
-        if e != 0 {
-            // Exact while both parts stay normal; in the subnormal range the
-            // low part is what is lost, as for any double-double.
-            self.hi = scale_f64(self.hi, e);
-            self.lo = scale_f64(self.lo, e);
-        }
+    fn put(&mut self, x: DoubleDouble) {
+        *self = x;
     }
 }
+
+impl Word for Fused {
+    #[inline(always)]
+    fn get(self) -> DoubleDouble {
+        self.0
+    }
+    #[inline(always)]
+    fn put(&mut self, x: DoubleDouble) {
+        self.0 = x;
+    }
+}
+
+macro_rules! double_double_arith {
+    ($t:ty, $fused:literal) => {
+        impl Arith for $t {
+            type Precision = ();
+            const TRACKS_EXPONENTS: bool = true;
+
+            #[inline(always)]
+            fn zero(_: ()) -> Self {
+                <$t>::default()
+            }
+            #[inline(always)]
+            fn set_f64(&mut self, x: f64) {
+                self.put(DoubleDouble::from_f64(x));
+            }
+            #[inline(always)]
+            fn set(&mut self, other: &Self) {
+                *self = *other;
+            }
+            #[inline(always)]
+            fn mul_f64(&mut self, x: f64) {
+                self.put(self.get().times_f64::<$fused>(x));
+            }
+            #[inline(always)]
+            fn mul(&mut self, other: &Self) {
+                self.put(self.get().times::<$fused>(other.get()));
+            }
+            #[inline(always)]
+            fn square(&mut self) {
+                self.put(self.get().times::<$fused>(self.get()));
+            }
+            #[inline(always)]
+            fn div(&mut self, other: &Self) {
+                self.put(self.get().divided_by::<$fused>(other.get()));
+            }
+            #[inline(always)]
+            fn div_f64(&mut self, x: f64) {
+                self.put(self.get().divided_by::<$fused>(DoubleDouble::from_f64(x)));
+            }
+            #[inline(always)]
+            fn add(&mut self, other: &Self) {
+                self.put(self.get().plus(other.get()));
+            }
+            #[inline(always)]
+            fn sqrt(&mut self) {
+                self.put(self.get().square_root::<$fused>());
+            }
+            #[inline(always)]
+            fn mul_pow2(&mut self, e: i64) {
+                if e != 0 {
+                    // Exact while both parts stay normal; in the subnormal
+                    // range the low part is what is lost, as for any
+                    // double-double.
+                    let x = self.get();
+                    self.put(DoubleDouble {
+                        hi: scale_f64(x.hi, e),
+                        lo: scale_f64(x.lo, e),
+                    });
+                }
+            }
+        }
+    };
+}
+
+double_double_arith!(DoubleDouble, false);
+double_double_arith!(Fused, true);
 
 #[cfg(test)]
 mod tests {
@@ -221,16 +266,21 @@ mod tests {
             1.0 + (state >> 11) as f64 / (1u64 << 53) as f64
         };
         for _ in 0..2000 {
-            let x = DoubleDouble::from_f64(next()).times_f64(next() * 8.0);
-            let y = DoubleDouble::from_f64(next()).times_f64(next());
+            let x = DoubleDouble::from_f64(next()).times_f64::<false>(next() * 8.0);
+            let y = DoubleDouble::from_f64(next()).times_f64::<false>(next());
             let z = next();
             let ex = exact(x);
             let ey = exact(y);
-            assert!(relative(x.times_f64(z), &Float::with_val(300, &ex * z)) <= fp);
-            assert!(relative(x.times(y), &Float::with_val(300, &ex * &ey)) <= dw);
-            assert!(relative(x.divided_by(y), &Float::with_val(300, &ex / &ey)) <= div);
+            assert!(relative(x.times_f64::<false>(z), &Float::with_val(300, &ex * z)) <= fp);
+            assert!(relative(x.times::<false>(y), &Float::with_val(300, &ex * &ey)) <= dw);
+            assert!(relative(x.divided_by::<false>(y), &Float::with_val(300, &ex / &ey)) <= div);
             assert!(relative(x.plus(y), &Float::with_val(300, &ex + &ey)) <= add);
-            assert!(relative(x.square_root(), &Float::with_val(300, ex.sqrt_ref())) <= sqrt);
+            assert!(
+                relative(
+                    x.square_root::<false>(),
+                    &Float::with_val(300, ex.sqrt_ref())
+                ) <= sqrt
+            );
         }
     }
 }
