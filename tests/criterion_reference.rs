@@ -5,7 +5,7 @@
 
 use dtcheck::criterion::{
     encloses, round_to_f64, ulp_error, ulp_error_f64, Arithmetic, Bound, Evaluator, Mpfr, Params,
-    Precision, RawParams, Value,
+    Precision, RawParams, Scaled, Value, Workspace,
 };
 
 /// The eight parameters in the order of the note.

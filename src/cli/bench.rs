@@ -10,8 +10,8 @@
 
 use super::{progress, CliError, Format};
 use dtcheck::criterion::{
-    relative_error, round_to_f64, ulp_error, Arith, Arithmetic, CorrectWorkspace, DoubleDouble,
-    Interval, Mpfr, Naive, Params, Precision, Sampler, Scaled, Value, Workspace,
+    dt_batch_f64, relative_error, round_to_f64, ulp_error, Arith, Arithmetic, CorrectWorkspace,
+    DoubleDouble, Interval, Mpfr, Naive, Params, Precision, Sampler, Scaled, Value, Workspace,
 };
 use indicatif::ProgressBar;
 use std::hint::black_box;
@@ -215,12 +215,21 @@ fn measure(arithmetic: Arithmetic, sample: &[Params], reference: &[Mpfr]) -> Row
             )
         }
         Arithmetic::F64 => {
-            let (ns, _, out) = generic_kernel::<Scaled<f64>>((), sample);
-            (
-                ns,
-                out.into_iter().map(|x| Value::F64(x.0)).collect(),
-                String::new(),
-            )
+            let mut out = vec![0.0; sample.len()];
+            let (ns, done) = time_chunks(sample, |chunk, offset| {
+                dt_batch_f64(black_box(chunk), &mut out[offset..offset + chunk.len()]);
+            });
+            out.truncate(done);
+            let (scalar_ns, _, scalar) = generic_kernel::<Scaled<f64>>((), sample);
+            let worst = scalar
+                .iter()
+                .zip(reference)
+                .map(|(x, exact)| ulp_error(&Value::F64(x.0), exact))
+                .fold(0.0, f64::max);
+            let note = format!(
+                "batch kernel dt_batch_f64; the per-point Scaled<f64> path: {scalar_ns:.1} ns, max {worst:.3} ulp"
+            );
+            (ns, out.into_iter().map(Value::F64).collect(), note)
         }
         Arithmetic::DoubleDouble => {
             let (ns, _, out) = generic_kernel::<DoubleDouble>((), sample);

@@ -118,7 +118,7 @@ impl<T: Arith> Workspace<T> {
     }
 
     /// Evaluates Δt only (the batch kernel), or `None` when σν = 0.
-    #[inline]
+    #[inline(always)]
     pub fn dt(&mut self, params: &Params) -> Option<T> {
         let s = self.evaluate_scaled(params)?;
         let mut dt = self.dt.clone();
@@ -128,7 +128,7 @@ impl<T: Arith> Workspace<T> {
 
     /// Evaluates Δt into `out` without allocating; returns false when σν = 0
     /// (and leaves `out` unchanged).
-    #[inline]
+    #[inline(always)]
     pub fn dt_into(&mut self, params: &Params, out: &mut T) -> bool {
         match self.evaluate_scaled(params) {
             Some(s) => {

@@ -39,6 +39,6 @@ pub use bound::{bound, Bound, Limit, Regime, Workspace};
 pub use correct::{correct_dt, CorrectWorkspace, ZivStats, FAST_PATH_ERROR};
 pub use dd::{DoubleDouble, DD_OP_BOUNDS};
 pub use mpfr::{Interval, Mpfr, Precision, PrecisionError, MAX_PRECISION, MIN_PRECISION};
-pub use native::{Naive, Scaled};
+pub use native::{dt_batch_f64, Naive, Scaled};
 pub use params::{ParamError, ParamName, Params, RawParams};
 pub use sample::Sampler;
