@@ -55,6 +55,12 @@ fn check_robust(p: &Params) -> f64 {
         "f64 {f64_stable:e} vs exact {exact} ({} ulp)",
         ulp_error_f64(f64_stable, &exact)
     );
+    // The portable path (integer mantissa products), whatever the CPU.
+    let portable = Workspace::<Scaled<f64>>::new(()).dt(p).unwrap().0;
+    assert!(
+        ulp_error_f64(portable, &exact) <= 2.0,
+        "Scaled<f64> {portable:e} vs {exact}"
+    );
     assert_eq!(
         dt("correct", p).to_f64(),
         rounded,
