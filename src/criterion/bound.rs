@@ -189,7 +189,12 @@ impl<T: Arith> Workspace<T> {
         let (cc, ec) = split(p.c());
         let (h, eh) = split(p.h());
         let (sigma, esigma) = split(p.sigma());
-        let (nu, enu) = split(f64::from(p.nu()));
+        // ν ∈ {1, 2} here: mantissa 1, exponent 0 or 1.
+        let (nu, enu) = if T::TRACKS_EXPONENTS {
+            (1.0, i64::from(p.nu() == 2))
+        } else {
+            (f64::from(p.nu()), 0)
+        };
         let (eta, eeta) = split(p.eta());
         let (rho, erho) = split(p.rho());
 

@@ -211,9 +211,9 @@ impl Arith for ScaledFused {
 
     #[inline(always)]
     fn set_ratio(&mut self, factors: &[f64], divisor: f64) {
-        let mut p = factors[0];
-        let mut err = 0.0;
-        for &f in &factors[1..] {
+        let mut p = factors[0] * factors[1];
+        let mut err = factors[0].mul_add(factors[1], -p);
+        for &f in &factors[2..] {
             let q = p * f;
             // err·f + (p·f − q): the running error, then this step's exact one.
             err = err.mul_add(f, p.mul_add(f, -q));
