@@ -72,9 +72,17 @@ impl DoubleDouble {
         self.hi
     }
 
-    /// JMP Algorithm 7 (DWTimesFP1): relative error ≤ 1.5u² + 4u³.
+    /// JMP Algorithm 7 (DWTimesFP1): relative error ≤ 1.5u² + 4u³; with
+    /// FMA, Algorithm 9.
     #[inline(always)]
     fn times_f64<const FUSED: bool>(self, y: f64) -> DoubleDouble {
+        if FUSED {
+            // JMP Algorithm 9 (DWTimesFP3): relative error ≤ 2u².
+            let (ch, cl1) = two_prod::<FUSED>(self.hi, y);
+            let cl3 = self.lo.mul_add(y, cl1);
+            let (hi, lo) = fast_two_sum(ch, cl3);
+            return DoubleDouble { hi, lo };
+        }
         let (ch, cl1) = two_prod::<FUSED>(self.hi, y);
         let cl2 = self.lo * y;
         let (th, tl1) = fast_two_sum(ch, cl2);
@@ -83,9 +91,20 @@ impl DoubleDouble {
         DoubleDouble { hi, lo }
     }
 
-    /// JMP Algorithm 10 (DWTimesDW1, no FMA): relative error ≤ 7u².
+    /// JMP Algorithm 10 (DWTimesDW1, no FMA): relative error ≤ 7u²; with
+    /// FMA, Algorithm 12.
     #[inline(always)]
     fn times<const FUSED: bool>(self, y: DoubleDouble) -> DoubleDouble {
+        if FUSED {
+            // JMP Algorithm 12 (DWTimesDW3): relative error ≤ 5u².
+            let (ch, cl1) = two_prod::<FUSED>(self.hi, y.hi);
+            let tl0 = self.lo * y.lo;
+            let tl1 = self.hi.mul_add(y.lo, tl0);
+            let cl2 = self.lo.mul_add(y.hi, tl1);
+            let cl3 = cl1 + cl2;
+            let (hi, lo) = fast_two_sum(ch, cl3);
+            return DoubleDouble { hi, lo };
+        }
         let (ch, cl1) = two_prod::<FUSED>(self.hi, y.hi);
         let tl = self.hi * y.lo;
         let tl2 = self.lo * y.hi;
@@ -281,6 +300,13 @@ mod tests {
                     &Float::with_val(300, ex.sqrt_ref())
                 ) <= sqrt
             );
+            // The fused variants (libm's exact fma stands in for the
+            // instruction here).
+            assert!(relative(x.times_f64::<true>(z), &Float::with_val(300, &ex * z)) <= fp);
+            assert!(relative(x.times::<true>(y), &Float::with_val(300, &ex * &ey)) <= dw);
+            assert!(relative(x.divided_by::<true>(y), &Float::with_val(300, &ex / &ey)) <= div);
+            let root = Float::with_val(300, ex.sqrt_ref());
+            assert!(relative(x.square_root::<true>(), &root) <= sqrt);
         }
     }
 }
