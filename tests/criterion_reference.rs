@@ -5,7 +5,7 @@
 
 use dtcheck::criterion::{
     encloses, round_to_f64, ulp_error, ulp_error_f64, Arithmetic, Bound, Evaluator, Mpfr, Params,
-    Precision, RawParams, Value,
+    Precision, RawParams, Scaled, Value, Workspace,
 };
 
 /// The eight parameters in the order of the note.
@@ -54,6 +54,12 @@ fn check_robust(p: &Params) -> f64 {
         ulp_error_f64(f64_stable, &exact) <= 2.0,
         "f64 {f64_stable:e} vs exact {exact} ({} ulp)",
         ulp_error_f64(f64_stable, &exact)
+    );
+    // The portable path (integer mantissa products), whatever the CPU.
+    let portable = Workspace::<Scaled<f64>>::new(()).dt(p).unwrap().0;
+    assert!(
+        ulp_error_f64(portable, &exact) <= 2.0,
+        "Scaled<f64> {portable:e} vs {exact}"
     );
     assert_eq!(
         dt("correct", p).to_f64(),

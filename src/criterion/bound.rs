@@ -118,7 +118,7 @@ impl<T: Arith> Workspace<T> {
     }
 
     /// Evaluates Δt only (the batch kernel), or `None` when σν = 0.
-    #[inline]
+    #[inline(always)]
     pub fn dt(&mut self, params: &Params) -> Option<T> {
         let s = self.evaluate_scaled(params)?;
         let mut dt = self.dt.clone();
@@ -128,7 +128,7 @@ impl<T: Arith> Workspace<T> {
 
     /// Evaluates Δt into `out` without allocating; returns false when σν = 0
     /// (and leaves `out` unchanged).
-    #[inline]
+    #[inline(always)]
     pub fn dt_into(&mut self, params: &Params, out: &mut T) -> bool {
         match self.evaluate_scaled(params) {
             Some(s) => {
@@ -189,7 +189,12 @@ impl<T: Arith> Workspace<T> {
         let (cc, ec) = split(p.c());
         let (h, eh) = split(p.h());
         let (sigma, esigma) = split(p.sigma());
-        let (nu, enu) = split(f64::from(p.nu()));
+        // ν ∈ {1, 2} here: mantissa 1, exponent 0 or 1.
+        let (nu, enu) = if T::TRACKS_EXPONENTS {
+            (1.0, i64::from(p.nu() == 2))
+        } else {
+            (f64::from(p.nu()), 0)
+        };
         let (eta, eeta) = split(p.eta());
         let (rho, erho) = split(p.rho());
 
