@@ -8,4 +8,5 @@ pub mod check;
 pub mod criterion;
 pub mod mutate;
 pub mod render;
+pub mod report;
 pub mod syntax;

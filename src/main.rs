@@ -18,6 +18,9 @@ struct Cli {
 enum Command {
     /// Certify every step of a derivation (default: the note, built in).
     Verify(cli::verify::VerifyArgs),
+    /// Write the HTML report: the certified note, its limits, the
+    /// speed/accuracy trade and the figures (default: reports/out/).
+    Report(cli::report::ReportArgs),
     /// Mutate the derivation and report how many mutants the checker catches.
     Mutate(cli::mutate::MutateArgs),
     /// Evaluate the time-step bound (1.9) for one parameter set or a CSV file.
@@ -40,6 +43,14 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Verify(args) => return cli::verify::run(&args),
         Command::Mutate(args) => return cli::mutate::run(&args),
+        Command::Report(args) => match cli::report::run(args) {
+            Ok(true) => Ok(()),
+            Ok(false) => {
+                eprintln!("dtcheck: the report was written, but not everything is certified");
+                return ExitCode::from(1);
+            }
+            Err(e) => Err(e),
+        },
         Command::Eval(args) => cli::eval::run(args),
         Command::Bench(args) => cli::bench::run(args),
         Command::Limits(args) => cli::limits::run(args),

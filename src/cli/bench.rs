@@ -37,15 +37,15 @@ pub struct BenchArgs {
 
 /// One line of the result.
 #[derive(Debug, serde::Serialize)]
-struct Row {
-    arith: String,
-    ns_per_eval: f64,
-    max_ulp: Option<f64>,
-    mean_ulp: Option<f64>,
-    failures: u64,
-    mismatches: u64,
-    points: usize,
-    note: String,
+pub(crate) struct Row {
+    pub(crate) arith: String,
+    pub(crate) ns_per_eval: f64,
+    pub(crate) max_ulp: Option<f64>,
+    pub(crate) mean_ulp: Option<f64>,
+    pub(crate) failures: u64,
+    pub(crate) mismatches: u64,
+    pub(crate) points: usize,
+    pub(crate) note: String,
 }
 
 const CHUNK: usize = 512;
@@ -63,9 +63,40 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
     let reference_precision =
         Precision::new(args.reference_bits).map_err(|e| CliError::usage(e.to_string(), None))?;
     let n = args.points.max(CHUNK);
+    let (rows, sample, reference) = measure_all(n, args.seed, reference_precision, true);
 
-    let bar = progress(n as u64, "sampling");
-    let (sample, reference) = build_sample(n, args.seed, reference_precision, &bar);
+    let mut out = std::io::stdout().lock();
+    let written = match args.format {
+        Format::Json => writeln!(
+            out,
+            "{}",
+            serde_json::to_string_pretty(&rows).expect("rows serialize")
+        ),
+        Format::Text => write_table(&mut out, &rows, n, args.seed, args.reference_bits)
+            .and_then(|()| write_coverage(&mut out, &sample, &reference)),
+    };
+    written.map_err(|source| CliError::Io {
+        action: "write",
+        path: "<stdout>".into(),
+        source,
+    })
+}
+
+/// Every arithmetic on one seeded sample of `n` points against a reference
+/// at `reference_precision`: the rows, the sample and its reference. Shared
+/// by `dtcheck bench` and the report (which runs a shorter sample).
+pub(crate) fn measure_all(
+    n: usize,
+    seed: u64,
+    reference_precision: Precision,
+    show_progress: bool,
+) -> (Vec<Row>, Vec<Params>, Vec<Mpfr>) {
+    let bar = if show_progress {
+        progress(n as u64, "sampling")
+    } else {
+        ProgressBar::hidden()
+    };
+    let (sample, reference) = build_sample(n, seed, reference_precision, &bar);
     bar.finish_and_clear();
 
     let p = |bits| Precision::new(bits).expect("fixed precisions are in range");
@@ -84,7 +115,11 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
         Arithmetic::Interval(p(53)),
         Arithmetic::Interval(p(128)),
     ];
-    let bar = progress(arithmetics.len() as u64 + 1, "benchmarking");
+    let bar = if show_progress {
+        progress(arithmetics.len() as u64 + 1, "benchmarking")
+    } else {
+        ProgressBar::hidden()
+    };
     let mut rows = Vec::new();
     for arithmetic in arithmetics {
         rows.push(measure(arithmetic, &sample, &reference));
@@ -92,22 +127,7 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
     }
     rows.push(measure_straightforward_rug(&sample, &reference));
     bar.finish_and_clear();
-
-    let mut out = std::io::stdout().lock();
-    let written = match args.format {
-        Format::Json => writeln!(
-            out,
-            "{}",
-            serde_json::to_string_pretty(&rows).expect("rows serialize")
-        ),
-        Format::Text => write_table(&mut out, &rows, n, args.seed, args.reference_bits)
-            .and_then(|()| write_coverage(&mut out, &sample, &reference)),
-    };
-    written.map_err(|source| CliError::Io {
-        action: "write",
-        path: "<stdout>".into(),
-        source,
-    })
+    (rows, sample, reference)
 }
 
 /// What the sample spans: how many results are subnormal, inviscid, and

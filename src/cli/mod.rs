@@ -6,6 +6,7 @@ pub mod bench;
 pub mod eval;
 pub mod limits;
 pub mod mutate;
+pub mod report;
 pub mod verify;
 
 use indicatif::{ProgressBar, ProgressStyle};

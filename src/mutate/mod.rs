@@ -80,9 +80,31 @@ pub fn mutate(derivation: &Derivation, options: &MutateOptions) -> MutationRepor
     let mut survivors = Vec::new();
     let mut caught_details = Vec::new();
 
-    for m in &mutants {
+    // Checking the mutants is the whole cost and each is independent: use
+    // every core, then tally in order so the result does not depend on it.
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .clamp(1, 8);
+    let reports: Vec<crate::check::Report> = std::thread::scope(|scope| {
+        let chunk = mutants.len().div_ceil(threads).max(1);
+        let handles: Vec<_> = mutants
+            .chunks(chunk)
+            .map(|part| {
+                scope.spawn(move || {
+                    part.iter()
+                        .map(|m| check(&m.apply(derivation), &options.check))
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().expect("a mutant check panicked"))
+            .collect()
+    });
+
+    for (m, report) in mutants.iter().zip(reports) {
         let original = &derivation.steps[m.step];
-        let report = check(&m.apply(derivation), &options.check);
         let caught_at = classify::catches(&baseline, &report);
         let equivalent = classify::equivalence(&mut setup, &original.relation, &m.relation);
         let op_index = Operator::ALL

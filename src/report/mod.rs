@@ -146,12 +146,7 @@ pub fn render(
     let names: HashMap<String, String> = derivation
         .symbols
         .iter()
-        .map(|s| {
-            (
-                s.name.value.clone(),
-                crate::check::setup::display_name(s),
-            )
-        })
+        .map(|s| (s.name.value.clone(), crate::check::setup::display_name(s)))
         .collect();
     let math = MathMl::new(&names);
     let views: Vec<StepView> = derivation
@@ -188,12 +183,39 @@ pub fn render(
         ]),
     );
     context.insert("all_certified", &page.verify.all_certified());
+    context.insert("trade_rows", &trade_rows(&page.trade));
+    if let Some(m) = &page.mutation {
+        context.insert("mutation_score", &format!("{:.1} %", 100.0 * m.score));
+    }
     context.insert("style", &templates.style);
     let mut tera = tera::Tera::new();
     tera.add_raw_template("index.html", &templates.index)
         .map_err(|e| RenderError::Template(error_chain(&e)))?;
     tera.render("index.html", &context)
         .map_err(|e| RenderError::Template(error_chain(&e)))
+}
+
+/// The trade table with numbers formatted for people.
+fn trade_rows(rows: &[TradeRow]) -> Vec<HashMap<&'static str, String>> {
+    let ulp = |x: Option<f64>| match x {
+        None => "–".to_string(),
+        Some(v) if v == 0.0 => "0".to_string(),
+        Some(v) if v >= 1e4 => format!("{v:.2e}"),
+        Some(v) => format!("{v:.3}"),
+    };
+    rows.iter()
+        .map(|r| {
+            HashMap::from([
+                ("arith", r.arith.clone()),
+                ("ns", format!("{:.1}", r.ns_per_eval)),
+                ("max_ulp", ulp(r.max_ulp)),
+                ("mean_ulp", ulp(r.mean_ulp)),
+                ("failures", r.failures.to_string()),
+                ("points", r.points.to_string()),
+                ("note", r.note.clone()),
+            ])
+        })
+        .collect()
 }
 
 fn error_chain(e: &dyn std::error::Error) -> String {

@@ -1,0 +1,254 @@
+//! `dtcheck report`: certify the note, run the mutation self-test and a short
+//! speed/accuracy sample, draw the figures, and write `index.html`,
+//! `report.json` and `figures/` into one directory.
+//!
+//! The directory is replaced atomically: everything is written into a fresh
+//! sibling directory first, and only when all of it is written is the old
+//! report swapped out. A run that fails at any point leaves the previous
+//! report as it was and says why.
+
+use super::bench::measure_all;
+use super::verify::read_source;
+use super::{progress, CliError};
+use dtcheck::check::{check, Options};
+use dtcheck::criterion::Precision;
+use dtcheck::mutate::{mutate, MutateOptions};
+use dtcheck::render::render_diagnostics;
+use dtcheck::report::{render, FigureRef, Page, Settings, Templates, Timing, TradeRow};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Arguments of `dtcheck report`.
+#[derive(Debug, clap::Args)]
+pub struct ReportArgs {
+    /// Directory to write `index.html`, `report.json` and `figures/` into
+    /// (replaced as a whole when the run succeeds).
+    #[arg(long, default_value = "reports/out")]
+    pub out: PathBuf,
+    /// Use the templates `index.html` and `style.css` from this directory
+    /// instead of the built-in ones (copy `reports/templates/` to start).
+    #[arg(long, value_name = "DIR")]
+    pub templates: Option<PathBuf>,
+    /// Derivation file (default: the note, built in).
+    #[arg(long, value_name = "FILE")]
+    pub derivation: Option<PathBuf>,
+    /// Points of the speed/accuracy sample (`dtcheck bench` uses 100000).
+    #[arg(long, default_value_t = 4096, value_parser = clap::value_parser!(u64).range(512..=1_000_000))]
+    pub bench_points: u64,
+    /// Mutants of the self-test.
+    #[arg(long, default_value_t = 400, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    pub mutants: u64,
+    /// Seed of the numeric cross-check and of the speed/accuracy sample.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+/// What the run produced, before anything is written.
+struct Output {
+    files: Vec<(PathBuf, Vec<u8>)>,
+    certified: bool,
+}
+
+/// Runs `dtcheck report`. Returns whether everything was certified.
+pub fn run(args: ReportArgs) -> Result<bool, CliError> {
+    let output = build(&args)?;
+    write_atomically(&args.out, &output.files)?;
+    if std::io::stderr().is_terminal() || std::env::var_os("CI").is_none() {
+        eprintln!(
+            "dtcheck: wrote {} ({} files)",
+            args.out.join("index.html").display(),
+            output.files.len()
+        );
+    }
+    Ok(output.certified)
+}
+
+fn timed<T>(timings: &mut Vec<Timing>, part: &str, f: impl FnOnce() -> T) -> T {
+    let start = Instant::now();
+    let value = f();
+    timings.push(Timing {
+        part: part.to_string(),
+        ms: start.elapsed().as_secs_f64() * 1e3,
+    });
+    value
+}
+
+fn read_templates(dir: &Option<PathBuf>) -> Result<Templates, CliError> {
+    let Some(dir) = dir else {
+        return Ok(Templates::default());
+    };
+    let read = |name: &str| {
+        let path = dir.join(name);
+        std::fs::read_to_string(&path).map_err(|source| CliError::Io {
+            action: "read the template",
+            path,
+            source,
+        })
+    };
+    Ok(Templates {
+        index: read("index.html")?,
+        style: read("style.css")?,
+    })
+}
+
+fn build(args: &ReportArgs) -> Result<Output, CliError> {
+    let started = Instant::now();
+    let mut timings = Vec::new();
+    let templates = read_templates(&args.templates)?;
+    let (name, source) = read_source(&args.derivation).map_err(|message| CliError::BadInput {
+        path: args
+            .derivation
+            .as_ref()
+            .map_or_else(|| "<built-in note>".into(), |p| p.display().to_string()),
+        message,
+    })?;
+    let derivation = dtcheck::syntax::parse(&source).map_err(|diags| CliError::BadInput {
+        path: name.clone(),
+        message: format!(
+            "the derivation does not parse:\n{}",
+            render_diagnostics(&name, &source, &diags, false)
+        ),
+    })?;
+    let bar = progress(4, "report");
+    let options = Options {
+        seed: args.seed,
+        ..Options::default()
+    };
+    let mutate_options = MutateOptions {
+        max_mutants: args.mutants as usize,
+        ..MutateOptions::default()
+    };
+    // The mutation self-test is the slowest part; it runs beside the rest.
+    let (verify, mutation, trade, mutation_ms) = std::thread::scope(|scope| {
+        let mutation = scope.spawn(|| {
+            let start = Instant::now();
+            let m = mutate(&derivation, &mutate_options);
+            (m, start.elapsed().as_secs_f64() * 1e3)
+        });
+        let verify = timed(&mut timings, "verify (all layers)", || {
+            check(&derivation, &options)
+        });
+        bar.inc(1);
+        let reference = Precision::new(2048).expect("2048 bits is in range");
+        let (rows, _, _) = timed(&mut timings, "speed/accuracy sample", || {
+            measure_all(args.bench_points as usize, args.seed, reference, false)
+        });
+        bar.inc(1);
+        let trade: Vec<TradeRow> = rows
+            .into_iter()
+            .map(|r| TradeRow {
+                arith: r.arith,
+                ns_per_eval: r.ns_per_eval,
+                max_ulp: r.max_ulp,
+                mean_ulp: r.mean_ulp,
+                failures: r.failures,
+                points: r.points,
+                note: r.note,
+            })
+            .collect();
+        let (m, ms) = mutation.join().expect("the mutation self-test panicked");
+        (verify, m, trade, ms)
+    });
+    timings.push(Timing {
+        part: format!(
+            "mutation self-test ({} mutants, beside the above)",
+            mutation.mutants
+        ),
+        ms: mutation_ms,
+    });
+    bar.inc(1);
+    let figures: Vec<FigureRef> = Vec::new();
+    let files_figures: Vec<(PathBuf, Vec<u8>)> = Vec::new();
+    bar.inc(1);
+    let certified = verify.all_certified();
+    let mut page = Page {
+        verify,
+        mutation: Some(mutation),
+        trade,
+        figures,
+        settings: Settings {
+            version: env!("CARGO_PKG_VERSION").to_string(),
+            derivation: name,
+            check_precision: options.precision,
+            check_points: options.points,
+            check_seed: options.seed,
+            mutants: args.mutants as usize,
+            bench_points: args.bench_points as usize,
+            bench_seed: args.seed,
+            reference_bits: 2048,
+        },
+        timings,
+    };
+    page.timings.push(Timing {
+        part: "total before rendering".into(),
+        ms: started.elapsed().as_secs_f64() * 1e3,
+    });
+    let html = render(&page, &derivation, &templates).map_err(|e| CliError::BadInput {
+        path: args.templates.as_ref().map_or_else(
+            || "<built-in templates>".into(),
+            |p| p.display().to_string(),
+        ),
+        message: e.to_string(),
+    })?;
+    let json = serde_json::to_vec_pretty(&page).expect("the page serializes");
+    bar.finish_and_clear();
+    let mut files = vec![
+        (PathBuf::from("index.html"), html.into_bytes()),
+        (PathBuf::from("report.json"), json),
+    ];
+    files.extend(files_figures);
+    Ok(Output { files, certified })
+}
+
+/// Write `files` (paths relative to `out`) so that `out` is either the old
+/// report or the complete new one, never a mixture.
+fn write_atomically(out: &Path, files: &[(PathBuf, Vec<u8>)]) -> Result<(), CliError> {
+    let parent = match out.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let stem = out
+        .file_name()
+        .map_or_else(|| "report".into(), |n| n.to_string_lossy().into_owned());
+    let io = |action: &'static str, path: &Path| {
+        let path = path.to_path_buf();
+        move |source| CliError::Io {
+            action,
+            path,
+            source,
+        }
+    };
+    std::fs::create_dir_all(&parent).map_err(io("create the directory", &parent))?;
+    let staging = parent.join(format!(".{stem}.new-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&staging);
+    std::fs::create_dir(&staging).map_err(io("create the directory", &staging))?;
+    let written = (|| {
+        for (rel, bytes) in files {
+            let path = staging.join(rel);
+            if let Some(dir) = path.parent() {
+                std::fs::create_dir_all(dir).map_err(io("create the directory", dir))?;
+            }
+            std::fs::write(&path, bytes).map_err(io("write", &path))?;
+        }
+        let old = parent.join(format!(".{stem}.old-{}", std::process::id()));
+        if out.exists() {
+            std::fs::rename(out, &old).map_err(io("move aside", out))?;
+        }
+        if let Err(source) = std::fs::rename(&staging, out) {
+            // Put the previous report back before giving up.
+            let _ = std::fs::rename(&old, out);
+            return Err(CliError::Io {
+                action: "replace",
+                path: out.to_path_buf(),
+                source,
+            });
+        }
+        let _ = std::fs::remove_dir_all(&old);
+        Ok(())
+    })();
+    if written.is_err() {
+        let _ = std::fs::remove_dir_all(&staging);
+    }
+    written
+}
