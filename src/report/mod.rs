@@ -199,7 +199,7 @@ pub fn render(
 fn trade_rows(rows: &[TradeRow]) -> Vec<HashMap<&'static str, String>> {
     let ulp = |x: Option<f64>| match x {
         None => "–".to_string(),
-        Some(v) if v == 0.0 => "0".to_string(),
+        Some(0.0) => "0".to_string(),
         Some(v) if v >= 1e4 => format!("{v:.2e}"),
         Some(v) => format!("{v:.3}"),
     };
