@@ -37,6 +37,9 @@ pub struct Options {
     pub numeric: bool,
     /// Whether to compute the declared limits.
     pub limits: bool,
+    /// Whether to search steps that are not certified for a refuting point
+    /// (off when only the verdicts matter, as in the mutation self-test).
+    pub counterexamples: bool,
 }
 
 impl Default for Options {
@@ -48,6 +51,7 @@ impl Default for Options {
             findings: true,
             numeric: true,
             limits: true,
+            counterexamples: true,
         }
     }
 }
@@ -55,6 +59,7 @@ impl Default for Options {
 /// Check a whole derivation.
 pub fn check(derivation: &Derivation, options: &Options) -> Report {
     let mut setup = Setup::new(derivation);
+    setup.search_counterexamples = options.counterexamples;
     let outcomes: Vec<step::Outcome> = derivation
         .steps
         .iter()

@@ -44,6 +44,9 @@ impl Default for MutateOptions {
                 numeric: false,
                 findings: false,
                 limits: false,
+                // A mutant is caught when a verdict falls; where it fell to
+                // (refuted or unproved) does not change the score.
+                counterexamples: false,
                 ..Options::default()
             },
         }
