@@ -7,12 +7,12 @@
 //! establish. Symbols may be overridden by rational functions, which is how
 //! substitution works.
 
-use super::context::{Context, RatFun, TooLarge};
+use super::context::{Context, RatFun, TooLarge, VarKind};
 use super::poly::{Poly, Var};
 use super::sign::SignSet;
 use crate::syntax::ast::{Expr, ExprKind, Func};
 use crate::syntax::span::Span;
-use std::collections::HashMap;
+use std::collections::{BTreeSet, HashMap};
 
 /// What a side condition requires.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -71,6 +71,10 @@ pub struct Lowerer<'a> {
     symbols: &'a HashMap<String, Var>,
     overrides: HashMap<String, RatFun>,
     conditions: Vec<Condition>,
+    /// Symbols whose declared sign may have shaped the result: those inside
+    /// an `abs` or `sqrt`, whose canonical form takes out factors of known
+    /// sign. Everything else is lowered the same whatever the signs.
+    sign_sensitive: BTreeSet<Var>,
 }
 
 impl<'a> Lowerer<'a> {
@@ -81,6 +85,7 @@ impl<'a> Lowerer<'a> {
             symbols,
             overrides: HashMap::new(),
             conditions: Vec::new(),
+            sign_sensitive: BTreeSet::new(),
         }
     }
 
@@ -97,6 +102,26 @@ impl<'a> Lowerer<'a> {
     /// The side conditions met so far.
     pub fn take_conditions(&mut self) -> Vec<Condition> {
         std::mem::take(&mut self.conditions)
+    }
+
+    /// The symbols whose signs shaped what was lowered so far (see
+    /// [`Lowerer`]'s field of that name).
+    pub fn take_sign_sensitive(&mut self) -> BTreeSet<Var> {
+        std::mem::take(&mut self.sign_sensitive)
+    }
+
+    fn note_sensitive(&mut self, r: &RatFun) {
+        let mut stack: Vec<Var> = r.num.vars();
+        stack.extend(r.den.vars());
+        while let Some(v) = stack.pop() {
+            match self.cx.kind(v) {
+                VarKind::Symbol { .. } => {
+                    self.sign_sensitive.insert(v);
+                }
+                VarKind::Sqrt { radicand } => stack.extend(radicand.vars()),
+                VarKind::Abs { inner } => stack.extend(inner.vars()),
+            }
+        }
     }
 
     fn require(&mut self, requirement: Requirement, e: &Expr, value: &RatFun) {
@@ -166,6 +191,7 @@ impl<'a> Lowerer<'a> {
             }
             ExprKind::Call(func, a) => {
                 let av = self.lower(a)?;
+                self.note_sensitive(&av);
                 match func.value {
                     Func::Abs => self.cx.abs(&av).map_err(too_large)?,
                     Func::Sqrt => {

@@ -19,7 +19,14 @@ use crate::syntax::ast::{Derivation, Justification, SignClass};
 use std::collections::HashSet;
 
 /// Conditions the derivation uses but its stated domains do not give.
-pub fn unstated_conditions(derivation: &Derivation, steps: &[Outcome]) -> Vec<Finding> {
+///
+/// `base` is the setup the steps were checked in: its lowered relations are
+/// reused where no weakened sign could have shaped them.
+pub fn unstated_conditions(
+    base: &Setup<'_>,
+    derivation: &Derivation,
+    steps: &[Outcome],
+) -> Vec<Finding> {
     let mut out = Vec::new();
     for decl in &derivation.symbols {
         let Some(stated) = &decl.stated else { continue };
@@ -27,11 +34,12 @@ pub fn unstated_conditions(derivation: &Derivation, steps: &[Outcome]) -> Vec<Fi
         if stated.value.sign == assumed.sign {
             continue;
         }
-        let mut setup = Setup::new(derivation);
+        let mut setup = base.clone();
         setup.search_counterexamples = false;
         let var = setup.vars[&decl.name.value];
         let weak = SignSet::of_class(stated.value.sign);
         setup.cx.set_symbol_sign(var, weak);
+        setup.forget_sign_sensitive(var);
         let mut needing = Vec::new();
         let mut reasons = Vec::new();
         for (s, report) in derivation.steps.iter().zip(steps) {

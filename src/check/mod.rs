@@ -65,26 +65,17 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
         .iter()
         .map(|s| step::check_step(&mut setup, s))
         .collect();
-    // The unstated-condition search and the limits are independent of the
-    // numeric cross-check: run them on the second core.
+    // The unstated-condition search is independent of the numeric
+    // cross-check and the limits: run it on the second core.
+    let base = setup.clone();
     let (limits, unstated, numerics) = std::thread::scope(|scope| {
         let side = scope.spawn(|| {
-            let mut own = Setup::new(derivation);
-            let limits: Vec<LimitReport> = if options.limits {
-                derivation
-                    .limits
-                    .iter()
-                    .map(|l| limits::check_limit(&mut own, l, options))
-                    .collect()
+            let base = base;
+            if options.findings {
+                findings::unstated_conditions(&base, derivation, &outcomes)
             } else {
                 Vec::new()
-            };
-            let unstated = if options.findings {
-                findings::unstated_conditions(derivation, &outcomes)
-            } else {
-                Vec::new()
-            };
-            (limits, unstated)
+            }
         });
         let numerics: Vec<Option<NumericReport>> = derivation
             .steps
@@ -97,7 +88,17 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
                     .flatten()
             })
             .collect();
-        let (limits, unstated) = side.join().unwrap_or_default();
+        let mut own = setup.clone();
+        let limits: Vec<LimitReport> = if options.limits {
+            derivation
+                .limits
+                .iter()
+                .map(|l| limits::check_limit(&mut own, l, options))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let unstated = side.join().unwrap_or_default();
         (limits, unstated, numerics)
     });
     let mut steps = Vec::with_capacity(derivation.steps.len());

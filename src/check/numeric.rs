@@ -24,6 +24,10 @@ use std::collections::HashMap;
 
 use super::setup::Setup;
 
+/// Precision of the magnitudes: they only scale the tolerance, which has
+/// 2⁴⁰ of headroom, so a few bits suffice and keep the cost down.
+const MAG: u32 = 24;
+
 /// A value and an upper bound of the magnitudes it was computed from.
 #[derive(Clone, Debug)]
 struct Num {
@@ -35,7 +39,7 @@ type Env = HashMap<String, Float>;
 
 fn eval(e: &Expr, env: &Env, prec: u32) -> Option<Num> {
     let num = |v: Float| {
-        let m = Float::with_val(prec, v.abs_ref());
+        let m = Float::with_val(MAG, v.abs_ref());
         Num {
             value: v,
             magnitude: m,
@@ -60,14 +64,14 @@ fn eval(e: &Expr, env: &Env, prec: u32) -> Option<Num> {
             };
             Num {
                 value,
-                magnitude: Float::with_val(prec, &a.magnitude + &b.magnitude),
+                magnitude: Float::with_val(MAG, &a.magnitude + &b.magnitude),
             }
         }
         ExprKind::Mul(a, b) => {
             let (a, b) = (eval(a, env, prec)?, eval(b, env, prec)?);
             Num {
                 value: Float::with_val(prec, &a.value * &b.value),
-                magnitude: Float::with_val(prec, &a.magnitude * &b.magnitude),
+                magnitude: Float::with_val(MAG, &a.magnitude * &b.magnitude),
             }
         }
         ExprKind::Div(a, b) => {
@@ -75,10 +79,10 @@ fn eval(e: &Expr, env: &Env, prec: u32) -> Option<Num> {
             if b.value.is_zero() {
                 return None;
             }
-            let babs = Float::with_val(prec, b.value.abs_ref());
+            let babs = Float::with_val(MAG, b.value.abs_ref());
             Num {
                 value: Float::with_val(prec, &a.value / &b.value),
-                magnitude: Float::with_val(prec, &a.magnitude / &babs),
+                magnitude: Float::with_val(MAG, &a.magnitude / &babs),
             }
         }
         ExprKind::Pow(a, n) => {
@@ -90,13 +94,13 @@ fn eval(e: &Expr, env: &Env, prec: u32) -> Option<Num> {
             if n == 2 {
                 return Some(Num {
                     value: Float::with_val(prec, a.value.square_ref()),
-                    magnitude: Float::with_val(prec, a.magnitude.square_ref()),
+                    magnitude: Float::with_val(MAG, a.magnitude.square_ref()),
                 });
             }
             let magnitude = if n >= 0 {
-                Float::with_val(prec, (&a.magnitude).pow(n))
+                Float::with_val(MAG, (&a.magnitude).pow(n))
             } else {
-                Float::with_val(prec, a.value.abs_ref()).pow(n)
+                Float::with_val(MAG, a.value.abs_ref()).pow(n)
             };
             Num {
                 value: Float::with_val(prec, (&a.value).pow(n)),
@@ -133,7 +137,7 @@ fn difference(r: &Relation, env: &Env, prec: u32) -> Option<Num> {
     };
     Some(Num {
         value: Float::with_val(prec, &a.value - &b.value),
-        magnitude: Float::with_val(prec, &a.magnitude + &b.magnitude),
+        magnitude: Float::with_val(MAG, &a.magnitude + &b.magnitude),
     })
 }
 

@@ -42,7 +42,17 @@ pub struct Normal {
     pub kind: Kind,
 }
 
+/// A lowered relation with its side conditions and the symbols whose signs
+/// shaped it.
+#[derive(Clone)]
+struct CachedNormal {
+    normal: Normal,
+    conditions: Vec<Condition>,
+    sign_sensitive: BTreeSet<Var>,
+}
+
 /// Working state shared by all checks of one derivation.
+#[derive(Clone)]
 pub struct Setup<'d> {
     /// The derivation.
     pub derivation: &'d Derivation,
@@ -63,7 +73,7 @@ pub struct Setup<'d> {
     /// Normal forms of relations already lowered (without substitution),
     /// by the relation's span: a step's conclusion is the next step's
     /// premise, and lowering is the checker's main cost.
-    normals: HashMap<Span, (Normal, Vec<Condition>)>,
+    normals: HashMap<Span, CachedNormal>,
 }
 
 impl<'d> Setup<'d> {
@@ -123,13 +133,37 @@ impl<'d> Setup<'d> {
     /// computed once.
     pub fn normal_cached(&mut self, r: &Relation) -> Result<(Normal, Vec<Condition>), LowerError> {
         if let Some(hit) = self.normals.get(&r.span) {
-            return Ok(hit.clone());
+            // The lowered form does not depend on the signs (see
+            // `forget_sign_sensitive`), but whether its conditions hold does.
+            let conditions = hit
+                .conditions
+                .iter()
+                .map(|c| Condition {
+                    certified: self.cx.sign(&c.value),
+                    ..c.clone()
+                })
+                .collect();
+            return Ok((hit.normal.clone(), conditions));
         }
         let mut l = self.lowerer();
         let n = normal_with(&mut l, r)?;
         let conditions = l.take_conditions();
-        self.normals.insert(r.span, (n.clone(), conditions.clone()));
+        let sign_sensitive = l.take_sign_sensitive();
+        self.normals.insert(
+            r.span,
+            CachedNormal {
+                normal: n.clone(),
+                conditions: conditions.clone(),
+                sign_sensitive,
+            },
+        );
         Ok((n, conditions))
+    }
+
+    /// Drop the cached normal forms that the sign of `v` may have shaped,
+    /// before checking again with another sign for `v`.
+    pub fn forget_sign_sensitive(&mut self, v: Var) {
+        self.normals.retain(|_, c| !c.sign_sensitive.contains(&v));
     }
 
     /// The typeset name of a symbol variable.

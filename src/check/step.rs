@@ -502,9 +502,11 @@ fn square_roots(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outc
     };
     let mut conditions = Vec::new();
     let lowered = (|| {
+        let (premise, cs) = setup.normal_cached(&premise_step.relation)?;
+        conditions.extend(cs);
+        let (conclusion, cs) = setup.normal_cached(r)?;
+        conditions.extend(cs);
         let mut l = setup.lowerer();
-        let premise = normal_with(&mut l, &premise_step.relation)?;
-        let conclusion = normal_with(&mut l, r)?;
         let xv = l.lower(x)?;
         let yv = l.lower(y)?;
         conditions.extend(l.take_conditions());
@@ -629,12 +631,14 @@ fn square_roots_of_equation(setup: &mut Setup<'_>, step: &Step, premise_step: &S
         _ => (other, false),
     };
     let lowered = (|| {
+        let (premise, mut cs) = setup.normal_cached(&premise_step.relation)?;
+        let (conclusion, more) = setup.normal_cached(r)?;
+        cs.extend(more);
         let mut l = setup.lowerer();
-        let premise = normal_with(&mut l, &premise_step.relation)?;
-        let conclusion = normal_with(&mut l, r)?;
         let xv = l.lower(x)?;
         let yv = l.lower(y)?;
-        Ok::<_, LowerError>((premise, conclusion, xv, yv, l.take_conditions()))
+        cs.extend(l.take_conditions());
+        Ok::<_, LowerError>((premise, conclusion, xv, yv, cs))
     })();
     let (premise, conclusion, xv, yv, conditions) = match lowered {
         Ok(v) => v,
@@ -699,12 +703,10 @@ fn square_roots_of_equation(setup: &mut Setup<'_>, step: &Step, premise_step: &S
 
 /// `identity`: the step's `lhs − rhs` must vanish identically.
 fn identity(setup: &mut Setup<'_>, step: &Step) -> Outcome {
-    let mut l = setup.lowerer();
-    let n = match normal_with(&mut l, &step.relation) {
-        Ok(n) => n,
+    let (n, conditions) = match setup.normal_cached(&step.relation) {
+        Ok(v) => v,
         Err(e) => return lower_failed(e),
     };
-    let conditions = l.take_conditions();
     let mut outcome = if n.kind == Kind::Eq && n.d.is_zero() {
         let mut o = Outcome::new(Verdict::Certified);
         o.implication = Some(Implication::Equivalent);
