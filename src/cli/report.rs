@@ -162,6 +162,10 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
     let files_figures: Vec<(PathBuf, Vec<u8>)> = Vec::new();
     bar.inc(1);
     let certified = verify.all_certified();
+    // The page shows tallies and survivors; where each caught mutant was
+    // caught is `dtcheck mutate --format json`'s business.
+    let mut mutation = mutation;
+    mutation.caught_details.clear();
     let mut page = Page {
         verify,
         mutation: Some(mutation),

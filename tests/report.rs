@@ -1,0 +1,236 @@
+//! Black-box tests of `dtcheck report`: what it writes, that the page is
+//! well-formed and self-contained, that user text is escaped, and that a
+//! failed run leaves the previous report alone.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn dtcheck(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_dtcheck"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+/// A quick report into `out` (small sample and few mutants, so the suite
+/// stays fast; the defaults are exercised by `make report`).
+fn quick_report(out: &Path, extra: &[&str]) -> Output {
+    let out = out.to_str().expect("utf-8 path");
+    let mut args = vec![
+        "report",
+        "--out",
+        out,
+        "--bench-points",
+        "512",
+        "--mutants",
+        "24",
+    ];
+    args.extend_from_slice(extra);
+    dtcheck(&args)
+}
+
+fn read(path: impl AsRef<Path>) -> String {
+    std::fs::read_to_string(path.as_ref())
+        .unwrap_or_else(|e| panic!("{}: {e}", path.as_ref().display()))
+}
+
+/// Every `src="…"` and `href="…"` that is not a fragment.
+fn references(html: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    for attr in ["src=\"", "href=\""] {
+        let mut rest = html;
+        while let Some(i) = rest.find(attr) {
+            rest = &rest[i + attr.len()..];
+            let end = rest.find('"').expect("closed attribute");
+            let target = &rest[..end];
+            if !target.starts_with('#') {
+                out.push(target.to_string());
+            }
+            rest = &rest[end..];
+        }
+    }
+    out
+}
+
+#[test]
+fn the_report_is_complete_and_self_contained() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("out");
+    let o = quick_report(&out, &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let html = read(out.join("index.html"));
+    // Self-contained: CSS embedded, no scripts, no network.
+    assert!(html.contains("<style>"));
+    assert!(!html.contains("<script"));
+    assert!(!html.contains("http://") && !html.contains("https://"));
+    assert!(!html.contains("<link rel=\"stylesheet\""));
+    // Equations are MathML, one per step at least.
+    let steps = read(out.join("report.json"));
+    let json: serde_json::Value = serde_json::from_str(&steps).expect("report.json parses");
+    let n_steps = json["verify"]["steps"].as_array().expect("steps").len();
+    assert!(html.matches("<math display=\"block\">").count() >= n_steps);
+    // Every reference resolves to a file beside the page.
+    for target in references(&html) {
+        let path: PathBuf = out.join(&target);
+        assert!(path.is_file(), "broken reference {target}");
+        assert!(
+            std::fs::metadata(&path).expect("metadata").len() > 0,
+            "{target} is empty"
+        );
+    }
+    // Every figure listed exists as SVG (with axis labels) and PNG.
+    for fig in json["figures"].as_array().expect("figures") {
+        let svg = read(out.join(fig["svg"].as_str().expect("svg path")));
+        assert!(svg.contains("<svg"), "{}", fig["id"]);
+        assert!(svg.contains("<text"), "{}: no axis labels", fig["id"]);
+        let png = std::fs::read(out.join(fig["png"].as_str().expect("png path"))).expect("png");
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{}", fig["id"]);
+    }
+    // The page says how it was made.
+    assert!(html.contains("How this report was made"));
+    assert!(json["settings"]["bench_points"].as_u64() == Some(512));
+}
+
+#[test]
+fn the_page_parses_as_html() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("out");
+    assert!(quick_report(&out, &[]).status.success());
+    let html = read(out.join("index.html"));
+    // A small well-formedness check: every element opened is closed, in
+    // order (void elements excepted).
+    let void = ["meta", "img", "br", "hr", "link", "input"];
+    let mut stack: Vec<String> = Vec::new();
+    let mut rest = html.as_str();
+    while let Some(i) = rest.find('<') {
+        rest = &rest[i + 1..];
+        let end = rest.find('>').expect("tag closes");
+        let tag = &rest[..end];
+        rest = &rest[end + 1..];
+        if tag.starts_with('!') {
+            continue;
+        }
+        if let Some(name) = tag.strip_prefix('/') {
+            let open = stack.pop().unwrap_or_default();
+            assert_eq!(open, name.trim(), "mismatched </{name}>");
+            continue;
+        }
+        if tag.ends_with('/') {
+            continue;
+        }
+        let name = tag
+            .split_whitespace()
+            .next()
+            .unwrap_or_default()
+            .to_string();
+        if name == "style" {
+            let close = rest.find("</style>").expect("style closes");
+            rest = &rest[close + "</style>".len()..];
+            continue;
+        }
+        if !void.contains(&name.as_str()) {
+            stack.push(name);
+        }
+    }
+    assert!(stack.is_empty(), "unclosed elements: {stack:?}");
+}
+
+#[test]
+fn user_text_reaches_the_page_escaped() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let file = dir.path().join("evil.deriv");
+    std::fs::write(
+        &file,
+        "title \"<script>alert('title')</script>\"\n\
+         symbol x \"<script>alert(1)</script> a length\" display \"<b>x</b>\" sign positive dim m\n\
+         step 1 \"<img src=x onerror=alert(2)>\" x = x given\n",
+    )
+    .expect("write");
+    let out = dir.path().join("out");
+    let o = quick_report(&out, &["--derivation", file.to_str().expect("utf-8")]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let html = read(out.join("index.html"));
+    assert!(!html.contains("<script"), "a script reached the page");
+    assert!(!html.contains("<img src=x"), "markup reached the page");
+    assert!(
+        !html.contains("<b>x</b>"),
+        "a display name reached the page as markup"
+    );
+    assert!(html.contains("&lt;script&gt;alert(1)&lt;/script&gt; a length"));
+    assert!(html.contains("&lt;b&gt;x&lt;/b&gt;"));
+}
+
+#[test]
+fn a_failed_run_leaves_the_previous_report_alone() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("out");
+    assert!(quick_report(&out, &[]).status.success());
+    let before = read(out.join("index.html"));
+    std::fs::write(out.join("marker"), "previous").expect("marker");
+
+    // A template that does not parse: the run fails before anything is
+    // written, with a clear error and exit 2.
+    let templates = dir.path().join("templates");
+    std::fs::create_dir(&templates).expect("dir");
+    std::fs::write(templates.join("index.html"), "{% for x in %}").expect("template");
+    std::fs::write(templates.join("style.css"), "").expect("style");
+    let o = quick_report(&out, &["--templates", templates.to_str().expect("utf-8")]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("template"), "{err}");
+
+    // An output whose parent is a file cannot be created.
+    let blocked = dir.path().join("a-file");
+    std::fs::write(&blocked, "not a directory").expect("file");
+    let o = quick_report(&blocked.join("out"), &[]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("cannot"));
+
+    assert_eq!(read(out.join("index.html")), before);
+    assert_eq!(read(out.join("marker")), "previous");
+    // No staging directories are left behind.
+    let leftovers: Vec<_> = std::fs::read_dir(dir.path())
+        .expect("read dir")
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().starts_with('.'))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+}
+
+#[test]
+fn user_templates_are_used() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let templates = dir.path().join("templates");
+    std::fs::create_dir(&templates).expect("dir");
+    std::fs::write(
+        templates.join("index.html"),
+        "<!DOCTYPE html><html><head><style>{{ style | safe }}</style></head><body>\
+         <p>{{ counts.certified }} certified of {{ page.verify.steps | length }}</p></body></html>",
+    )
+    .expect("template");
+    std::fs::write(templates.join("style.css"), "p { color: teal; }").expect("style");
+    let out = dir.path().join("out");
+    let o = quick_report(&out, &["--templates", templates.to_str().expect("utf-8")]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let html = read(out.join("index.html"));
+    assert!(html.contains("15 certified of 19"), "{html}");
+    assert!(html.contains("color: teal"));
+}
+
+#[test]
+fn report_json_matches_its_snapshot() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("out");
+    assert!(quick_report(&out, &[]).status.success());
+    let json: serde_json::Value =
+        serde_json::from_str(&read(out.join("report.json"))).expect("parses");
+    insta::assert_json_snapshot!(json, {
+        ".timings[].ms" => "[ms]",
+        ".trade[].ns_per_eval" => "[ns]",
+        // Notes quote timings of alternative paths.
+        ".trade[].note" => insta::dynamic_redaction(|value, _| {
+            let text = value.as_str().unwrap_or_default().to_string();
+            if text.contains(" ns") { "[note with timings]".into() } else { value }
+        }),
+    });
+}
