@@ -6,7 +6,7 @@
 pub mod algebra;
 pub mod check;
 pub mod criterion;
-
+pub mod figures;
 pub mod physics;
 pub mod render;
 pub mod syntax;

@@ -1,0 +1,54 @@
+//! Documentation figures: a small declarative [`Figure`] type, one renderer
+//! to SVG and PNG, and a builder for each figure of the report.
+//!
+//! Builders are pure functions from numbers to a [`Captioned`] figure, so
+//! the report decides what data to feed them (a bench run, a sweep) and
+//! tests can check the numbers that are drawn. Rendering embeds its font
+//! (DejaVu Sans) and does no I/O: [`render_svg`] returns the document and
+//! [`render_png`] the encoded bytes.
+
+mod eval;
+mod extremes;
+mod figure;
+mod font;
+mod published;
+mod render;
+mod spacing;
+mod ticks;
+mod trade;
+mod universal;
+mod viscosity;
+
+pub use extremes::{binary64_extremes, binary64_sweep, SweepPoint};
+pub use figure::{
+    log_space, Align, Annotation, Axis, Captioned, Corner, Figure, Line, Marker, Rgb, Scale,
+    Series, Shape, Style, GREY, PALETTE,
+};
+pub use published::published_comparison;
+pub use render::{render_png, render_svg};
+pub use spacing::dt_against_spacing;
+pub use trade::{speed_accuracy, TradePoint};
+pub use universal::{universal_curve, universal_ratio};
+pub use viscosity::dt_against_viscosity;
+
+/// Why a figure could not be rendered.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum FigureError {
+    /// Nothing on an axis can be drawn.
+    #[error("the {axis} axis has nothing to draw: {why}; give it data or a fixed range")]
+    EmptyAxis {
+        /// `x` or `y`.
+        axis: &'static str,
+        /// What was wrong.
+        why: String,
+    },
+    /// The drawing backend failed.
+    #[error("drawing the figure failed: {0}")]
+    Drawing(String),
+    /// The PNG encoder failed.
+    #[error("encoding the PNG failed: {0}")]
+    Png(String),
+    /// The embedded font did not load (the binary is damaged).
+    #[error("the embedded font DejaVu Sans could not be loaded")]
+    Font,
+}

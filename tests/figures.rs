@@ -1,0 +1,289 @@
+//! Every figure builder renders to SVG and PNG with its labels, and the
+//! numbers drawn are the ones the formulas give.
+//!
+//! Set `DTCHECK_FIGURE_DIR` to a directory to also write each figure there
+//! as `NAME.svg` and `NAME.png`, for looking at them.
+
+use dtcheck::criterion::{Params, RawParams};
+use dtcheck::figures::{
+    binary64_extremes, binary64_sweep, dt_against_spacing, dt_against_viscosity, log_space,
+    published_comparison, render_png, render_svg, speed_accuracy, universal_curve, universal_ratio,
+    Axis, Captioned, Figure, FigureError, Style, TradePoint, PALETTE,
+};
+use dtcheck::physics::{fluid, Criterion, Fluid, Scheme};
+
+fn fluids(names: &[&str]) -> Vec<&'static Fluid> {
+    names.iter().map(|n| fluid(n).unwrap()).collect()
+}
+
+fn trade_points() -> Vec<TradePoint> {
+    // Shaped like a `dtcheck bench` run (ns, max ulp, mean ulp).
+    [
+        ("f32", 5.0, 3.1e9, 4.0e8),
+        ("f64-naive", 6.0, 4.5e15, 3.0),
+        ("f64", 8.0, 1.6, 0.4),
+        ("dd", 40.0, 3e-16, 1e-17),
+        ("correct", 45.0, 0.5, 0.25),
+        ("mpfr:53", 300.0, 0.5, 0.25),
+        ("mpfr:128", 450.0, 1e-22, 1e-23),
+        ("mpfr:1024", 2100.0, 1e-292, 1e-293),
+        ("mpfr:4096", 7600.0, 0.0, 0.0),
+        ("interval:53", 700.0, 1.0, 0.5),
+    ]
+    .into_iter()
+    .map(|(a, ns, max, mean)| TradePoint {
+        arith: a.to_string(),
+        ns_per_eval: ns,
+        max_ulp: max,
+        mean_ulp: mean,
+    })
+    .collect()
+}
+
+fn sweep_base() -> Params {
+    let glycerol = fluid("glycerol").unwrap();
+    Scheme::default().params(glycerol, 1e-2).unwrap()
+}
+
+/// Every builder with the report's defaults, by file name.
+fn all_figures() -> Vec<(&'static str, Captioned)> {
+    let scheme = Scheme::default();
+    let four = fluids(&["water", "glycerol", "mercury", "liquid-steel"]);
+    let sweep = binary64_sweep(&sweep_base(), 1e-300, 1e300, 121);
+    vec![
+        ("universal", universal_curve(&four, &scheme, (1e-9, 1e-1))),
+        (
+            "dt-vs-spacing",
+            dt_against_spacing(&four, &scheme, (1e-9, 1e-1)),
+        ),
+        (
+            "dt-vs-viscosity",
+            dt_against_viscosity(fluid("water").unwrap(), &scheme, 1e-4, (1e-6, 1e3)),
+        ),
+        (
+            "speed-accuracy",
+            speed_accuracy(&trade_points(), Some(4096)),
+        ),
+        ("binary64-extremes", binary64_extremes(&sweep)),
+        (
+            "published",
+            published_comparison(&fluids(&["water", "glycerol"]), &scheme, (1e-6, 1e-2)),
+        ),
+    ]
+}
+
+fn axis_and_legend_strings(fig: &Figure) -> Vec<String> {
+    let mut s = vec![fig.x.label.clone(), fig.y.label.clone(), fig.title.clone()];
+    s.extend(
+        fig.series
+            .iter()
+            .filter(|s| !s.label.is_empty())
+            .map(|s| s.label.clone()),
+    );
+    s
+}
+
+/// What the SVG backend writes for a text: XML-escaped.
+fn escaped(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+        .replace('\'', "&apos;")
+}
+
+#[test]
+fn every_figure_renders_to_svg_with_its_labels() {
+    for (name, c) in all_figures() {
+        let svg = render_svg(&c.figure).unwrap();
+        assert!(
+            svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"),
+            "{name}"
+        );
+        for label in axis_and_legend_strings(&c.figure) {
+            assert!(svg.contains(&escaped(&label)), "{name}: {label:?} missing");
+        }
+        assert!(!c.caption.is_empty(), "{name}");
+        if let Ok(dir) = std::env::var("DTCHECK_FIGURE_DIR") {
+            std::fs::write(format!("{dir}/{name}.svg"), &svg).unwrap();
+            std::fs::write(format!("{dir}/{name}.txt"), &c.caption).unwrap();
+        }
+    }
+}
+
+#[test]
+fn every_figure_renders_to_a_png_of_slide_size() {
+    for (name, c) in all_figures() {
+        let png = render_png(&c.figure).unwrap();
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{name}");
+        assert!(png.len() > 20_000, "{name}: only {} bytes", png.len());
+        // IHDR: width and height follow the signature and chunk header.
+        let w = u32::from_be_bytes(png[16..20].try_into().unwrap());
+        let h = u32::from_be_bytes(png[20..24].try_into().unwrap());
+        assert_eq!((w, h), (1600, 1000), "{name}");
+        if let Ok(dir) = std::env::var("DTCHECK_FIGURE_DIR") {
+            std::fs::write(format!("{dir}/{name}.png"), &png).unwrap();
+        }
+    }
+}
+
+#[test]
+fn every_axis_label_has_a_unit() {
+    for (name, c) in all_figures() {
+        for label in [&c.figure.x.label, &c.figure.y.label] {
+            assert!(
+                label.ends_with(')') && label.contains(" ("),
+                "{name}: {label}"
+            );
+        }
+    }
+}
+
+#[test]
+fn universal_curve_points_satisfy_the_formula() {
+    let c = universal_curve(
+        &fluids(&["water", "glycerol"]),
+        &Scheme::default(),
+        (1e-9, 1e-1),
+    );
+    let curve = &c.figure.series[0];
+    assert!(curve.points.len() > 100);
+    let (z0, z1) = (curve.points[0].0, curve.points.last().unwrap().0);
+    assert!((z0 / 1e-3 - 1.0).abs() < 1e-12 && (z1 / 1e3 - 1.0).abs() < 1e-12);
+    for s in &c.figure.series {
+        if s.label.contains("asymptote") {
+            continue;
+        }
+        for &(z, r) in &s.points {
+            let want = z + (z * z + 1.0).sqrt();
+            assert!((r / want - 1.0).abs() < 1e-14, "{}: Z = {z}", s.label);
+            assert!((universal_ratio(z) / want - 1.0).abs() < 1e-15);
+        }
+    }
+    assert_eq!(universal_ratio(0.0), 1.0);
+    assert!((universal_ratio(1e300) / 2e300 - 1.0).abs() < 1e-15);
+}
+
+#[test]
+fn spacing_figure_shows_both_slopes() {
+    let scheme = Scheme::default();
+    let c = dt_against_spacing(&fluids(&["water", "glycerol"]), &scheme, (1e-9, 1e-1));
+    let slope = |label: &str, a: usize, b: usize| {
+        let p = &c.figure.series_named(label).unwrap().points;
+        (p[b].1 / p[a].1).log10() / (p[b].0 / p[a].0).log10()
+    };
+    // Water is capillary at millimetres; glycerol viscous at micrometres.
+    assert!((slope("water", 140, 160) - 1.5).abs() < 0.01);
+    assert!((slope("glycerol", 0, 20) - 1.0).abs() < 0.01);
+    assert!(c.caption.contains("glycerol 0.0124 m"), "{}", c.caption);
+}
+
+#[test]
+fn viscosity_figure_asymptotes_are_b_and_root_c() {
+    let water = fluid("water").unwrap();
+    let c = dt_against_viscosity(water, &Scheme::default(), 1e-4, (1e-6, 1e3));
+    let dt = &c.figure.series[0].points;
+    let root_c = &c.figure.series[1].points;
+    let b = &c.figure.series[2].points;
+    // python3: math.sqrt(0.125*998.2e-12/0.07286) = 4.138273651103702e-05 s.
+    assert!((root_c[0].1 / 4.138273651103702e-05 - 1.0).abs() < 1e-14);
+    assert!((dt[0].1 / root_c[0].1 - 1.0).abs() < 1e-3);
+    let (eta, dt_hi) = *dt.last().unwrap();
+    let b_hi = b.last().unwrap().1;
+    assert_eq!(b.last().unwrap().0, eta);
+    assert!((dt_hi / b_hi - 1.0).abs() < 1e-6);
+    // b = ABCηH/(σν) = 0.5·η·1e-4/0.07286.
+    assert!((b_hi / (0.5 * eta * 1e-4 / 0.07286) - 1.0).abs() < 1e-14);
+}
+
+#[test]
+fn published_figure_values_match_the_hand_checked_ones() {
+    let c = published_comparison(
+        &fluids(&["water", "glycerol"]),
+        &Scheme::default(),
+        (1e-6, 1e-2),
+    );
+    let at = |label: &str, h: f64| {
+        let s = c.figure.series_named(label).unwrap();
+        s.points
+            .iter()
+            .find(|p| (p.0 / h - 1.0).abs() < 1e-12)
+            .unwrap()
+            .1
+    };
+    // python3: math.sqrt(998.2*1e-3**3/(4*math.pi*0.07286)) = 0.001044141283411886
+    let bkz = at(Criterion::Brackbill.label(), 1e-3);
+    assert!((bkz / 0.001044141283411886 - 1.0).abs() < 1e-14);
+    // python3: 0.25*math.sqrt(998.2*1e-9/(2*math.pi*0.07286)) = 0.0003691596910086846
+    let morris = at(Criterion::Morris2000.label(), 1e-3);
+    assert!((morris / 0.0003691596910086846 - 1.0).abs() < 1e-14);
+    assert!(c.caption.contains("c₁ = AB/ν") && c.caption.contains("c₂ = ABC/ν"));
+    assert!(c.caption.contains("c₁ = 0.125, c₂ = 0.5"), "{}", c.caption);
+    for crit in Criterion::ALL {
+        assert!(c.caption.contains(crit.source()));
+    }
+}
+
+#[test]
+fn trade_figure_clamps_zero_errors_to_a_floor_and_says_so() {
+    let c = speed_accuracy(&trade_points(), Some(4096));
+    let floor = c
+        .figure
+        .series
+        .iter()
+        .find(|s| s.label.starts_with("0 ulp"))
+        .unwrap();
+    // Smallest positive error 1e-293 → floor two decades lower.
+    assert_eq!(floor.points, vec![(7600.0, 1e-295)]);
+    assert!(floor.label.contains("10⁻²⁹⁵"));
+    assert!(c.caption.contains("4096 sample points") && c.caption.contains("floor"));
+}
+
+#[test]
+fn the_naive_formula_fails_at_the_extremes_and_the_stable_one_does_not() {
+    let sweep = binary64_sweep(&sweep_base(), 1e-300, 1e300, 121);
+    assert!(sweep.len() > 110, "{}", sweep.len());
+    for p in &sweep {
+        assert!(
+            p.stable_ulp <= 2.0,
+            "f64 at Δt = {:e}: {} ulp",
+            p.x,
+            p.stable_ulp
+        );
+        if (1e-140..1e140).contains(&p.x) {
+            assert!(
+                p.naive_ulp <= 8.0,
+                "naive at Δt = {:e}: {} ulp",
+                p.x,
+                p.naive_ulp
+            );
+        }
+    }
+    assert!(sweep
+        .iter()
+        .any(|p| p.x > 1e160 && p.naive_ulp.is_infinite()));
+    assert!(sweep.iter().any(|p| p.x < 1e-170 && p.naive_ulp > 1e6));
+    let c = binary64_extremes(&sweep);
+    let failed = c
+        .figure
+        .series
+        .iter()
+        .find(|s| s.label.contains("∞ or NaN"))
+        .unwrap();
+    assert!(!failed.points.is_empty());
+}
+
+#[test]
+fn an_axis_with_nothing_to_draw_is_an_error() {
+    let mut fig = Figure::new("empty", Axis::log("x (m)"), Axis::log("y (s)"));
+    fig.push(
+        "nothing positive",
+        vec![(0.0, -1.0)],
+        Style::solid(PALETTE[0]),
+    );
+    assert!(matches!(
+        render_svg(&fig),
+        Err(FigureError::EmptyAxis { .. })
+    ));
+    assert_eq!(log_space(1.0, 100.0, 3), vec![1.0, 10.0, 100.0]);
+}
