@@ -4,11 +4,11 @@
 //! Set `DTCHECK_FIGURE_DIR` to a directory to also write each figure there
 //! as `NAME.svg` and `NAME.png`, for looking at them.
 
-use dtcheck::criterion::{Params, RawParams};
+use dtcheck::criterion::Params;
 use dtcheck::figures::{
     binary64_extremes, binary64_sweep, dt_against_spacing, dt_against_viscosity, log_space,
     published_comparison, render_png, render_svg, speed_accuracy, universal_curve, universal_ratio,
-    Axis, Captioned, Figure, FigureError, Style, TradePoint, PALETTE,
+    Axis, Captioned, Figure, FigureError, Style, TradePoint, PALETTE, TRADE_FLOOR,
 };
 use dtcheck::physics::{fluid, Criterion, Fluid, Scheme};
 
@@ -17,18 +17,58 @@ fn fluids(names: &[&str]) -> Vec<&'static Fluid> {
 }
 
 fn trade_points() -> Vec<TradePoint> {
-    // Shaped like a `dtcheck bench` run (ns, max ulp, mean ulp).
+    // A `dtcheck bench --points 4096` run on a busy 2-core machine
+    // (arith, ns per evaluation, max ulp, mean ulp).
     [
-        ("f32", 5.0, 3.1e9, 4.0e8),
-        ("f64-naive", 6.0, 4.5e15, 3.0),
-        ("f64", 8.0, 1.6, 0.4),
-        ("dd", 40.0, 3e-16, 1e-17),
-        ("correct", 45.0, 0.5, 0.25),
-        ("mpfr:53", 300.0, 0.5, 0.25),
-        ("mpfr:128", 450.0, 1e-22, 1e-23),
-        ("mpfr:1024", 2100.0, 1e-292, 1e-293),
-        ("mpfr:4096", 7600.0, 0.0, 0.0),
-        ("interval:53", 700.0, 1.0, 0.5),
+        ("f32", 14.85, 8.995782383920483e15, 1.7774907823767578e15),
+        (
+            "f64-naive",
+            11.67,
+            8.98308798330699e15,
+            4.9852007801183694e14,
+        ),
+        ("f64", 29.42, 1.7439771604028487, 0.3528264294844245),
+        ("dd", 81.43, 0.45378889949630935, 0.00047036565057221875),
+        ("correct", 87.15, 0.4997569536095557, 0.25119655642113325),
+        ("mpfr:53", 386.25, 2.6973865159587516, 0.4658879580286476),
+        (
+            "mpfr:64",
+            459.95,
+            0.0011442572688239862,
+            0.00021921894399942873,
+        ),
+        (
+            "mpfr:128",
+            589.80,
+            6.320587395005965e-23,
+            1.1498488687546147e-23,
+        ),
+        (
+            "mpfr:256",
+            740.76,
+            1.5338012683466883e-61,
+            2.8547904712159653e-62,
+        ),
+        (
+            "mpfr:1024",
+            1325.02,
+            6.703402485762261e-293,
+            1.763166712495457e-293,
+        ),
+        ("mpfr:4096", 4358.63, 0.0, 0.0),
+        ("interval:53", 555.81, 7.032133031422586, 3.348023600240929),
+        (
+            "interval:128",
+            961.95,
+            1.7252201403611101e-22,
+            7.715177585253005e-23,
+        ),
+        (
+            "rug-plain:53",
+            389.17,
+            2.363576171642282,
+            0.4648624088735544,
+        ),
     ]
     .into_iter()
     .map(|(a, ns, max, mean)| TradePoint {
@@ -225,18 +265,33 @@ fn published_figure_values_match_the_hand_checked_ones() {
 }
 
 #[test]
-fn trade_figure_clamps_zero_errors_to_a_floor_and_says_so() {
+fn trade_figure_clamps_tiny_and_zero_errors_to_a_floor_and_says_so() {
     let c = speed_accuracy(&trade_points(), Some(4096));
     let floor = c
         .figure
         .series
         .iter()
-        .find(|s| s.label.starts_with("0 ulp"))
+        .find(|s| s.label.contains("drawn at"))
         .unwrap();
-    // Smallest positive error 1e-293 → floor two decades lower.
-    assert_eq!(floor.points, vec![(7600.0, 1e-295)]);
-    assert!(floor.label.contains("10⁻²⁹⁵"));
+    // mpfr:256, mpfr:1024 and mpfr:4096 (0 ulp) are below 10⁻³⁰ ulp.
+    assert_eq!(
+        floor.points,
+        vec![
+            (740.76, TRADE_FLOOR),
+            (1325.02, TRADE_FLOOR),
+            (4358.63, TRADE_FLOOR)
+        ]
+    );
+    assert!(floor.label.contains("10⁻³⁰"), "{}", floor.label);
     assert!(c.caption.contains("4096 sample points") && c.caption.contains("floor"));
+    // Everything else is drawn at its own value.
+    let max = c.figure.series_named("max error").unwrap();
+    assert!(max.points.contains(&(29.42, 1.7439771604028487)));
+    assert_eq!(max.points.len(), 11);
+    let mut small = trade_points();
+    small.truncate(3);
+    let c = speed_accuracy(&small, None);
+    assert!(c.caption.contains("(none here)"));
 }
 
 #[test]

@@ -27,7 +27,7 @@ pub use figure::{
 pub use published::published_comparison;
 pub use render::{render_png, render_svg};
 pub use spacing::dt_against_spacing;
-pub use trade::{speed_accuracy, TradePoint};
+pub use trade::{speed_accuracy, TradePoint, TRADE_FLOOR};
 pub use universal::{universal_curve, universal_ratio};
 pub use viscosity::dt_against_viscosity;
 

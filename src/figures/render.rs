@@ -9,12 +9,13 @@
 //! PNG at 2× (1600 × 1000 pixels, 192 dpi recorded in the file).
 
 use super::figure::{Align, Annotation, Corner, Figure, Line, Marker, Rgb, Shape, Style};
-use super::font::{ensure_registered, FAMILY};
+use super::font::{available, measure, rasterise, HAnchor, TextJob, VAnchor, FAMILY};
 use super::ticks::AxisMap;
 use super::FigureError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+use std::cell::RefCell;
 
 /// Width of the logical canvas.
 const WIDTH: u32 = 800;
@@ -25,11 +26,17 @@ const PNG_SCALE: u32 = 2;
 
 /// Renders `figure` as a standalone SVG document (800 × 500).
 pub fn render_svg(figure: &Figure) -> Result<String, FigureError> {
-    ensure_registered()?;
+    if !available() {
+        return Err(FigureError::Font);
+    }
     let mut out = String::new();
     {
         let root = SVGBackend::with_string(&mut out, (WIDTH, HEIGHT)).into_drawing_area();
-        draw(&root, figure, 1.0)?;
+        let canvas = Canvas {
+            root: &root,
+            deferred: None,
+        };
+        draw(&canvas, figure, 1.0)?;
         root.present().map_err(drawing)?;
     }
     Ok(out)
@@ -37,13 +44,24 @@ pub fn render_svg(figure: &Figure) -> Result<String, FigureError> {
 
 /// Renders `figure` as a PNG image of 1600 × 1000 pixels, encoded in memory.
 pub fn render_png(figure: &Figure) -> Result<Vec<u8>, FigureError> {
-    ensure_registered()?;
+    if !available() {
+        return Err(FigureError::Font);
+    }
     let (w, h) = (WIDTH * PNG_SCALE, HEIGHT * PNG_SCALE);
     let mut rgb = vec![0u8; (w * h * 3) as usize];
+    let texts = RefCell::new(Vec::new());
     {
         let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
-        draw(&root, figure, f64::from(PNG_SCALE))?;
+        let canvas = Canvas {
+            root: &root,
+            deferred: Some(&texts),
+        };
+        draw(&canvas, figure, f64::from(PNG_SCALE))?;
         root.present().map_err(drawing)?;
+    }
+    // Text goes on last, over everything plotters drew, as in the SVG.
+    for job in texts.into_inner() {
+        rasterise(&mut rgb, w, h, &job);
     }
     encode_png(&rgb, w, h).map_err(|e| FigureError::Png(e.to_string()))
 }
@@ -122,41 +140,72 @@ struct Fonts {
     small: f64,
 }
 
-fn font(size: f64) -> TextStyle<'static> {
-    // plotters' font size is 1.24 × the em size it finally draws.
-    TextStyle::from((FAMILY, size * 1.24).into_font()).color(&BLACK)
+/// Where drawing goes, and where PNG text waits to be rasterised.
+struct Canvas<'a, DB: DrawingBackend> {
+    root: &'a DrawingArea<DB, Shift>,
+    /// `Some` for PNG: texts are collected and rasterised with the embedded
+    /// font after plotters is done; `None` for SVG, which keeps `<text>`.
+    deferred: Option<&'a RefCell<Vec<TextJob>>>,
 }
 
-fn text_size<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    text: &str,
-    size: f64,
-) -> Result<(f64, f64), FigureError> {
-    let (w, h) = root
-        .estimate_text_size(text, &font(size))
-        .map_err(drawing)?;
-    Ok((f64::from(w), f64::from(h)))
+/// Width and height of `text` at em size `size`.
+fn text_size(text: &str, size: f64) -> (f64, f64) {
+    measure(text, size)
 }
 
 fn draw_text<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
+    c: &Canvas<DB>,
     text: &str,
     at: (f64, f64),
     size: f64,
     color: RGBColor,
     pos: Pos,
 ) -> Result<(), FigureError> {
-    let style = font(size).color(&color).pos(pos);
-    root.draw(&Text::new(text.to_string(), ipt(at), style))
+    place_text(c, text, at, size, color, pos, false)
+}
+
+fn place_text<DB: DrawingBackend>(
+    c: &Canvas<DB>,
+    text: &str,
+    at: (f64, f64),
+    size: f64,
+    color: RGBColor,
+    pos: Pos,
+    upward: bool,
+) -> Result<(), FigureError> {
+    if let Some(deferred) = c.deferred {
+        deferred.borrow_mut().push(TextJob {
+            text: text.to_string(),
+            at,
+            em: size,
+            color: (color.0, color.1, color.2),
+            h: match pos.h_pos {
+                HPos::Left => HAnchor::Left,
+                HPos::Center => HAnchor::Center,
+                HPos::Right => HAnchor::Right,
+            },
+            v: match pos.v_pos {
+                VPos::Top => VAnchor::Top,
+                _ => VAnchor::Center,
+            },
+            upward,
+        });
+        return Ok(());
+    }
+    // plotters writes an SVG font size of its size / 1.24.
+    let mut style = TextStyle::from((FAMILY, size * 1.24).into_font())
+        .color(&color)
+        .pos(pos);
+    if upward {
+        style = style.transform(FontTransform::Rotate270);
+    }
+    c.root
+        .draw(&Text::new(text.to_string(), ipt(at), style))
         .map_err(drawing)
 }
 
-fn draw(
-    root: &DrawingArea<impl DrawingBackend, Shift>,
-    fig: &Figure,
-    k: f64,
-) -> Result<(), FigureError> {
-    root.fill(&WHITE).map_err(drawing)?;
+fn draw<DB: DrawingBackend>(c: &Canvas<DB>, fig: &Figure, k: f64) -> Result<(), FigureError> {
+    c.root.fill(&WHITE).map_err(drawing)?;
     let fonts = Fonts {
         title: 17.0 * k,
         label: 15.0 * k,
@@ -177,26 +226,27 @@ fn draw(
     // Margins from the texts that must fit in them.
     let mut ytick_w: f64 = 0.0;
     for (_, t) in &y.major {
-        ytick_w = ytick_w.max(text_size(root, t, fonts.tick)?.0);
+        ytick_w = ytick_w.max(text_size(t, fonts.tick).0);
     }
-    let (_, tick_h) = text_size(root, "10⁰", fonts.tick)?;
-    let (_, label_h) = text_size(root, "Hg", fonts.label)?;
-    let (_, title_h) = text_size(root, "Hg", fonts.title)?;
-    let (w, h) = root.dim_in_pixel();
+    let (_, tick_h) = text_size("10⁰", fonts.tick);
+    let (_, label_h) = text_size("Hg", fonts.label);
+    let (_, title_h) = text_size("Hg", fonts.title);
+    let (w, h) = c.root.dim_in_pixel();
     let (w, h) = (f64::from(w), f64::from(h));
     let area = Rect {
         x0: 12.0 * k + label_h + 12.0 * k + ytick_w + 8.0 * k,
-        y0: 12.0 * k + title_h + 12.0 * k,
+        y0: 12.0 * k + title_h + 16.0 * k,
         x1: w - 28.0 * k,
         y1: h - (10.0 * k + tick_h + 10.0 * k + label_h + 12.0 * k),
     };
     let frame = Frame { x, y, area };
 
-    draw_axes(root, &frame, fig, &fonts, k, ytick_w)?;
+    draw_axes(c, &frame, fig, &fonts, k, ytick_w)?;
+    let mut obstacles = Vec::new();
     for s in &fig.series {
         let mut pts: Vec<Option<(f64, f64)>> = s.points.iter().map(|p| frame.pixel(*p)).collect();
         if s.style.line != Line::None {
-            draw_polyline(root, &pts, &s.style, &area, k)?;
+            draw_polyline(c, &pts, &s.style, &area, k)?;
         }
         if let Some(m) = s.style.marker {
             pts.retain(|p| {
@@ -208,17 +258,25 @@ fn draw(
                 })
             });
             for p in pts.into_iter().flatten() {
-                draw_marker(root, p, m, rgb(s.style.color), k)?;
+                let r = 6.0 * k;
+                obstacles.push(Rect {
+                    x0: p.0 - r,
+                    y0: p.1 - r,
+                    x1: p.0 + r,
+                    y1: p.1 + r,
+                });
+                draw_marker(c, p, m, rgb(s.style.color), k)?;
             }
         }
     }
-    let legend = draw_legend(root, fig, &frame, &fonts, k)?;
-    draw_annotations(root, fig, &frame, &fonts, k, legend)?;
+    let legend = draw_legend(c, fig, &frame, &fonts, k)?;
+    obstacles.extend(legend);
+    draw_annotations(c, fig, &frame, &fonts, k, obstacles)?;
     Ok(())
 }
 
 fn draw_axes<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
+    c: &Canvas<DB>,
     f: &Frame,
     fig: &Figure,
     fonts: &Fonts,
@@ -229,7 +287,8 @@ fn draw_axes<DB: DrawingBackend>(
     let grid = RGBColor(225, 225, 225).stroke_width(k.round() as u32);
     let axis = BLACK.stroke_width((1.2 * k).round() as u32);
     let line = |p: (f64, f64), q: (f64, f64), style: ShapeStyle| {
-        root.draw(&PathElement::new(vec![ipt(p), ipt(q)], style))
+        c.root
+            .draw(&PathElement::new(vec![ipt(p), ipt(q)], style))
             .map_err(drawing)
     };
     for (u, _) in &f.x.major {
@@ -242,7 +301,7 @@ fn draw_axes<DB: DrawingBackend>(
         let px = f.px(*u);
         line((px, a.y1), (px, a.y1 - 7.0 * k), axis)?;
         draw_text(
-            root,
+            c,
             t,
             (px, a.y1 + 6.0 * k),
             fonts.tick,
@@ -258,7 +317,7 @@ fn draw_axes<DB: DrawingBackend>(
         let py = f.py(*v);
         line((a.x0, py), (a.x0 + 7.0 * k, py), axis)?;
         draw_text(
-            root,
+            c,
             t,
             (a.x0 - 6.0 * k, py),
             fonts.tick,
@@ -270,35 +329,35 @@ fn draw_axes<DB: DrawingBackend>(
         let py = f.py(*v);
         line((a.x0, py), (a.x0 + 4.0 * k, py), axis)?;
     }
-    root.draw(&Rectangle::new(
-        [ipt((a.x0, a.y0)), ipt((a.x1, a.y1))],
-        axis,
-    ))
-    .map_err(drawing)?;
+    c.root
+        .draw(&Rectangle::new(
+            [ipt((a.x0, a.y0)), ipt((a.x1, a.y1))],
+            axis,
+        ))
+        .map_err(drawing)?;
 
-    let (w, h) = root.dim_in_pixel();
-    let (_, tick_h) = text_size(root, "10⁰", fonts.tick)?;
+    let (w, _) = c.root.dim_in_pixel();
+    let (_, tick_h) = text_size("10⁰", fonts.tick);
     draw_text(
-        root,
+        c,
         &fig.x.label,
         ((a.x0 + a.x1) / 2.0, a.y1 + 6.0 * k + tick_h + 10.0 * k),
         fonts.label,
         BLACK,
         Pos::new(HPos::Center, VPos::Top),
     )?;
-    let style = font(fonts.label)
-        .transform(FontTransform::Rotate270)
-        .pos(Pos::new(HPos::Center, VPos::Top));
-    let y_label_x = a.x0 - 6.0 * k - ytick_w - 12.0 * k - text_size(root, "Hg", fonts.label)?.1;
-    root.draw(&Text::new(
-        fig.y.label.clone(),
-        ipt((y_label_x.max(2.0 * k), (a.y0 + a.y1) / 2.0)),
-        style,
-    ))
-    .map_err(drawing)?;
-    let _ = h;
+    let y_label_x = a.x0 - 6.0 * k - ytick_w - 12.0 * k - text_size("Hg", fonts.label).1;
+    place_text(
+        c,
+        &fig.y.label,
+        (y_label_x.max(2.0 * k), (a.y0 + a.y1) / 2.0),
+        fonts.label,
+        BLACK,
+        Pos::new(HPos::Center, VPos::Top),
+        true,
+    )?;
     draw_text(
-        root,
+        c,
         &fig.title,
         (f64::from(w) / 2.0, 12.0 * k),
         fonts.title,
@@ -348,7 +407,7 @@ fn dash_pattern(line: Line) -> Option<(f64, f64)> {
 }
 
 fn draw_polyline<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
+    c: &Canvas<DB>,
     pts: &[Option<(f64, f64)>],
     style: &Style,
     area: &Rect,
@@ -395,7 +454,8 @@ fn draw_polyline<DB: DrawingBackend>(
     }
     for run in runs {
         match dash_pattern(style.line) {
-            None => root
+            None => c
+                .root
                 .draw(&PathElement::new(
                     run.iter().map(|p| ipt(*p)).collect::<Vec<_>>(),
                     stroke,
@@ -403,11 +463,12 @@ fn draw_polyline<DB: DrawingBackend>(
                 .map_err(drawing)?,
             Some((on, off)) => {
                 for dash in dashes(&run, on * k, off * k) {
-                    root.draw(&PathElement::new(
-                        dash.iter().map(|p| ipt(*p)).collect::<Vec<_>>(),
-                        stroke,
-                    ))
-                    .map_err(drawing)?;
+                    c.root
+                        .draw(&PathElement::new(
+                            dash.iter().map(|p| ipt(*p)).collect::<Vec<_>>(),
+                            stroke,
+                        ))
+                        .map_err(drawing)?;
                 }
             }
         }
@@ -453,7 +514,7 @@ fn dashes(run: &[(f64, f64)], on: f64, off: f64) -> Vec<Vec<(f64, f64)>> {
 }
 
 fn draw_marker<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
+    c: &Canvas<DB>,
     (x, y): (f64, f64),
     m: Marker,
     color: RGBColor,
@@ -468,18 +529,22 @@ fn draw_marker<DB: DrawingBackend>(
     };
     let polygon = |pts: Vec<(f64, f64)>| -> Result<(), FigureError> {
         let pts: Vec<(i32, i32)> = pts.into_iter().map(ipt).collect();
-        root.draw(&Polygon::new(pts.clone(), fill))
+        c.root
+            .draw(&Polygon::new(pts.clone(), fill))
             .map_err(drawing)?;
         let mut closed = pts;
         closed.push(closed[0]);
-        root.draw(&PathElement::new(closed, stroke))
+        c.root
+            .draw(&PathElement::new(closed, stroke))
             .map_err(drawing)
     };
     match m.shape {
         Shape::Circle => {
-            root.draw(&Circle::new(ipt((x, y)), r.round() as i32, fill))
+            c.root
+                .draw(&Circle::new(ipt((x, y)), r.round() as i32, fill))
                 .map_err(drawing)?;
-            root.draw(&Circle::new(ipt((x, y)), r.round() as i32, stroke))
+            c.root
+                .draw(&Circle::new(ipt((x, y)), r.round() as i32, stroke))
                 .map_err(drawing)
         }
         Shape::Square => {
@@ -505,23 +570,25 @@ fn draw_marker<DB: DrawingBackend>(
         Shape::Cross => {
             let s = r * 0.9;
             let thick = color.stroke_width((2.2 * k).round() as u32);
-            root.draw(&PathElement::new(
-                vec![ipt((x - s, y - s)), ipt((x + s, y + s))],
-                thick,
-            ))
-            .map_err(drawing)?;
-            root.draw(&PathElement::new(
-                vec![ipt((x - s, y + s)), ipt((x + s, y - s))],
-                thick,
-            ))
-            .map_err(drawing)
+            c.root
+                .draw(&PathElement::new(
+                    vec![ipt((x - s, y - s)), ipt((x + s, y + s))],
+                    thick,
+                ))
+                .map_err(drawing)?;
+            c.root
+                .draw(&PathElement::new(
+                    vec![ipt((x - s, y + s)), ipt((x + s, y - s))],
+                    thick,
+                ))
+                .map_err(drawing)
         }
     }
 }
 
 /// Draws the legend and returns its box (for label placement).
 fn draw_legend<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
+    c: &Canvas<DB>,
     fig: &Figure,
     f: &Frame,
     fonts: &Fonts,
@@ -533,11 +600,11 @@ fn draw_legend<DB: DrawingBackend>(
     }
     let sample = 34.0 * k;
     let pad = 8.0 * k;
-    let (_, row_h) = text_size(root, "Hg", fonts.small)?;
+    let (_, row_h) = text_size("Hg", fonts.small);
     let row_h = row_h + 6.0 * k;
     let mut text_w: f64 = 0.0;
     for s in &entries {
-        text_w = text_w.max(text_size(root, &s.label, fonts.small)?.0);
+        text_w = text_w.max(text_size(&s.label, fonts.small).0);
     }
     let bw = pad + sample + 8.0 * k + text_w + pad;
     let bh = pad + row_h * entries.len() as f64 + pad - 6.0 * k;
@@ -555,28 +622,30 @@ fn draw_legend<DB: DrawingBackend>(
         x1: x0 + bw,
         y1: y0 + bh,
     };
-    root.draw(&Rectangle::new(
-        [ipt((b.x0, b.y0)), ipt((b.x1, b.y1))],
-        WHITE.mix(0.92).filled(),
-    ))
-    .map_err(drawing)?;
-    root.draw(&Rectangle::new(
-        [ipt((b.x0, b.y0)), ipt((b.x1, b.y1))],
-        RGBColor(170, 170, 170).stroke_width(k.round() as u32),
-    ))
-    .map_err(drawing)?;
+    c.root
+        .draw(&Rectangle::new(
+            [ipt((b.x0, b.y0)), ipt((b.x1, b.y1))],
+            WHITE.mix(0.92).filled(),
+        ))
+        .map_err(drawing)?;
+    c.root
+        .draw(&Rectangle::new(
+            [ipt((b.x0, b.y0)), ipt((b.x1, b.y1))],
+            RGBColor(170, 170, 170).stroke_width(k.round() as u32),
+        ))
+        .map_err(drawing)?;
     for (i, s) in entries.iter().enumerate() {
         let cy = b.y0 + pad + row_h * i as f64 + (row_h - 6.0 * k) / 2.0;
         let (sx0, sx1) = (b.x0 + pad, b.x0 + pad + sample);
         if s.style.line != Line::None {
             let pts = [Some((sx0, cy)), Some((sx1, cy))];
-            draw_polyline(root, &pts, &s.style, &b, k)?;
+            draw_polyline(c, &pts, &s.style, &b, k)?;
         }
         if let Some(m) = s.style.marker {
-            draw_marker(root, ((sx0 + sx1) / 2.0, cy), m, rgb(s.style.color), k)?;
+            draw_marker(c, ((sx0 + sx1) / 2.0, cy), m, rgb(s.style.color), k)?;
         }
         draw_text(
-            root,
+            c,
             &s.label,
             (sx1 + 8.0 * k, cy),
             fonts.small,
@@ -588,14 +657,14 @@ fn draw_legend<DB: DrawingBackend>(
 }
 
 fn draw_annotations<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
+    c: &Canvas<DB>,
     fig: &Figure,
     f: &Frame,
     fonts: &Fonts,
     k: f64,
-    legend: Option<Rect>,
+    // Markers and the legend box, which point labels must not cover.
+    mut taken: Vec<Rect>,
 ) -> Result<(), FigureError> {
-    let mut taken: Vec<Rect> = legend.into_iter().collect();
     let ink = RGBColor(60, 60, 60);
     for a in &fig.annotations {
         match a {
@@ -606,13 +675,13 @@ fn draw_annotations<DB: DrawingBackend>(
                     Align::Center => HPos::Center,
                     Align::Right => HPos::Right,
                 };
-                draw_text(root, text, p, fonts.small, ink, Pos::new(h, VPos::Center))?;
+                draw_text(c, text, p, fonts.small, ink, Pos::new(h, VPos::Center))?;
             }
             Annotation::PointLabel { at, text } => {
                 let Some((px, py)) = f.pixel(*at) else {
                     continue;
                 };
-                let (tw, th) = text_size(root, text, fonts.small)?;
+                let (tw, th) = text_size(text, fonts.small);
                 let gap = 7.0 * k;
                 // Right, left, above, below, then the diagonals.
                 let candidates = [
@@ -640,7 +709,7 @@ fn draw_annotations<DB: DrawingBackend>(
                     .or_else(|| boxes.iter().find(|b| b.inside(&f.area)))
                     .unwrap_or(&boxes[0]);
                 draw_text(
-                    root,
+                    c,
                     text,
                     (chosen.x0, (chosen.y0 + chosen.y1) / 2.0),
                     fonts.small,
@@ -665,11 +734,12 @@ fn draw_annotations<DB: DrawingBackend>(
                 let p1 = (f.px(u1), f.py(v0));
                 let p2 = (f.px(u1), f.py(v1));
                 let style = ink.stroke_width((1.4 * k).round() as u32);
-                root.draw(&PathElement::new(
-                    vec![ipt(p0), ipt(p1), ipt(p2), ipt(p0)],
-                    style,
-                ))
-                .map_err(drawing)?;
+                c.root
+                    .draw(&PathElement::new(
+                        vec![ipt(p0), ipt(p1), ipt(p2), ipt(p0)],
+                        style,
+                    ))
+                    .map_err(drawing)?;
                 let right = u1 >= u0;
                 let (x, h) = if right {
                     (p1.0 + 5.0 * k, HPos::Left)
@@ -677,7 +747,7 @@ fn draw_annotations<DB: DrawingBackend>(
                     (p1.0 - 5.0 * k, HPos::Right)
                 };
                 draw_text(
-                    root,
+                    c,
                     label,
                     (x, (p1.1 + p2.1) / 2.0),
                     fonts.small,

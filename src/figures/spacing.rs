@@ -51,19 +51,22 @@ pub fn dt_against_spacing(fluids: &[&Fluid], scheme: &Scheme, h_range: (f64, f64
             .filter_map(|f| fluid_limit(scheme, f, h).map(|l| l.dt))
             .fold(start, pick)
     };
+    // The 3/2 triangle's top corner stays under the lowest curve at its
+    // right end; the slope-1 triangle's base stays over the highest curve
+    // at its right end (both curves rise to the right).
     let h_cap = h_range.1 / run.powi(3);
-    let low = at(h_cap, f64::min, f64::INFINITY);
+    let low = at(h_cap * run, f64::min, f64::INFINITY);
     let h_visc = h_range.0 * run;
-    let high = at(h_visc, f64::max, 0.0);
+    let high = at(h_visc * run, f64::max, 0.0);
     if low.is_finite() && high > 0.0 {
         fig.annotations.push(Annotation::Slope {
-            from: (h_cap, low / 40.0),
+            from: (h_cap, low / run.powf(1.5) / 6.0),
             to_x: h_cap * run,
             slope: 1.5,
             label: "slope 3/2 (capillary)".into(),
         });
         fig.annotations.push(Annotation::Slope {
-            from: (h_visc, high * 8.0),
+            from: (h_visc, high * 4.0),
             to_x: h_visc * run,
             slope: 1.0,
             label: "slope 1 (viscous)".into(),
@@ -77,7 +80,7 @@ pub fn dt_against_spacing(fluids: &[&Fluid], scheme: &Scheme, h_range: (f64, f64
     let caption = format!(
         "The bound (1.9) against the particle spacing H for {} (A = {}, B = {}, C = {}, {} \
          dimensions, fluid data from the built-in table). Large H is the capillary regime, \
-         Δt ≈ √(ABρH³/(σν)) ∝ H^3/2; small H the viscous regime, Δt ≈ ABCηH/(σν) ∝ H; \
+         Δt ≈ √(ABρH³/(σν)) ∝ H^(3/2); small H the viscous regime, Δt ≈ ABCηH/(σν) ∝ H; \
          the triangles show the two slopes. Open circles mark the regime change Z = 1 where it \
          falls inside {} … {} m; it lies at H = {}.",
         fluids

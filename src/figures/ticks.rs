@@ -90,8 +90,9 @@ impl AxisMap {
 
     fn log_axis(mut lo: f64, mut hi: f64, fixed: bool) -> AxisMap {
         if !fixed {
-            lo = lo.floor();
-            hi = hi.ceil();
+            // A fifth of a decade of headroom keeps points off the frame.
+            lo = (lo - 0.2).floor();
+            hi = (hi + 0.2).ceil();
             if hi - lo < 1.0 {
                 hi = lo + 1.0;
             }

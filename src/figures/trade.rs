@@ -8,6 +8,12 @@ use super::figure::{
 };
 use super::ticks::power_of_ten;
 
+/// Errors below 10^TRADE_FLOOR_EXP ulp are drawn at that floor.
+const TRADE_FLOOR_EXP: i64 = -30;
+
+/// The lowest floor of the trade figure, in ulp: 10⁻³⁰.
+pub const TRADE_FLOOR: f64 = 1e-30;
+
 /// One arithmetic's measurement, as `dtcheck bench` reports it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TradePoint {
@@ -22,11 +28,17 @@ pub struct TradePoint {
 }
 
 /// ns per evaluation (x) against the maximum and mean error in ulp (y).
-/// An error of 0 ulp cannot be shown on a log axis: such values (an exact
-/// result, or an error too small for binary64 to hold, as for MPFR at
-/// thousands of bits) are drawn at a floor two decades below the smallest
-/// positive error, with their own marker, and the caption says so.
-/// Non-finite errors are left out and named in the caption.
+///
+/// An error of 0 ulp cannot be shown on a log axis, and errors far below
+/// binary64's resolution (MPFR at hundreds of bits and more, down to an
+/// error too small for binary64 to hold, which reads 0) would stretch the
+/// axis over hundreds of decades and crowd everything that matters. So
+/// every error below [`TRADE_FLOOR`] ulp, 0 included, is drawn at that
+/// floor with its own marker, and the legend and caption say so; a floor
+/// two decades under the smallest error is used when that is higher.
+/// Non-finite errors or times are left out and named in the caption.
+/// `sample_size` is the number of points the measurement used, for the
+/// caption.
 pub fn speed_accuracy(points: &[TradePoint], sample_size: Option<usize>) -> Captioned {
     let positive = points
         .iter()
@@ -34,7 +46,7 @@ pub fn speed_accuracy(points: &[TradePoint], sample_size: Option<usize>) -> Capt
         .filter(|e| e.is_finite() && *e > 0.0)
         .fold(f64::INFINITY, f64::min);
     let floor_exp = if positive.is_finite() {
-        (positive.log10().floor() as i64 - 2).max(-320)
+        (positive.log10().floor() as i64 - 2).max(TRADE_FLOOR_EXP)
     } else {
         -3
     };
@@ -46,23 +58,23 @@ pub fn speed_accuracy(points: &[TradePoint], sample_size: Option<usize>) -> Capt
         Axis::log("error (binary64 ulp of the exact Δt)"),
     );
     let finite = |p: &&TradePoint| p.ns_per_eval.is_finite() && p.ns_per_eval > 0.0;
-    let at_floor = |e: f64| if e == 0.0 { floor } else { e };
+    let at_floor = |e: f64| e.max(floor);
     let max: Vec<(f64, f64)> = points
         .iter()
         .filter(finite)
-        .filter(|p| p.max_ulp.is_finite() && p.max_ulp > 0.0)
+        .filter(|p| p.max_ulp.is_finite() && p.max_ulp >= floor)
         .map(|p| (p.ns_per_eval, p.max_ulp))
         .collect();
     let mean: Vec<(f64, f64)> = points
         .iter()
         .filter(finite)
-        .filter(|p| p.mean_ulp.is_finite() && p.mean_ulp > 0.0)
+        .filter(|p| p.mean_ulp.is_finite() && p.mean_ulp >= floor)
         .map(|p| (p.ns_per_eval, p.mean_ulp))
         .collect();
     let zero: Vec<(f64, f64)> = points
         .iter()
         .filter(finite)
-        .filter(|p| p.max_ulp == 0.0)
+        .filter(|p| p.max_ulp < floor)
         .map(|p| (p.ns_per_eval, floor))
         .collect();
     let any_zero = !zero.is_empty();
@@ -106,7 +118,7 @@ pub fn speed_accuracy(points: &[TradePoint], sample_size: Option<usize>) -> Capt
     );
     if any_zero {
         fig.push(
-            format!("0 ulp, drawn at the floor {}", power_of_ten(floor_exp)),
+            format!("below {0} ulp or 0, drawn at {0}", power_of_ten(floor_exp)),
             zero,
             Style::markers(PALETTE[2], Shape::Triangle, true),
         );
@@ -119,7 +131,7 @@ pub fn speed_accuracy(points: &[TradePoint], sample_size: Option<usize>) -> Capt
             });
         }
     }
-    fig.legend = Corner::UpperRight;
+    fig.legend = Corner::LowerLeft;
     let left_out: Vec<&str> = points
         .iter()
         .filter(|p| !finite(p) || !p.max_ulp.is_finite())
@@ -132,9 +144,9 @@ pub fn speed_accuracy(points: &[TradePoint], sample_size: Option<usize>) -> Capt
     let caption = format!(
         "Median time per evaluation of (1.9) against the error in binary64 ulps of the exact \
          bound (MPFR reference), for every arithmetic{}. Filled circles: largest error over \
-         the sample; open squares: mean error; the dotted stem joins them. An error of 0 ulp \
-         (an exact result, or an error below the binary64 range, as for MPFR at thousands \
-         of bits) is drawn at the floor {} ulp{}. The dashed line is 0.5 ulp, the bound of a \
+         the sample; open squares: mean error; the dotted stem joins them. Errors below {} ulp, \
+         including 0 ulp (an exact result, or an error too small for binary64 to hold, as \
+         for MPFR at thousands of bits), are drawn at that floor{}. The dashed line is 0.5 ulp, the bound of a \
          correctly rounded result{}.{}",
         sample_size.map_or(String::new(), |n| format!(" on {n} sample points")),
         short(floor),

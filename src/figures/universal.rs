@@ -78,7 +78,7 @@ pub fn universal_curve(fluids: &[&Fluid], scheme: &Scheme, h_range: (f64, f64)) 
     }
     fig.annotations.push(Annotation::Text {
         at: (3e-3, 1.8),
-        text: "capillary: Δt ≈ √c ∝ H^3/2".into(),
+        text: "capillary: Δt ≈ √c ∝ H^(3/2)".into(),
         align: Align::Left,
     });
     fig.annotations.push(Annotation::Text {
@@ -90,9 +90,9 @@ pub fn universal_curve(fluids: &[&Fluid], scheme: &Scheme, h_range: (f64, f64)) 
         "Every parameter set of the bound (1.9) collapses onto one curve: with the regime \
          number Z = b/(2√c) = (C/2)·√(AB/ν)·Oh_H, where Oh_H = η/√(ρσH), the bound is \
          Δt/√c = Z + √(Z²+1). The black line is the crate's binary64 evaluation of (1.9) at \
-         c = 1; dashed lines are the asymptotes 1 (capillary regime, Δt ∝ H^3/2) and 2Z \
+         c = 1; dashed lines are the asymptotes 1 (capillary regime, Δt ∝ H^(3/2)) and 2Z \
          (viscous regime, Δt ∝ H). Markers: {} at nine spacings H from {} to {} m with \
-         A = {}, B = {}, C = {} in {} dimensions; small H lies to the right (Z ∝ H^−1/2).",
+         A = {}, B = {}, C = {} in {} dimensions; small H lies to the right (Z ∝ H^(−1/2)).",
         fluids
             .iter()
             .map(|f| f.label)

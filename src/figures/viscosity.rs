@@ -3,7 +3,7 @@
 
 use super::eval::{fluid_limit, short};
 use super::figure::{
-    log_space, Align, Annotation, Axis, Captioned, Corner, Figure, Shape, Style, PALETTE,
+    log_space, Align, Annotation, Axis, Captioned, Corner, Figure, Shape, Style, GREY, PALETTE,
 };
 use super::universal::sci;
 use crate::physics::{Fluid, Scheme};
@@ -62,10 +62,15 @@ pub fn dt_against_viscosity(
     // The asymptotes cross where b = √c, i.e. Z = 1/2; Z ∝ η.
     let eta_star = own.as_ref().map(|l| fluid.eta / (2.0 * l.z));
     if let Some(e) = eta_star.filter(|e| *e > eta_range.0 && *e < eta_range.1) {
+        fig.push(
+            "",
+            vec![(e, sqrt_c)],
+            Style::markers(GREY, Shape::Diamond, false),
+        );
         fig.annotations.push(Annotation::Text {
-            at: (e * 1.3, sqrt_c * 1.2),
+            at: (e * 1.5, sqrt_c / 2.5),
             text: format!("asymptotes cross at η = {} Pa·s (Z = 1/2)", short(e)),
-            align: Align::Right,
+            align: Align::Left,
         });
     }
     fig.legend = Corner::UpperLeft;
@@ -74,7 +79,7 @@ pub fn dt_against_viscosity(
          ρ = {} kg/m³ of {} (A = {}, B = {}, C = {}, {} dimensions). For small η the bound \
          is the capillary limit √c, independent of η; for large η it approaches the viscous \
          time b ∝ η. The asymptotes cross where b = √c, i.e. Z = 1/2{}; there the bound is \
-         the golden ratio (1 + √5)/2 times either. The filled circle is the fluid's own viscosity.",
+         the golden ratio (1 + √5)/2 times either. The filled circle is the fluid's own viscosity, the open diamond the crossing.",
         sci(h),
         fluid.sigma,
         fluid.rho,
