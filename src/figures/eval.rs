@@ -36,3 +36,40 @@ pub(crate) fn short(x: f64) -> String {
         format!("{x:.2e}")
     }
 }
+
+/// A length in m with an SI prefix for titles and legends: `100 µm`, `1 nm`.
+pub(crate) fn length(metres: f64) -> String {
+    let (factor, unit) = [
+        (1e-9, "nm"),
+        (1e-6, "µm"),
+        (1e-3, "mm"),
+        (1e-2, "cm"),
+        (1.0, "m"),
+    ]
+    .into_iter()
+    .rev()
+    .find(|(f, _)| metres >= *f * 0.999_999)
+    .unwrap_or((1e-9, "nm"));
+    let v = metres / factor;
+    let digits = if (v - v.round()).abs() < 1e-9 * v {
+        0
+    } else {
+        2
+    };
+    format!("{v:.digits$} {unit}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lengths_get_prefixes() {
+        assert_eq!(length(1e-4), "100 µm");
+        assert_eq!(length(1e-9), "1 nm");
+        assert_eq!(length(0.1), "10 cm");
+        assert_eq!(length(2.5e-3), "2.50 mm");
+        assert_eq!(short(0.0124), "0.0124");
+        assert_eq!(short(6.9e-9), "6.90e-9");
+    }
+}

@@ -118,6 +118,13 @@ pub fn binary64_extremes(sweep: &[SweepPoint]) -> Captioned {
         .map(|p| p.stable_ulp)
         .filter(|e| e.is_finite())
         .fold(0.0f64, f64::max);
+    // The stable line first, so the naive markers stay visible on top of it
+    // where both are within an ulp or two.
+    fig.push(
+        "f64: exponents tracked (the default)",
+        stable,
+        Style::solid(PALETTE[0]),
+    );
     fig.push(
         "f64-naive: the note's formula as written",
         naive,
@@ -140,36 +147,20 @@ pub fn binary64_extremes(sweep: &[SweepPoint]) -> Captioned {
             Style::markers(PALETTE[1], Shape::Cross, true),
         );
     }
-    fig.push(
-        "f64: exponents tracked (the default)",
-        stable,
-        Style {
-            color: PALETTE[0],
-            line: Line::Solid,
-            marker: Some(Marker {
-                shape: Shape::Square,
-                filled: false,
-            }),
-        },
-    );
     let (x_lo, x_hi) = sweep.iter().fold((f64::INFINITY, 0.0f64), |(l, h), p| {
         (l.min(p.x), h.max(p.x))
     });
     if x_lo.is_finite() {
-        fig.push("", vec![(x_lo, 0.5), (x_hi, 0.5)], Style::dashed(GREY));
-        fig.annotations.push(Annotation::Text {
-            at: (x_lo * 10.0, 0.5 / 4.0),
-            text: "0.5 ulp".into(),
-            align: Align::Left,
-        });
+        fig.push(
+            "0.5 ulp",
+            vec![(x_lo, 0.5), (x_hi, 0.5)],
+            Style::dashed(GREY),
+        );
         // Where the hazards sit: b² and c leave the normal range at
         // Δt near √(largest) and √(smallest normal) binary64.
-        for (x, text) in [
-            (f64::MAX.sqrt(), "b², c overflow near √(max binary64)"),
-            (
-                f64::MIN_POSITIVE.sqrt(),
-                "c, b² underflow near √(min normal)",
-            ),
+        for (x, text, align) in [
+            (f64::MAX.sqrt(), "b², c overflow ", Align::Right),
+            (f64::MIN_POSITIVE.sqrt(), " c, b² underflow", Align::Left),
         ] {
             if x > x_lo && x < x_hi {
                 fig.push(
@@ -178,14 +169,14 @@ pub fn binary64_extremes(sweep: &[SweepPoint]) -> Captioned {
                     Style::dotted(GREY),
                 );
                 fig.annotations.push(Annotation::Text {
-                    at: (x, ceiling / 1e4),
+                    at: (x, 1e6),
                     text: text.into(),
-                    align: if x > 1.0 { Align::Right } else { Align::Left },
+                    align,
                 });
             }
         }
     }
-    fig.legend = Corner::LowerLeft;
+    fig.legend = Corner::UpperCenter;
     let caption = format!(
         "Error in binary64 ulps of the exact bound (MPFR at {REFERENCE_BITS} bits) of the note's \
          formula evaluated as written (f64-naive) and of the stable binary64 evaluation (f64), \
@@ -193,7 +184,9 @@ pub fn binary64_extremes(sweep: &[SweepPoint]) -> Captioned {
          together (H·s^1/2, ρ·s^1/4, η·s^1/4, σ/s^1/4), which multiplies Δt by s and keeps Z \
          fixed. f64-naive fails at {} points: ∞ or NaN (crosses, drawn at the ceiling {} ulp) \
          once b² or c overflow, and wrong by up to a factor when c and b² underflow. f64 stays \
-         within {} ulp everywhere{}. Errors of exactly 0 ulp would be drawn at {} ulp.",
+         within {} ulp everywhere{}. Dotted lines: Δt = √(largest binary64) and √(smallest \
+         normal binary64), near which b² and c leave the normal range. Errors of exactly 0 ulp \
+         would be drawn at {} ulp.",
         sweep.len(),
         short_exp(x_lo),
         short_exp(x_hi),

@@ -219,10 +219,14 @@ pub enum Annotation {
 pub enum Corner {
     /// Top left.
     UpperLeft,
+    /// Top, centred.
+    UpperCenter,
     /// Top right.
     UpperRight,
     /// Bottom left.
     LowerLeft,
+    /// Bottom, centred.
+    LowerCenter,
     /// Bottom right.
     LowerRight,
 }

@@ -38,15 +38,25 @@ pub fn published_comparison(fluids: &[&Fluid], scheme: &Scheme, h_range: (f64, f
                 String::new()
             }
         };
+        for (j, c) in Criterion::ALL.into_iter().enumerate() {
+            let pts = hs.iter().map(|&h| (h, c.dt(h, f, None))).collect();
+            // Basilisk's mean density over π is Denner & van Wachem's sum
+            // over 2π: the two curves coincide, so one legend row names both.
+            let label = match c {
+                Criterion::Basilisk => String::new(),
+                Criterion::DennerVanWachem2015 => {
+                    legend(&format!("{} ≡ {}", c.label(), Criterion::Basilisk.label()))
+                }
+                _ => legend(c.label()),
+            };
+            fig.push(label, pts, style(PALETTE[j % 6]));
+        }
+        // The note's curve last, on top of the criteria it is compared with.
         let note: Vec<(f64, f64)> = hs
             .iter()
             .filter_map(|&h| fluid_limit(scheme, f, h).map(|l| (h, l.dt)))
             .collect();
         fig.push(legend("this note, (1.9)"), note, style(PALETTE[6]));
-        for (j, c) in Criterion::ALL.into_iter().enumerate() {
-            let pts = hs.iter().map(|&h| (h, c.dt(h, f, None))).collect();
-            fig.push(legend(c.label()), pts, style(PALETTE[j % 6]));
-        }
     }
     // Legend rows that explain the line styles.
     for (i, f) in fluids.iter().enumerate() {
@@ -65,13 +75,14 @@ pub fn published_comparison(fluids: &[&Fluid], scheme: &Scheme, h_range: (f64, f
             },
         );
     }
-    fig.legend = Corner::UpperLeft;
+    fig.legend = Corner::LowerRight;
     let k = note_as_galusinski_vigneaux(scheme);
     let caption = format!(
         "The bound (1.9) of the note (black) and published surface-tension time-step criteria \
          against the spacing, for {} (free surface: where a criterion combines two phases, the \
          outer phase has zero density and viscosity; Morris's smoothing length is taken equal \
-         to the spacing). The note's bound is the Galusinski–Vigneaux form with c₁ = AB/ν and \
+         to the spacing; Basilisk/Gerris and Denner & van Wachem 2015 are the same formula, \
+         so their curves coincide). The note's bound is the Galusinski–Vigneaux form with c₁ = AB/ν and \
          c₂ = ABC/ν: here A = {}, B = {}, C = {}, ν = {} give c₁ = {}, c₂ = {}, against c₁ = {}, \
          c₂ = {} used in practice. Sources: {}.",
         fluids

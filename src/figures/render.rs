@@ -612,8 +612,10 @@ fn draw_legend<DB: DrawingBackend>(
     let a = f.area;
     let (x0, y0) = match fig.legend {
         Corner::UpperLeft => (a.x0 + inset, a.y0 + inset),
+        Corner::UpperCenter => ((a.x0 + a.x1 - bw) / 2.0, a.y0 + inset),
         Corner::UpperRight => (a.x1 - inset - bw, a.y0 + inset),
         Corner::LowerLeft => (a.x0 + inset, a.y1 - inset - bh),
+        Corner::LowerCenter => ((a.x0 + a.x1 - bw) / 2.0, a.y1 - inset - bh),
         Corner::LowerRight => (a.x1 - inset - bw, a.y1 - inset - bh),
     };
     let b = Rect {

@@ -66,7 +66,7 @@ pub fn dt_against_spacing(fluids: &[&Fluid], scheme: &Scheme, h_range: (f64, f64
             label: "slope 3/2 (capillary)".into(),
         });
         fig.annotations.push(Annotation::Slope {
-            from: (h_visc, high * 4.0),
+            from: (h_visc, high * 20.0),
             to_x: h_visc * run,
             slope: 1.0,
             label: "slope 1 (viscous)".into(),

@@ -2,7 +2,7 @@
 //! lies on Δt/√c = Z + √(Z² + 1), between the capillary asymptote 1
 //! (Z ≪ 1) and the viscous asymptote 2Z (Z ≫ 1).
 
-use super::eval::{fluid_limit, limit};
+use super::eval::{fluid_limit, length, limit};
 use super::figure::{log_space, Align, Annotation, Axis, Captioned, Figure, Shape, Style, PALETTE};
 use crate::criterion::{Params, RawParams};
 use crate::physics::{Fluid, Scheme};
@@ -71,7 +71,12 @@ pub fn universal_curve(fluids: &[&Fluid], scheme: &Scheme, h_range: (f64, f64)) 
             .map(|l| (l.z, l.dt / l.c.sqrt()))
             .collect();
         fig.push(
-            format!("{}, H = {} … {} m", f.label, sci(h_range.0), sci(h_range.1)),
+            format!(
+                "{}, H = {} … {}",
+                f.label,
+                length(h_range.0),
+                length(h_range.1)
+            ),
             pts,
             Style::markers(PALETTE[(i + 2) % 6], shapes[i % shapes.len()], false),
         );

@@ -1,7 +1,7 @@
 //! Δt against the viscosity η at fixed spacing, between its capillary
 //! asymptote √c (independent of η) and its viscous asymptote b ∝ η.
 
-use super::eval::{fluid_limit, short};
+use super::eval::{fluid_limit, length, short};
 use super::figure::{
     log_space, Align, Annotation, Axis, Captioned, Corner, Figure, Shape, Style, GREY, PALETTE,
 };
@@ -19,9 +19,9 @@ pub fn dt_against_viscosity(
 ) -> Captioned {
     let mut fig = Figure::new(
         format!(
-            "Time-step bound against viscosity ({}, H = {} m)",
+            "Time-step bound against viscosity ({}, H = {})",
             fluid.label,
-            sci(h)
+            length(h)
         ),
         Axis::log("dynamic viscosity η (Pa·s)").with_range(eta_range.0, eta_range.1),
         Axis::log("Δt bound (s)"),
@@ -54,7 +54,7 @@ pub fn dt_against_viscosity(
     let own = fluid_limit(scheme, fluid, h);
     if let Some(l) = &own {
         fig.push(
-            format!("{}, η = {} Pa·s", fluid.label, short(fluid.eta)),
+            format!("{}, η = {} Pa·s", fluid.label, fluid.eta),
             vec![(fluid.eta, l.dt)],
             Style::markers(PALETTE[2], Shape::Circle, true),
         );
