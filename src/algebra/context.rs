@@ -178,7 +178,8 @@ impl Context {
             }
             p = out;
             for v in p.vars() {
-                if v < a && !atoms.contains(&v) && !matches!(self.kind(v), VarKind::Symbol { .. }) {
+                if v < a && !atoms.contains(&v) && !matches!(self.kind(v), VarKind::Symbol { .. })
+                {
                     atoms.push(v);
                     atoms.sort_unstable();
                 }
@@ -392,10 +393,7 @@ impl Context {
                 Poly::monomial(Monomial::var(v, e), Rational::from(-1))
             } else {
                 let a = self.atom(false, Poly::var(v));
-                Poly::monomial(
-                    Monomial::var(v, e - 1).mul(&Monomial::var(a, 1)),
-                    Rational::from(1),
-                )
+                Poly::monomial(Monomial::var(v, e - 1).mul(&Monomial::var(a, 1)), Rational::from(1))
             };
             out = self.mul_reduced(&out, &factor)?;
         }
@@ -518,9 +516,9 @@ impl Context {
         if p.is_zero() {
             return SignSet::ZERO;
         }
-        let mut best = p.terms().fold(SignSet::ZERO, |acc, (m, c)| {
-            acc.add(self.monomial_sign(m, c))
-        });
+        let mut best = p
+            .terms()
+            .fold(SignSet::ZERO, |acc, (m, c)| acc.add(self.monomial_sign(m, c)));
         if is_decided(best) {
             return best;
         }
@@ -598,9 +596,7 @@ impl Context {
             if is_decided(best) {
                 return best;
             }
-            let Ok(b2r) = self
-                .mul_reduced(b, b)
-                .and_then(|b2| self.mul_reduced(&b2, radicand))
+            let Ok(b2r) = self.mul_reduced(b, b).and_then(|b2| self.mul_reduced(&b2, radicand))
             else {
                 continue;
             };
@@ -631,10 +627,7 @@ impl Context {
 }
 
 fn is_decided(s: SignSet) -> bool {
-    matches!(
-        s,
-        SignSet::POS | SignSet::NEG | SignSet::ZERO | SignSet::EMPTY
-    )
+    matches!(s, SignSet::POS | SignSet::NEG | SignSet::ZERO | SignSet::EMPTY)
 }
 
 /// `p` scaled to coprime integer coefficients with a positive leading
@@ -757,18 +750,9 @@ mod tests {
 
     #[test]
     fn rational_square_parts() {
-        assert_eq!(
-            square_part(&Integer::from(72)),
-            (Integer::from(6), Integer::from(2))
-        );
-        assert_eq!(
-            square_part(&Integer::from(1)),
-            (Integer::from(1), Integer::from(1))
-        );
+        assert_eq!(square_part(&Integer::from(72)), (Integer::from(6), Integer::from(2)));
+        assert_eq!(square_part(&Integer::from(1)), (Integer::from(1), Integer::from(1)));
         let big = Integer::from(1_000_003u32) * 1_000_003u32 * 5u32;
-        assert_eq!(
-            square_part(&big),
-            (Integer::from(1_000_003u32), Integer::from(5))
-        );
+        assert_eq!(square_part(&big), (Integer::from(1_000_003u32), Integer::from(5)));
     }
 }

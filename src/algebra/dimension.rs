@@ -149,13 +149,7 @@ pub fn is_zero_literal(e: &Expr) -> bool {
 }
 
 /// `Ok` when the two dimensions agree.
-pub fn same(
-    what: &'static str,
-    ls: Span,
-    l: Dimension,
-    rs: Span,
-    r: Dimension,
-) -> Result<(), Mismatch> {
+pub fn same(what: &'static str, ls: Span, l: Dimension, rs: Span, r: Dimension) -> Result<(), Mismatch> {
     if l == r {
         Ok(())
     } else {

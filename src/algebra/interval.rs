@@ -27,10 +27,7 @@ const SQRT_BITS: u32 = 200;
 impl Interval {
     /// The point interval `[q, q]`.
     pub fn point(q: Rational) -> Self {
-        Interval {
-            lo: q.clone(),
-            hi: q,
-        }
+        Interval { lo: q.clone(), hi: q }
     }
 
     fn add(&self, o: &Interval) -> Interval {
@@ -214,10 +211,7 @@ mod tests {
         assert!(Rational::from(&r.hi * &r.hi) >= 2);
         let width = Rational::from(&r.hi - &r.lo);
         assert!(width < Rational::from((1, Integer::from(1) << 190)));
-        let tiny = Interval::point(Rational::from((
-            1,
-            Integer::from(Integer::u_pow_u(10, 300)),
-        )));
+        let tiny = Interval::point(Rational::from((1, Integer::from(Integer::u_pow_u(10, 300)))));
         let r = tiny.sqrt().unwrap();
         assert!(Rational::from(&r.lo * &r.lo) <= tiny.lo);
         assert!(Rational::from(&r.hi * &r.hi) >= tiny.lo);

@@ -1,9 +1,9 @@
 //! The exact algebra engine.
+pub mod poly;
 pub mod context;
+pub mod sign;
+pub mod lower;
 pub mod dimension;
 pub mod interval;
-pub mod lower;
-pub mod poly;
 pub mod series;
-pub mod sign;
 pub mod text;

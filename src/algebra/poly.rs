@@ -46,7 +46,10 @@ impl Monomial {
 
     /// The exponent of `x`.
     pub fn exponent(&self, x: Var) -> u32 {
-        self.0.iter().find(|(v, _)| *v == x).map_or(0, |(_, e)| *e)
+        self.0
+            .iter()
+            .find(|(v, _)| *v == x)
+            .map_or(0, |(_, e)| *e)
     }
 
     /// Total degree.
@@ -414,10 +417,7 @@ mod tests {
     fn expansion_of_a_square() {
         let s = x().add(&y());
         let sq = s.mul(&s);
-        let expected = x()
-            .mul(&x())
-            .add(&x().mul(&y()).scale(&Rational::from(2)))
-            .add(&y().mul(&y()));
+        let expected = x().mul(&x()).add(&x().mul(&y()).scale(&Rational::from(2))).add(&y().mul(&y()));
         assert_eq!(sq, expected);
         assert_eq!(sq.sub(&expected), Poly::zero());
     }
@@ -442,31 +442,18 @@ mod tests {
     #[test]
     fn coefficients_and_substitution() {
         // p = x^2 y + 3x + y
-        let p = x()
-            .mul(&x())
-            .mul(&y())
-            .add(&x().scale(&Rational::from(3)))
-            .add(&y());
+        let p = x().mul(&x()).mul(&y()).add(&x().scale(&Rational::from(3))).add(&y());
         let cs = p.coefficients_in(0);
         assert_eq!(cs, vec![y(), c(3), y()]);
         // substitute x = y + 1
         let q = p.substitute(0, &y().add(&c(1)));
         let y1 = y().add(&c(1));
-        assert_eq!(
-            q,
-            y1.mul(&y1)
-                .mul(&y())
-                .add(&y1.scale(&Rational::from(3)))
-                .add(&y())
-        );
+        assert_eq!(q, y1.mul(&y1).mul(&y()).add(&y1.scale(&Rational::from(3))).add(&y()));
     }
 
     #[test]
     fn content_and_monomial_content() {
-        let p = x()
-            .mul(&y())
-            .scale(&Rational::from((4, 3)))
-            .add(&x().mul(&x()).scale(&Rational::from(2)));
+        let p = x().mul(&y()).scale(&Rational::from((4, 3))).add(&x().mul(&x()).scale(&Rational::from(2)));
         assert_eq!(p.content(), Rational::from((2, 3)));
         assert_eq!(p.monomial_content(), Monomial::var(0, 1));
     }

@@ -161,9 +161,9 @@ impl<'a> Expander<'a> {
 
     /// Split `a = c₀ t^v (1 + u)` with `u = O(t)`.
     fn split(&self, a: &Series) -> Result<(i32, RatFun, Series), SeriesError> {
-        let v = a.valuation().ok_or_else(|| {
-            SeriesError::Uncertified("the series vanishes to the order computed".into())
-        })?;
+        let v = a
+            .valuation()
+            .ok_or_else(|| SeriesError::Uncertified("the series vanishes to the order computed".into()))?;
         let c0 = a.terms[&v].clone();
         let inv = self.cx.inv(&c0)?;
         let mut u = BTreeMap::new();
@@ -215,9 +215,8 @@ impl<'a> Expander<'a> {
         }
         // 1/(1+u) = Σ (−u)^k
         let n = u.end.max(1) as usize + 1;
-        let coefficients: Vec<Rational> = (0..n)
-            .map(|k| Rational::from(if k % 2 == 0 { 1 } else { -1 }))
-            .collect();
+        let coefficients: Vec<Rational> =
+            (0..n).map(|k| Rational::from(if k % 2 == 0 { 1 } else { -1 })).collect();
         let inner = self.compose(&u, &coefficients)?;
         let scaled = self.scale(&inner, &self.cx.inv(&c0)?)?;
         Ok(self.shift(&scaled, -v))
@@ -349,14 +348,8 @@ mod tests {
         // the x² coefficient times 2√c is 1
         let sqrt_c = ex.cx.sqrt(&RatFun::poly(Poly::var(c))).unwrap();
         let two = RatFun::constant(Rational::from(2));
-        let check = ex
-            .cx
-            .mul(&ex.cx.mul(&s.terms[&2], &sqrt_c).unwrap(), &two)
-            .unwrap();
-        assert!(ex
-            .cx
-            .equal(&check, &RatFun::constant(Rational::from(1)))
-            .unwrap());
+        let check = ex.cx.mul(&ex.cx.mul(&s.terms[&2], &sqrt_c).unwrap(), &two).unwrap();
+        assert!(ex.cx.equal(&check, &RatFun::constant(Rational::from(1))).unwrap());
     }
 
     #[test]

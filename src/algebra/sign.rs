@@ -116,16 +116,8 @@ impl SignSet {
     /// The signs of `-x`.
     pub fn neg(self) -> SignSet {
         SignSet::EMPTY
-            .union(if self.0 & 1 != 0 {
-                SignSet::POS
-            } else {
-                SignSet::EMPTY
-            })
-            .union(if self.0 & 4 != 0 {
-                SignSet::NEG
-            } else {
-                SignSet::EMPTY
-            })
+            .union(if self.0 & 1 != 0 { SignSet::POS } else { SignSet::EMPTY })
+            .union(if self.0 & 4 != 0 { SignSet::NEG } else { SignSet::EMPTY })
             .union(SignSet(self.0 & 2))
     }
 
@@ -133,13 +125,7 @@ impl SignSet {
     /// ones: `x²` is positive for `x ≠ 0`).
     pub fn pow(self, n: u32) -> SignSet {
         self.singletons().fold(SignSet::EMPTY, |acc, s| {
-            let p = if n == 0 {
-                1
-            } else if n % 2 == 0 {
-                s * s
-            } else {
-                s
-            };
+            let p = if n == 0 { 1 } else if n % 2 == 0 { s * s } else { s };
             acc.union(SignSet::of_sign(p))
         })
     }

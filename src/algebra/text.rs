@@ -83,10 +83,6 @@ pub fn ratfun_text(cx: &Context, r: &RatFun) -> String {
         return poly_text(cx, &r.num);
     }
     let num = poly_text(cx, &r.num);
-    let num = if r.num.len() > 1 {
-        format!("({num})")
-    } else {
-        num
-    };
+    let num = if r.num.len() > 1 { format!("({num})") } else { num };
     format!("{num}/{}", wrapped(cx, &r.den))
 }

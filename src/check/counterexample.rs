@@ -25,9 +25,8 @@ const ATTEMPTS: usize = 400;
 
 /// A seed from the step id, so reports are reproducible.
 fn seed(id: &str) -> u64 {
-    id.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
-        (h ^ b as u64).wrapping_mul(0x100_0000_01b3)
-    })
+    id.bytes()
+        .fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ b as u64).wrapping_mul(0x100_0000_01b3))
 }
 
 fn random_value(rng: &mut ChaCha8Rng, sign: SignSet, integer: bool) -> Rational {
@@ -105,33 +104,29 @@ fn solve_plan(setup: &Setup<'_>, premises: &[Normal]) -> Option<Vec<(usize, Var)
     let mut plan: Vec<(usize, Var)> = Vec::new();
     // Definitions (premises after the first) first: they give values to the
     // substituted symbols that the first premise then uses.
-    let order: Vec<usize> = (1..premises.len())
-        .chain(0..premises.len().min(1))
-        .collect();
+    let order: Vec<usize> = (1..premises.len()).chain(0..premises.len().min(1)).collect();
     for i in order {
         let n = &premises[i];
         if n.kind != Kind::Eq {
             continue;
         }
-        let mut candidates: Vec<Var> =
-            n.d.num
-                .vars()
-                .into_iter()
-                .filter(|v| {
-                    matches!(setup.cx.kind(*v), VarKind::Symbol { .. })
-                        && n.d.num.degree_in(*v) == 1
-                        && !n.d.den.contains(*v)
-                        && !plan.iter().any(|(_, w)| w == v)
-                        && setup.decls.get(v).is_some_and(|d| d.constant.is_none())
-                })
-                .collect();
+        let mut candidates: Vec<Var> = n
+            .d
+            .num
+            .vars()
+            .into_iter()
+            .filter(|v| {
+                matches!(setup.cx.kind(*v), VarKind::Symbol { .. })
+                    && n.d.num.degree_in(*v) == 1
+                    && !n.d.den.contains(*v)
+                    && !plan.iter().any(|(_, w)| w == v)
+                    && setup.decls.get(v).is_some_and(|d| d.constant.is_none())
+            })
+            .collect();
         // Prefer unconstrained symbols: any value solves them.
         candidates.sort_by_key(|v| {
             let d = setup.decls[v];
-            (
-                d.domain.value.integer,
-                setup.cx.symbol_sign(*v) != SignSet::ALL,
-            )
+            (d.domain.value.integer, setup.cx.symbol_sign(*v) != SignSet::ALL)
         });
         plan.push((i, *candidates.first()?));
     }
@@ -194,8 +189,7 @@ pub fn search(
         let mut ev = PointEvaluator::new(&setup.cx, &point);
         for p in premises {
             match ev.ratfun(&p.d).and_then(|x| x.sign()) {
-                Some(s) if SignSet::of_rational(&Rational::from(s)).within(p.kind.true_signs()) => {
-                }
+                Some(s) if SignSet::of_rational(&Rational::from(s)).within(p.kind.true_signs()) => {}
                 _ => continue 'attempt,
             }
         }
@@ -206,10 +200,9 @@ pub fn search(
             continue;
         }
         let side = |ev: &mut PointEvaluator<'_>, r: &Option<_>| {
-            r.as_ref().and_then(|r| ev.ratfun(r)).map_or_else(
-                || "undefined".to_string(),
-                |x| format!("{:.9e}", x.midpoint_f64()),
-            )
+            r.as_ref()
+                .and_then(|r| ev.ratfun(r))
+                .map_or_else(|| "undefined".to_string(), |x| format!("{:.9e}", x.midpoint_f64()))
         };
         let lhs = side(&mut ev, &sides.0);
         let rhs = side(&mut ev, &sides.1);

@@ -106,8 +106,7 @@ fn mentions(derivation: &Derivation, step: &crate::syntax::ast::Step, name: &str
             }
         }
     }
-    let in_relation =
-        |r: &crate::syntax::ast::Relation| in_expr(&r.lhs, name) || in_expr(&r.rhs, name);
+    let in_relation = |r: &crate::syntax::ast::Relation| in_expr(&r.lhs, name) || in_expr(&r.rhs, name);
     if in_relation(&step.relation) {
         return true;
     }
@@ -131,12 +130,7 @@ fn mentions(derivation: &Derivation, step: &crate::syntax::ast::Step, name: &str
 
 /// What happens when `symbol` is zero: the premise of `step_id`, evaluated
 /// there, may hold for every value of the other symbols.
-fn boundary_case(
-    derivation: &Derivation,
-    step_id: &str,
-    symbol: &str,
-    name: &str,
-) -> Option<String> {
+fn boundary_case(derivation: &Derivation, step_id: &str, symbol: &str, name: &str) -> Option<String> {
     let step = derivation.steps.iter().find(|s| s.id.value == step_id)?;
     let Justification::Derived { premises, .. } = &step.justification else {
         return None;
@@ -158,23 +152,22 @@ fn boundary_case(
     let sign = setup.cx.sign(&at_zero);
     let always = sign.within(n.kind.true_signs());
     let never = sign.intersect(n.kind.true_signs()) == SignSet::EMPTY;
-    (always || never)
-        .then(|| {
-            if always {
-                format!(
+    (always || never).then(|| {
+        if always {
+            format!(
                 "At {name} = 0 the premise ({}) of step {step_id} holds whatever the values of \
                  the other symbols: the derivation gives no bound there (no limit from this \
                  effect)",
                 premise.id.value
             )
-            } else {
-                format!(
-                    "At {name} = 0 the premise ({}) of step {step_id} can never hold",
-                    premise.id.value
-                )
-            }
-        })
-        .filter(|_| n.kind != Kind::Eq || always)
+        } else {
+            format!(
+                "At {name} = 0 the premise ({}) of step {step_id} can never hold",
+                premise.id.value
+            )
+        }
+    })
+    .filter(|_| n.kind != Kind::Eq || always)
 }
 
 /// Steps that are implications only, with what they drop.

@@ -30,14 +30,7 @@ fn power_text(x: &str, point: Point, k: i32) -> String {
     match e {
         0 => String::new(),
         1 => x.to_string(),
-        e if e < 0 => format!(
-            "1/{x}{}",
-            if e == -1 {
-                String::new()
-            } else {
-                format!("^{}", -e)
-            }
-        ),
+        e if e < 0 => format!("1/{x}{}", if e == -1 { String::new() } else { format!("^{}", -e) }),
         e => format!("{x}^{e}"),
     }
 }
@@ -93,7 +86,10 @@ pub fn check_limit(setup: &mut Setup<'_>, l: &LimitDecl, options: &Options) -> L
         LimitPoint::Infinity => Point::Infinity,
     };
     let x = l.variable.value.clone();
-    let approach = format!("{x} → {}", if point == Point::Zero { "0" } else { "∞" });
+    let approach = format!(
+        "{x} → {}",
+        if point == Point::Zero { "0" } else { "∞" }
+    );
     let Some(step) = setup.steps.get(l.step.value.as_str()).copied() else {
         return failure(l, approach, format!("no step {}", l.step.value));
     };
@@ -142,11 +138,7 @@ pub fn check_limit(setup: &mut Setup<'_>, l: &LimitDecl, options: &Options) -> L
             side_word(l.side.value),
             l.step.value,
             l.expected,
-            if big_o.is_empty() {
-                "1".into()
-            } else {
-                big_o.clone()
-            }
+            if big_o.is_empty() { "1".into() } else { big_o.clone() }
         ),
         Point::Infinity => format!(
             "{} of {} = ({}) · (1 + O({}))",
@@ -186,8 +178,7 @@ pub fn check_limit(setup: &mut Setup<'_>, l: &LimitDecl, options: &Options) -> L
             Point::Infinity => v_diff - v_expected,
         }),
         convergence,
-        reason: (!certified)
-            .then(|| "the side and the expected expression differ at leading order".into()),
+        reason: (!certified).then(|| "the side and the expected expression differ at leading order".into()),
     }
 }
 
@@ -220,10 +211,7 @@ fn convergence(
         };
         let _ = rate;
         env.insert(x.to_string(), at.clone());
-        let (Some(s), Some(e)) = (
-            evaluate(side, &env, prec),
-            evaluate(&l.expected, &env, prec),
-        ) else {
+        let (Some(s), Some(e)) = (evaluate(side, &env, prec), evaluate(&l.expected, &env, prec)) else {
             continue;
         };
         let error = match point {

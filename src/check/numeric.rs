@@ -156,10 +156,7 @@ fn sample(setup: &Setup<'_>, rng: &mut ChaCha8Rng, extreme: bool, prec: u32) -> 
             let mantissa: f64 = rng.random_range(1.0..2.0);
             let mut v = Float::with_val(prec, mantissa) << exponent;
             let sign = d.domain.value.sign;
-            let may_zero = matches!(
-                sign,
-                SignClass::Nonnegative | SignClass::Nonpositive | SignClass::Real
-            );
+            let may_zero = matches!(sign, SignClass::Nonnegative | SignClass::Nonpositive | SignClass::Real);
             if may_zero && rng.random_bool(0.1) {
                 v = Float::new(prec);
             }
@@ -263,10 +260,7 @@ fn residual(step: &Step, premises: &[&Step], k: i8, env: &Env, prec: u32) -> Opt
     let km = if k == 1 { m } else { -m };
     let predicted = Float::with_val(prec, &km * &p.value);
     let diff = Float::with_val(prec, &s.value - &predicted);
-    let scale = Float::with_val(
-        prec,
-        &s.magnitude + &Float::with_val(prec, km.abs_ref()) * &p.magnitude,
-    );
+    let scale = Float::with_val(prec, &s.magnitude + &Float::with_val(prec, km.abs_ref()) * &p.magnitude);
     Some(if scale.is_zero() {
         Float::new(prec)
     } else {
@@ -288,9 +282,7 @@ fn same_sign_as_square(step: &Step, premise: &Step, env: &Env, prec: u32) -> Opt
     let scale = Float::with_val(prec, xv.magnitude.square_ref()) + &yv.magnitude;
     let p = difference(&premise.relation, env, prec)?;
     let tol = Float::with_val(prec, Float::i_exp(1, -(prec as i32) + 40));
-    let tiny = |v: &Float, m: &Float| {
-        Float::with_val(prec, v.abs_ref()) <= Float::with_val(prec, m * &tol)
-    };
+    let tiny = |v: &Float, m: &Float| Float::with_val(prec, v.abs_ref()) <= Float::with_val(prec, m * &tol);
     if tiny(&sq, &scale) || tiny(&p.value, &p.magnitude) {
         return Some(true);
     }

@@ -258,13 +258,7 @@ impl Report {
         self.steps
             .iter()
             .all(|s| matches!(s.verdict, Verdict::Certified | Verdict::Given))
-            && self
-                .findings
-                .iter()
-                .all(|f| f.kind != FindingKind::Internal)
-            && self
-                .findings
-                .iter()
-                .all(|f| f.kind != FindingKind::Dimension)
+            && self.findings.iter().all(|f| f.kind != FindingKind::Internal)
+            && self.findings.iter().all(|f| f.kind != FindingKind::Dimension)
     }
 }

@@ -5,10 +5,10 @@
 use crate::algebra::context::{Context, RatFun, VarKind};
 use crate::algebra::dimension::Dimension;
 use crate::algebra::lower::{Condition, LowerError, Lowerer};
+use crate::syntax::span::Span;
 use crate::algebra::poly::Var;
 use crate::algebra::sign::SignSet;
 use crate::syntax::ast::{Derivation, Domain, RelOp, Relation, SignClass, Step, SymbolDecl};
-use crate::syntax::span::Span;
 use std::collections::{BTreeSet, HashMap};
 
 /// The relation of a normal form `d ⋈ 0`.
@@ -100,9 +100,7 @@ impl<'d> Setup<'d> {
         for a in &derivation.assumptions {
             if let Ok(n) = setup.normal(&a.relation) {
                 let sign = n.kind.true_signs();
-                setup
-                    .cx
-                    .add_assumption(&n.d.num, sign.mul(setup.cx.sign_poly(&n.d.den)));
+                setup.cx.add_assumption(&n.d.num, sign.mul(setup.cx.sign_poly(&n.d.den)));
             }
         }
         setup

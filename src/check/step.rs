@@ -12,7 +12,9 @@
 //! shapes, described where they are checked.
 
 use super::counterexample;
-use super::report::{Certificate, ConditionReport, Counterexample, Implication, SignFact, Verdict};
+use super::report::{
+    Certificate, ConditionReport, Counterexample, Implication, SignFact, Verdict,
+};
 use super::setup::{normal_with, Kind, Normal, Setup};
 use crate::algebra::context::RatFun;
 use crate::algebra::lower::{Condition, LowerError, Requirement};
@@ -71,11 +73,7 @@ pub fn rule_words(rule: &Rule) -> String {
     match &rule.kind {
         RuleKind::Substitute(names) => format!(
             "substitute {}",
-            names
-                .iter()
-                .map(|n| n.value.as_str())
-                .collect::<Vec<_>>()
-                .join(", ")
+            names.iter().map(|n| n.value.as_str()).collect::<Vec<_>>().join(", ")
         ),
         RuleKind::Multiply(e) => format!("multiply by {e}"),
         RuleKind::Divide(e) => format!("divide by {e}"),
@@ -185,10 +183,7 @@ fn rule_multiplier(
             if x.is_zero() {
                 return Ok((one(), format!("1/({e})")));
             }
-            let m = l
-                .context()
-                .inv(&x)
-                .map_err(|_| LowerError::TooLarge(e.span))?;
+            let m = l.context().inv(&x).map_err(|_| LowerError::TooLarge(e.span))?;
             (m, format!("1/({e})"))
         }
         _ => (one(), "1".into()),
@@ -225,7 +220,8 @@ fn by_multiplier(setup: &mut Setup<'_>, step: &Step, premises: &[&Step], rule: &
     outcome.conditions = condition_reports(setup, &conditions);
     if outcome.verdict != Verdict::Certified {
         let search_premises = premises_for_search(setup, premises);
-        outcome.counterexample = counterexample::search(setup, &search_premises, &conclusion, step);
+        outcome.counterexample =
+            counterexample::search(setup, &search_premises, &conclusion, step);
         if outcome.counterexample.is_some() {
             outcome.verdict = Verdict::Refuted;
         }
@@ -258,10 +254,7 @@ fn premise_normal(
     let mut values = Vec::new();
     for name in names {
         let Some(&var) = setup.vars.get(&name.value) else {
-            return Ok(Err(Outcome::unproved(format!(
-                "unknown symbol `{}`",
-                name.value
-            ))));
+            return Ok(Err(Outcome::unproved(format!("unknown symbol `{}`", name.value))));
         };
         let mut found = None;
         for def in &premises[1..] {
@@ -398,16 +391,8 @@ fn decide(
         identity: format!(
             "(step) = {}{} · (premise), both as lhs − rhs ⋈ 0{}",
             if k == 1 { "" } else { "−" },
-            if m_text == "1" {
-                "1".to_string()
-            } else {
-                format!("({m_text})")
-            },
-            if reversed {
-                "; the relation is reversed"
-            } else {
-                ""
-            }
+            if m_text == "1" { "1".to_string() } else { format!("({m_text})") },
+            if reversed { "; the relation is reversed" } else { "" }
         ),
         multiplier: SignFact {
             expression: m_text.to_string(),
@@ -447,11 +432,7 @@ fn decide(
             } else if sign.within(SignSet::NONPOS) {
                 let mut o = Outcome::unproved(format!(
                     "the multiplier {} is {} here: the relation must be reversed",
-                    if k == 1 {
-                        m_text.to_string()
-                    } else {
-                        format!("−({m_text})")
-                    },
+                    if k == 1 { m_text.to_string() } else { format!("−({m_text})") },
                     sign
                 ));
                 o.certificate = outcome.certificate;
@@ -506,7 +487,10 @@ fn square_roots(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outc
         Ok(v) => v,
         Err(e) => return lower_failed(e),
     };
-    let squared = setup.cx.mul(&xv, &xv).and_then(|x2| setup.cx.sub(&x2, &yv));
+    let squared = setup
+        .cx
+        .mul(&xv, &xv)
+        .and_then(|x2| setup.cx.sub(&x2, &yv));
     let Ok(squared) = squared else {
         return lower_failed(LowerError::TooLarge(r.span));
     };
@@ -527,7 +511,8 @@ fn square_roots(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outc
         _ => {
             let mut o = Outcome::unproved("the premise is not of the form c·(x² − y) ⋈ 0");
             o.conditions = outcome.conditions;
-            o.counterexample = counterexample::search(setup, &[premise.clone()], &conclusion, step);
+            o.counterexample =
+                counterexample::search(setup, &[premise.clone()], &conclusion, step);
             if o.counterexample.is_some() {
                 o.verdict = Verdict::Refuted;
             }
@@ -623,9 +608,7 @@ fn square_roots_of_equation(setup: &mut Setup<'_>, step: &Step, premise_step: &S
     };
     let conditions = condition_reports(setup, &conditions);
     if premise.kind != Kind::Eq {
-        return Outcome::unproved(
-            "the premise of a square root of an equation must be an equation",
-        );
+        return Outcome::unproved("the premise of a square root of an equation must be an equation");
     }
     let squared = setup.cx.mul(&xv, &xv).and_then(|x2| setup.cx.sub(&x2, &yv));
     let multiple = squared.and_then(|sq| {
@@ -659,11 +642,7 @@ fn square_roots_of_equation(setup: &mut Setup<'_>, step: &Step, premise_step: &S
     o.certificate = Some(Certificate {
         identity: format!(
             "(premise) = c · (({x})^2 − ({y})) = 0, and x² = y ⇔ |x| = √y{}",
-            if has_abs {
-                String::new()
-            } else {
-                format!(" = {x} since {x} ≥ 0")
-            }
+            if has_abs { String::new() } else { format!(" = {x} since {x} ≥ 0") }
         ),
         multiplier: SignFact {
             expression: crate::algebra::text::ratfun_text(&setup.cx, &c),

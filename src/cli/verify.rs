@@ -72,10 +72,7 @@ pub fn run(args: &VerifyArgs) -> ExitCode {
     };
     let report = check(&derivation, &options);
     match args.format {
-        Format::Text => print!(
-            "{}",
-            render_report(&report, std::io::stdout().is_terminal())
-        ),
+        Format::Text => print!("{}", render_report(&report, std::io::stdout().is_terminal())),
         Format::Json => match serde_json::to_string_pretty(&report) {
             Ok(s) => println!("{s}"),
             Err(e) => {

@@ -92,11 +92,7 @@ fn step_block(out: &mut String, st: &Style, s: &StepReport) {
         let _ = writeln!(out, "{:13}{}", "", st.paint("33", &format!("why: {r}")));
     }
     if let Some(cx) = &s.counterexample {
-        let values: Vec<String> = cx
-            .values
-            .iter()
-            .map(|(k, v)| format!("{k} = {v}"))
-            .collect();
+        let values: Vec<String> = cx.values.iter().map(|(k, v)| format!("{k} = {v}")).collect();
         let _ = writeln!(
             out,
             "{:13}{}",
@@ -125,12 +121,7 @@ fn step_block(out: &mut String, st: &Style, s: &StepReport) {
             n.precision
         )
     });
-    let _ = writeln!(
-        out,
-        "{:13}{}",
-        "",
-        st.paint("2", &format!("{dim}{numeric}"))
-    );
+    let _ = writeln!(out, "{:13}{}", "", st.paint("2", &format!("{dim}{numeric}")));
 }
 
 /// The whole report as text.
@@ -159,13 +150,7 @@ pub fn render_report(report: &Report, color: bool) -> String {
                 FindingKind::Unused => "unused",
                 FindingKind::Internal => "INTERNAL ERROR",
             };
-            let _ = writeln!(
-                out,
-                "- [{}] {}: {}",
-                tag,
-                st.paint("1", &f.subject),
-                f.message
-            );
+            let _ = writeln!(out, "- [{}] {}: {}", tag, st.paint("1", &f.subject), f.message);
         }
     }
     if !report.limits.is_empty() {

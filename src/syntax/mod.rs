@@ -32,8 +32,8 @@
 
 pub mod ast;
 pub mod diagnostic;
-pub mod display;
 pub mod span;
+pub mod display;
 
 mod lexer;
 mod parser;
