@@ -6,8 +6,8 @@
 pub mod algebra;
 pub mod check;
 pub mod criterion;
-pub mod mutate;
 pub mod figures;
+pub mod mutate;
 pub mod physics;
 pub mod render;
 pub mod report;

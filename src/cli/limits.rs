@@ -23,16 +23,17 @@ pub struct LimitsArgs {
 }
 
 #[derive(Debug, serde::Serialize)]
-struct Line {
-    limit: &'static str,
-    eta: f64,
-    exact_correction: f64,
-    first_term: f64,
-    relative_error: Vec<(String, f64)>,
+pub(crate) struct Line {
+    pub(crate) limit: &'static str,
+    pub(crate) eta: f64,
+    pub(crate) exact_correction: f64,
+    pub(crate) first_term: f64,
+    pub(crate) relative_error: Vec<(String, f64)>,
 }
 
-/// Runs `dtcheck limits`.
-pub fn run(args: LimitsArgs) -> Result<(), CliError> {
+/// The approach to both limits: one line per η, with the relative error of
+/// the correction as each arithmetic implies it. Shared with the report.
+pub(crate) fn correction_lines() -> (Vec<Line>, Vec<Arithmetic>) {
     let reference = Precision::new(1024).expect("in range");
     let arithmetics: Vec<Arithmetic> = ["f64-naive", "f64", "dd", "mpfr:128", "mpfr:256"]
         .iter()
@@ -99,6 +100,12 @@ pub fn run(args: LimitsArgs) -> Result<(), CliError> {
             });
         }
     }
+    (lines, arithmetics)
+}
+
+/// Runs `dtcheck limits`.
+pub fn run(args: LimitsArgs) -> Result<(), CliError> {
+    let (lines, arithmetics) = correction_lines();
     let mut out = std::io::stdout().lock();
     let written = match args.format {
         Format::Json => {

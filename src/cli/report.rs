@@ -44,9 +44,12 @@ pub struct ReportArgs {
     pub seed: u64,
 }
 
+/// A file to write: its path relative to the output directory, and bytes.
+type OutputFile = (PathBuf, Vec<u8>);
+
 /// What the run produced, before anything is written.
 struct Output {
-    files: Vec<(PathBuf, Vec<u8>)>,
+    files: Vec<OutputFile>,
     certified: bool,
 }
 
@@ -158,8 +161,9 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
         ms: mutation_ms,
     });
     bar.inc(1);
-    let figures: Vec<FigureRef> = Vec::new();
-    let files_figures: Vec<(PathBuf, Vec<u8>)> = Vec::new();
+    let (figures, files_figures) = timed(&mut timings, "figures (SVG and PNG)", || {
+        figures(&trade, args.bench_points as usize)
+    })?;
     bar.inc(1);
     let certified = verify.all_certified();
     // The page shows tallies and survivors; where each caught mutant was
@@ -203,6 +207,115 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
     ];
     files.extend(files_figures);
     Ok(Output { files, certified })
+}
+
+/// The report's figures, built from this run's numbers and rendered to SVG
+/// and PNG (rendered in parallel: PNG rasterisation is the slow part).
+fn figures(
+    trade: &[TradeRow],
+    bench_points: usize,
+) -> Result<(Vec<FigureRef>, Vec<OutputFile>), CliError> {
+    use dtcheck::figures as f;
+    use dtcheck::physics::{fluid, Scheme};
+    let known = |name: &str| fluid(name).expect("a built-in fluid");
+    let scheme = Scheme::default();
+    let four = [
+        known("water"),
+        known("glycerol"),
+        known("mercury"),
+        known("liquid-steel"),
+    ];
+    let points: Vec<f::TradePoint> = trade
+        .iter()
+        .filter_map(|r| {
+            Some(f::TradePoint {
+                arith: r.arith.clone(),
+                ns_per_eval: r.ns_per_eval,
+                max_ulp: r.max_ulp?,
+                mean_ulp: r.mean_ulp?,
+            })
+        })
+        .collect();
+    let sweep_base = scheme
+        .params(known("glycerol"), 1e-2)
+        .expect("the glycerol scene is valid");
+    let (lines, _) = super::limits::correction_lines();
+    let correction = |limit: &str| -> Vec<f::CorrectionPoint> {
+        lines
+            .iter()
+            .filter(|l| l.limit == limit)
+            .map(|l| f::CorrectionPoint {
+                eta: l.eta,
+                errors: l.relative_error.clone(),
+            })
+            .collect()
+    };
+    let built: Vec<(&str, f::Captioned)> = vec![
+        (
+            "universal-curve",
+            f::universal_curve(&four, &scheme, (1e-9, 1e-1)),
+        ),
+        (
+            "dt-vs-spacing",
+            f::dt_against_spacing(&four, &scheme, (1e-9, 1e-1)),
+        ),
+        (
+            "dt-vs-viscosity",
+            f::dt_against_viscosity(known("water"), &scheme, 1e-4, (1e-6, 1e3)),
+        ),
+        (
+            "limit-eta-to-zero",
+            f::correction_precision(&correction("eta->0"), "η → 0", "Δt − √c"),
+        ),
+        (
+            "limit-eta-to-infinity",
+            f::correction_precision(&correction("eta->inf"), "η → ∞", "Δt − b"),
+        ),
+        (
+            "speed-accuracy",
+            f::speed_accuracy(&points, Some(bench_points)),
+        ),
+        (
+            "binary64-extremes",
+            f::binary64_extremes(&f::binary64_sweep(&sweep_base, 1e-300, 1e300, 121)),
+        ),
+        (
+            "published-criteria",
+            f::published_comparison(&[known("water"), known("glycerol")], &scheme, (1e-6, 1e-2)),
+        ),
+    ];
+    let rendered: Vec<Result<(String, Vec<u8>), f::FigureError>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = built
+            .iter()
+            .map(|(_, c)| {
+                scope.spawn(move || Ok((f::render_svg(&c.figure)?, f::render_png(&c.figure)?)))
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("rendering a figure panicked"))
+            .collect()
+    });
+    let mut refs = Vec::new();
+    let mut files = Vec::new();
+    for ((id, captioned), result) in built.iter().zip(rendered) {
+        let (svg, png) = result.map_err(|e| CliError::BadInput {
+            path: format!("figure {id}"),
+            message: e.to_string(),
+        })?;
+        let svg_path = format!("figures/{id}.svg");
+        let png_path = format!("figures/{id}.png");
+        files.push((PathBuf::from(&svg_path), svg.into_bytes()));
+        files.push((PathBuf::from(&png_path), png));
+        refs.push(FigureRef {
+            id: id.to_string(),
+            title: captioned.figure.title.clone(),
+            caption: captioned.caption.clone(),
+            svg: svg_path,
+            png: png_path,
+        });
+    }
+    Ok((refs, files))
 }
 
 /// Write `files` (paths relative to `out`) so that `out` is either the old

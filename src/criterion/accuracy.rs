@@ -114,6 +114,10 @@ pub fn relative_error(value: &Value, exact: &Mpfr) -> f64 {
     if !x.is_finite() {
         return f64::INFINITY;
     }
-    let q = Float::with_val(64, &x / exact) - 1u32;
+    // The difference first, at full precision: forming x/exact at a few
+    // bits and subtracting 1 would flush every error below 2⁻⁶⁴ to zero.
+    let precision = x.prec().max(exact.prec()) + 64;
+    let mut q = Float::with_val(precision, &x - exact);
+    q /= exact;
     q.to_f64().abs()
 }

@@ -7,6 +7,7 @@
 //! (DejaVu Sans) and does no I/O: [`render_svg`] returns the document and
 //! [`render_png`] the encoded bytes.
 
+mod convergence;
 mod eval;
 mod extremes;
 mod figure;
@@ -19,6 +20,7 @@ mod trade;
 mod universal;
 mod viscosity;
 
+pub use convergence::{correction_precision, CorrectionPoint};
 pub use extremes::{binary64_extremes, binary64_sweep, SweepPoint};
 pub use figure::{
     log_space, Align, Annotation, Axis, Captioned, Corner, Figure, Line, Marker, Rgb, Scale,

@@ -1,0 +1,105 @@
+//! The approach to a limit at several precisions: how well each arithmetic
+//! resolves the correction Δt − √c (η → 0) or Δt − b (η → ∞), the term the
+//! limit drops, as η moves away from the crossover.
+
+use super::figure::{
+    Align, Annotation, Axis, Captioned, Corner, Figure, Line, Marker, Shape, Style, GREY, PALETTE,
+};
+
+/// Errors below this are drawn at it (0 cannot be shown on a log axis).
+const FLOOR: f64 = 1e-80;
+/// Errors above this are drawn at it (a correction lost entirely reads as
+/// an error of ulp(Δt)/correction, which grows without bound).
+const CEILING: f64 = 1e20;
+
+/// One value of η and, per arithmetic, the relative error of the correction
+/// its Δt implies.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CorrectionPoint {
+    /// The viscosity.
+    pub eta: f64,
+    /// `(arithmetic, relative error of the correction)`.
+    pub errors: Vec<(String, f64)>,
+}
+
+/// Relative error of the correction (log) against η (log), one series per
+/// arithmetic. `limit` names the approach (`η → 0`), `correction` the term
+/// (`Δt − √c`).
+pub fn correction_precision(
+    points: &[CorrectionPoint],
+    limit: &str,
+    correction: &str,
+) -> Captioned {
+    let mut fig = Figure::new(
+        format!("The correction {correction} as {limit}, at several precisions"),
+        Axis::log("viscosity η (Pa s)"),
+        Axis::log(format!("relative error of {correction}")).with_range(FLOOR, CEILING * 1e5),
+    );
+    let names: Vec<String> = points
+        .first()
+        .map(|p| p.errors.iter().map(|(a, _)| a.clone()).collect())
+        .unwrap_or_default();
+    let shapes = [
+        Shape::Circle,
+        Shape::Square,
+        Shape::Triangle,
+        Shape::Diamond,
+        Shape::Cross,
+    ];
+    for (i, name) in names.iter().enumerate() {
+        let series: Vec<(f64, f64)> = points
+            .iter()
+            .filter_map(|p| {
+                let e = p.errors.get(i)?.1;
+                e.is_finite().then_some((p.eta, e.clamp(FLOOR, CEILING)))
+            })
+            .collect();
+        let style = Style {
+            color: PALETTE[i % PALETTE.len()],
+            line: Line::Solid,
+            marker: Some(Marker {
+                shape: shapes[i % shapes.len()],
+                filled: true,
+            }),
+        };
+        fig.push(name.clone(), series, style);
+    }
+    let (first, last) = (
+        points.iter().map(|p| p.eta).fold(f64::INFINITY, f64::min),
+        points.iter().map(|p| p.eta).fold(0.0, f64::max),
+    );
+    if first < last {
+        fig.push(
+            String::new(),
+            vec![(first, 1.0), (last, 1.0)],
+            Style::dotted(GREY),
+        );
+        fig.annotations.push(Annotation::Text {
+            at: (first, 2.0),
+            text: "correction lost".into(),
+            align: Align::Left,
+        });
+    }
+    // The legend goes to the right-hand corner the curves leave free.
+    let right_is_high = points
+        .iter()
+        .max_by(|a, b| a.eta.total_cmp(&b.eta))
+        .is_some_and(|p| p.errors.iter().filter(|(_, e)| *e > 1.0).count() * 2 > p.errors.len());
+    fig.legend = if right_is_high {
+        Corner::LowerRight
+    } else {
+        Corner::UpperRight
+    };
+    let caption = format!(
+        "Water-like scene (A = B = 0.5, C = 4, H = 1 mm, σ = 0.0728 N/m, ν = 2, ρ = 998.2 kg/m³) \
+         with η varied. As {limit} the bound tends to its limit and the correction {correction} \
+         shrinks; each curve is the relative error of the correction implied by that arithmetic's Δt, \
+         against MPFR at 1024 bits. Above the dotted line (error 1) the correction is lost: binary64 \
+         loses it once it falls below half an ulp of Δt, while higher precisions keep resolving it. \
+         Errors are drawn between {FLOOR:e} and {CEILING:e}."
+    );
+    Captioned {
+        figure: fig,
+        caption,
+    }
+}
