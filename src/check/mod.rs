@@ -65,17 +65,29 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
         .iter()
         .map(|s| step::check_step(&mut setup, s))
         .collect();
-    // The unstated-condition search is independent of the numeric
-    // cross-check and the limits: run it on the second core.
+    // The unstated-condition search and the limits are independent of the
+    // numeric cross-check: they run on the second core, which balances the
+    // two (each is about half of the work on the note).
     let base = setup.clone();
     let (limits, unstated, numerics) = std::thread::scope(|scope| {
         let side = scope.spawn(|| {
             let base = base;
-            if options.findings {
+            let mut own = base.clone();
+            let limits: Vec<LimitReport> = if options.limits {
+                derivation
+                    .limits
+                    .iter()
+                    .map(|l| limits::check_limit(&mut own, l, options))
+                    .collect()
+            } else {
+                Vec::new()
+            };
+            let unstated = if options.findings {
                 findings::unstated_conditions(&base, derivation, &outcomes)
             } else {
                 Vec::new()
-            }
+            };
+            (limits, unstated)
         });
         let numerics: Vec<Option<NumericReport>> = derivation
             .steps
@@ -88,17 +100,7 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
                     .flatten()
             })
             .collect();
-        let mut own = setup.clone();
-        let limits: Vec<LimitReport> = if options.limits {
-            derivation
-                .limits
-                .iter()
-                .map(|l| limits::check_limit(&mut own, l, options))
-                .collect()
-        } else {
-            Vec::new()
-        };
-        let unstated = side.join().unwrap_or_default();
+        let (limits, unstated) = side.join().unwrap_or_default();
         (limits, unstated, numerics)
     });
     let mut steps = Vec::with_capacity(derivation.steps.len());
