@@ -16,7 +16,6 @@ use crate::algebra::context::RatFun;
 use crate::algebra::poly::Poly;
 use crate::algebra::sign::SignSet;
 use crate::syntax::ast::{Derivation, Justification, SignClass};
-use std::collections::HashSet;
 
 /// Conditions the derivation uses but its stated domains do not give.
 ///
@@ -205,17 +204,8 @@ pub fn one_way_steps(steps: &[StepReport]) -> Vec<Finding> {
 
 /// Given steps that no other step or limit uses.
 pub fn unused_given(derivation: &Derivation) -> Vec<Finding> {
-    let used: HashSet<&str> = derivation
-        .steps
-        .iter()
-        .filter_map(|s| match &s.justification {
-            Justification::Derived { premises, .. } => Some(premises),
-            Justification::Given { .. } => None,
-        })
-        .flatten()
-        .map(|p| p.value.as_str())
-        .chain(derivation.limits.iter().map(|l| l.step.value.as_str()))
-        .collect();
+    let mut used = derivation.premise_ids();
+    used.extend(derivation.limits.iter().map(|l| l.step.value.as_str()));
     derivation
         .steps
         .iter()

@@ -4,12 +4,9 @@
 //! over the mutants that could be caught) reaches 98%, 1 otherwise, 2 for
 //! bad input.
 
-use super::verify::read_source;
 use super::verify::{EXIT_BAD_INPUT, EXIT_NOT_CERTIFIED};
 use clap::{Args, ValueEnum};
 use dtcheck::mutate::{mutate, text, MutateOptions};
-use dtcheck::render::render_diagnostics;
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -37,20 +34,9 @@ pub struct MutateArgs {
 
 /// Run `dtcheck mutate`.
 pub fn run(args: &MutateArgs) -> ExitCode {
-    let (name, source) = match read_source(&args.file) {
-        Ok(v) => v,
-        Err(e) => {
-            eprintln!("{e}");
-            return ExitCode::from(EXIT_BAD_INPUT);
-        }
-    };
-    let derivation = match dtcheck::syntax::parse(&source) {
+    let derivation = match super::verify::load(&args.file) {
         Ok(d) => d,
-        Err(diags) => {
-            let color = std::io::stderr().is_terminal();
-            eprint!("{}", render_diagnostics(&name, &source, &diags, color));
-            return ExitCode::from(EXIT_BAD_INPUT);
-        }
+        Err(code) => return code,
     };
     let options = MutateOptions {
         max_mutants: args.max_mutants as usize,

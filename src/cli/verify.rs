@@ -47,22 +47,25 @@ pub fn read_source(file: &Option<PathBuf>) -> Result<(String, String), String> {
     }
 }
 
+/// Read and parse a derivation; on failure, print why (diagnostics with
+/// file:line:column) and give the exit code for bad input.
+pub fn load(file: &Option<PathBuf>) -> Result<dtcheck::syntax::ast::Derivation, ExitCode> {
+    let (name, source) = read_source(file).map_err(|e| {
+        eprintln!("{e}");
+        ExitCode::from(EXIT_BAD_INPUT)
+    })?;
+    dtcheck::syntax::parse(&source).map_err(|diags| {
+        let color = std::io::stderr().is_terminal();
+        eprint!("{}", render_diagnostics(&name, &source, &diags, color));
+        ExitCode::from(EXIT_BAD_INPUT)
+    })
+}
+
 /// Run `dtcheck verify`.
 pub fn run(args: &VerifyArgs) -> ExitCode {
-    let (name, source) = match read_source(&args.file) {
-        Ok(v) => v,
-        Err(e) => {
-            eprintln!("{e}");
-            return ExitCode::from(EXIT_BAD_INPUT);
-        }
-    };
-    let derivation = match dtcheck::syntax::parse(&source) {
+    let derivation = match load(&args.file) {
         Ok(d) => d,
-        Err(diags) => {
-            let color = std::io::stderr().is_terminal();
-            eprint!("{}", render_diagnostics(&name, &source, &diags, color));
-            return ExitCode::from(EXIT_BAD_INPUT);
-        }
+        Err(code) => return code,
     };
     let options = Options {
         precision: args.precision,

@@ -107,14 +107,9 @@ pub fn equivalence(
 /// The ids of the steps some step names as a premise.
 pub fn used_steps(derivation: &Derivation) -> HashSet<String> {
     derivation
-        .steps
-        .iter()
-        .filter_map(|s| match &s.justification {
-            Justification::Derived { premises, .. } => Some(premises),
-            Justification::Given { .. } => None,
-        })
-        .flatten()
-        .map(|p| p.value.clone())
+        .premise_ids()
+        .into_iter()
+        .map(str::to_string)
         .collect()
 }
 

@@ -23,6 +23,21 @@ pub struct Derivation {
     pub limits: Vec<LimitDecl>,
 }
 
+impl Derivation {
+    /// The ids of the steps that some step names as a premise.
+    pub fn premise_ids(&self) -> std::collections::HashSet<&str> {
+        self.steps
+            .iter()
+            .filter_map(|s| match &s.justification {
+                Justification::Derived { premises, .. } => Some(premises),
+                Justification::Given { .. } => None,
+            })
+            .flatten()
+            .map(|p| p.value.as_str())
+            .collect()
+    }
+}
+
 /// The sign part of a domain.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
