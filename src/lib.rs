@@ -7,6 +7,7 @@ pub mod algebra;
 pub mod check;
 pub mod criterion;
 pub mod mutate;
+pub mod physics;
 pub mod render;
 pub mod report;
 pub mod syntax;
