@@ -10,4 +10,5 @@ pub mod mutate;
 pub mod physics;
 pub mod render;
 pub mod report;
+pub mod scene;
 pub mod syntax;

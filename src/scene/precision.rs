@@ -1,0 +1,156 @@
+//! Which arithmetic a scene needs: the cheapest whose error bound on Δt
+//! meets the scene's tolerance.
+//!
+//! The bounds are relative errors of the computed Δt against the exact
+//! (1.9) for the binary64 inputs, each with its justification:
+//!
+//! - `f64`: at most 2 ulp (the stable kernel's documented and tested
+//!   bound; `dtcheck bench` measures 1.97 at worst), and 1 ulp ≤ 2⁻⁵²·|Δt|
+//!   for a normal result, so 2⁻⁵¹ ≈ 4.4e-16.
+//! - `correct`: the correctly rounded binary64, at most ½ ulp: 2⁻⁵³ ≈ 1.1e-16.
+//! - `dd`: double-double, 2⁻⁹⁶ ≈ 1.3e-29, the bound the correctly rounded
+//!   path itself relies on (from the per-operation bounds of
+//!   [`crate::criterion::DD_OP_BOUNDS`]).
+//! - `mpfr:p`: the path to Δt has at most 8 roundings to nearest (4
+//!   products and a division for b/2, 5 and a division for c, then square,
+//!   add, root, add), each within 2⁻ᵖ; 2⁴⁻ᵖ leaves a factor 2 of margin
+//!   over 8·2⁻ᵖ. So p = ⌈log₂(16/tolerance)⌉.
+//!
+//! The binary64-based ones hold only while Δt lies well inside the
+//! binary64 range (a subnormal result has fewer significant bits, and a
+//! double-double's low word underflows first), so a scene with a Δt below
+//! 2⁻⁹⁶⁰ or above 2¹⁰⁰⁰ goes to MPFR whatever its tolerance.
+//!
+//! The order of cost is fixed (f64, dd, correct, MPFR, as `dtcheck bench`
+//! measures them) rather than taken from the run-time timings, so that
+//! the choice does not depend on the machine's load; the timings are
+//! reported beside it.
+
+use crate::criterion::{Arithmetic, Precision, MAX_PRECISION};
+use serde::Serialize;
+
+/// One arithmetic considered for a scene.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Candidate {
+    /// Its name, as `--arith` spells it.
+    #[serde(serialize_with = "serialize_display")]
+    pub arithmetic: Arithmetic,
+    /// The bound on the relative error of Δt.
+    pub error_bound: f64,
+    /// Where the bound comes from.
+    pub justification: String,
+    /// Whether the bound meets the tolerance for this scene.
+    pub sufficient: bool,
+}
+
+fn serialize_display<S: serde::Serializer>(a: &Arithmetic, s: S) -> Result<S::Ok, S::Error> {
+    s.collect_str(a)
+}
+
+/// The MPFR precision whose bound 2⁴⁻ᵖ meets `tolerance` (at least 53 bits,
+/// at most [`MAX_PRECISION`]).
+pub fn mpfr_bits_for(tolerance: f64) -> u32 {
+    let mut p = (16.0 / tolerance).log2().ceil().max(53.0) as u32;
+    // log₂ in floating point may be one off either way; settle it exactly.
+    while p > 53 && mpfr_bound(p - 1) <= tolerance {
+        p -= 1;
+    }
+    while mpfr_bound(p) > tolerance && p < MAX_PRECISION {
+        p += 1;
+    }
+    p.min(MAX_PRECISION)
+}
+
+/// 2⁴⁻ᵖ, the relative error bound of MPFR at p bits (0 once it underflows).
+pub fn mpfr_bound(bits: u32) -> f64 {
+    2f64.powi(4 - bits as i32)
+}
+
+/// Whether Δt is far enough inside the binary64 range for the
+/// binary64-based bounds to hold.
+pub fn binary64_safe(dt: f64) -> bool {
+    (2f64.powi(-960)..=2f64.powi(1000)).contains(&dt)
+}
+
+/// The candidates in order of cost, each marked sufficient or not.
+pub fn candidates(tolerance: f64, binary64_ok: bool) -> Vec<Candidate> {
+    let bits = mpfr_bits_for(tolerance);
+    let precision = Precision::new(u64::from(bits)).expect("within range");
+    let list = [
+        (
+            Arithmetic::F64,
+            2f64.powi(-51),
+            "≤ 2 ulp ≤ 2⁻⁵¹ relative (stable binary64 kernel)".to_string(),
+        ),
+        (
+            Arithmetic::DoubleDouble,
+            2f64.powi(-96),
+            "≤ 2⁻⁹⁶ relative (double-double, per-operation bounds)".to_string(),
+        ),
+        (
+            Arithmetic::Correct,
+            2f64.powi(-53),
+            "≤ ½ ulp ≤ 2⁻⁵³ relative (correctly rounded binary64)".to_string(),
+        ),
+        (
+            Arithmetic::Mpfr(precision),
+            mpfr_bound(bits),
+            format!("≤ 8 roundings × 2⁻ᵖ < 2⁴⁻ᵖ relative; p = ⌈log₂(16/tolerance)⌉ = {bits} (at least 53)"),
+        ),
+    ];
+    list.into_iter()
+        .map(|(arithmetic, error_bound, justification)| {
+            let in_range = binary64_ok || matches!(arithmetic, Arithmetic::Mpfr(_));
+            Candidate {
+                arithmetic,
+                error_bound,
+                justification,
+                sufficient: in_range && error_bound <= tolerance,
+            }
+        })
+        .collect()
+}
+
+/// The index in `candidates` of the cheapest sufficient one (MPFR, last, always is).
+pub fn choose(candidates: &[Candidate]) -> usize {
+    candidates
+        .iter()
+        .position(|c| c.sufficient)
+        .unwrap_or(candidates.len() - 1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn chosen(tolerance: f64) -> String {
+        let c = candidates(tolerance, true);
+        c[choose(&c)].arithmetic.to_string()
+    }
+
+    #[test]
+    fn the_cheapest_sufficient_arithmetic() {
+        assert_eq!(chosen(1e-6), "f64");
+        assert_eq!(chosen(1e-12), "f64");
+        assert_eq!(chosen(4.5e-16), "f64");
+        assert_eq!(chosen(4e-16), "dd");
+        assert_eq!(chosen(1e-20), "dd");
+        assert_eq!(chosen(1e-30), "mpfr:104");
+        assert_eq!(chosen(1e-100), "mpfr:337");
+    }
+
+    #[test]
+    fn mpfr_precision_meets_the_tolerance_with_no_bit_to_spare() {
+        for t in [1e-30, 1e-50, 3e-77, 1e-200, 2f64.powi(-200)] {
+            let p = mpfr_bits_for(t);
+            assert!(mpfr_bound(p) <= t && mpfr_bound(p - 1) > t, "{t}: {p}");
+        }
+        assert_eq!(mpfr_bits_for(2f64.powi(-200)), 204);
+    }
+
+    #[test]
+    fn extreme_results_need_mpfr() {
+        let c = candidates(1e-6, binary64_safe(1e-300));
+        assert!(matches!(c[choose(&c)].arithmetic, Arithmetic::Mpfr(_)));
+    }
+}
