@@ -29,6 +29,8 @@ enum Command {
     Bench(cli::bench::BenchArgs),
     /// Show the approach to eta -> 0 and eta -> inf at several precisions.
     Limits(cli::limits::LimitsArgs),
+    /// Evaluate scene files: Δt per spacing, regime, precision, published criteria.
+    Scene(cli::scene::SceneArgs),
 }
 
 fn main() -> ExitCode {
@@ -54,6 +56,7 @@ fn main() -> ExitCode {
         Command::Eval(args) => cli::eval::run(args),
         Command::Bench(args) => cli::bench::run(args),
         Command::Limits(args) => cli::limits::run(args),
+        Command::Scene(args) => cli::scene::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -7,6 +7,7 @@ pub mod eval;
 pub mod limits;
 pub mod mutate;
 pub mod report;
+pub mod scene;
 pub mod verify;
 
 use indicatif::{ProgressBar, ProgressStyle};

@@ -28,7 +28,9 @@ pub enum SceneErrorKind {
         /// The key as written.
         key: String,
         /// The nearest known key, if one is close.
-        nearest: Option<&'static str>,
+        nearest: Option<String>,
+        /// The keys allowed where it was written.
+        expected: Vec<String>,
     },
     /// A required key is absent.
     #[error("missing key `{0}`")]
@@ -126,10 +128,18 @@ pub(crate) fn nearest<'a>(
     candidates: impl IntoIterator<Item = &'a str>,
 ) -> Option<&'a str> {
     let word = word.to_lowercase();
+    // A third of the word, but two letters for words of three or more
+    // (`cnt` → `count`), one for shorter ones.
+    let length = word.chars().count();
+    let allowed = if length >= 3 {
+        length.div_ceil(3).max(2)
+    } else {
+        1
+    };
     candidates
         .into_iter()
         .map(|c| (edit_distance(&word, &c.to_lowercase()), c))
-        .filter(|&(d, _)| d <= word.chars().count().div_ceil(3).max(1))
+        .filter(|&(d, _)| d <= allowed)
         .min_by_key(|&(d, _)| d)
         .map(|(_, c)| c)
 }
@@ -161,11 +171,22 @@ impl SceneError {
         use SceneErrorKind as K;
         let keys = super::file::KEYS.join(", ");
         Some(match &self.kind {
-            K::Toml(_) => return None,
+            K::Toml(_) => "a scene is TOML: one `key = value` per line, text in double quotes; \
+                            see derivation/scenes/README.md"
+                .to_string(),
             K::UnknownKey {
-                nearest: Some(n), ..
-            } => format!("did you mean `{n}`? The keys are {keys}"),
-            K::UnknownKey { nearest: None, .. } => format!("the keys are {keys}"),
+                nearest, expected, ..
+            } => {
+                let keys = if expected.is_empty() {
+                    keys
+                } else {
+                    expected.join(", ")
+                };
+                match nearest {
+                    Some(n) => format!("did you mean `{n}`? The keys here are {keys}"),
+                    None => format!("the keys here are {keys}"),
+                }
+            }
             K::MissingKey(key) => match key.as_str() {
                 "name" => "give the scene a name, e.g. name = \"Water droplet\"".to_string(),
                 "dimensions" => "write dimensions = 3 (1, 2 or 3; ν = dimensions − 1)".to_string(),

@@ -345,9 +345,21 @@ fn toml_error(e: toml::de::Error) -> SceneError {
         Some(rest.split('`').next()?.to_string())
     };
     let kind = if let Some(key) = backticked("unknown field `") {
+        // serde lists the fields of the table the key was written in.
+        let expected: Vec<String> = message
+            .split_once("expected")
+            .map(|(_, list)| {
+                list.split('`')
+                    .skip(1)
+                    .step_by(2)
+                    .map(str::to_string)
+                    .collect()
+            })
+            .unwrap_or_default();
         SceneErrorKind::UnknownKey {
-            nearest: nearest(&key, KEYS.iter().copied().chain(["from", "to", "count"])),
+            nearest: nearest(&key, expected.iter().map(String::as_str)).map(str::to_string),
             key,
+            expected,
         }
     } else if let Some(key) = backticked("missing field `") {
         SceneErrorKind::MissingKey(key)
@@ -526,6 +538,8 @@ pub fn parse_scene(source: &str) -> Result<Scene, Vec<SceneError>> {
         _ => None,
     };
 
+    // In the order of the file, whatever order the checks ran in.
+    errors.sort_by_key(|e| e.span.as_ref().map_or(usize::MAX, |s| s.start));
     match (
         errors.is_empty(),
         dimensions,

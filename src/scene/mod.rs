@@ -19,7 +19,7 @@
 //! "#).map_err(|e| format!("{e:?}"))?;
 //! let report = evaluate(&scene, EvalOptions { measure_cost: false });
 //! let note = report.points[0].note.as_ref().unwrap();
-//! assert_eq!(note.regime, "mixed");
+//! assert_eq!(note.regime, "capillary");
 //! assert_eq!(report.arithmetic.chosen, "f64");
 //! # Ok::<(), String>(())
 //! ```

@@ -31,7 +31,15 @@ pub fn render_text(reports: &[SceneReport]) -> String {
         }
         render_one(&mut out, report);
     }
-    out
+    // Column padding leaves trailing blanks; nobody wants them in a diff.
+    let mut trimmed: String = out
+        .lines()
+        .map(|l| l.trim_end().to_string() + "\n")
+        .collect();
+    if trimmed.is_empty() {
+        trimmed.push('\n');
+    }
+    trimmed
 }
 
 fn render_one(out: &mut String, r: &SceneReport) {
