@@ -19,6 +19,13 @@ fn relative(got: f64, want: f64) -> f64 {
     ((got - want) / want).abs()
 }
 
+/// |got − want|/want with `want` a decimal string read at 256 bits.
+fn relative_to(got: f64, want: &str) -> f64 {
+    let want = rug::Float::with_val(256, rug::Float::parse(want).unwrap());
+    let diff = rug::Float::with_val(256, got - &want).abs();
+    (diff / want).to_f64()
+}
+
 /// The water droplet at H = 20 µm against python3 `decimal` at 50 digits,
 /// from the decimal inputs as written:
 ///
@@ -41,8 +48,13 @@ fn water_droplet_against_a_50_digit_reference() {
     .unwrap();
     let r = report(&source);
     let n = note(&r);
-    assert!(relative(n.dt, 3.7707851404145162513565021947710181388860774349112e-6) < 1e-15);
-    assert!(relative(n.z, 0.018577375507415051839304160642506755416164302282067) < 1e-15);
+    assert!(
+        relative_to(
+            n.dt,
+            "3.7707851404145162513565021947710181388860774349112e-6"
+        ) < 1e-15
+    );
+    assert!(relative_to(n.z, "0.018577375507415051839304160642506755416164302282067") < 1e-15);
     assert_eq!(n.dt_text, "3.770785e-6");
     assert_eq!(n.regime, "capillary");
     assert_eq!(r.arithmetic.chosen, "f64");
