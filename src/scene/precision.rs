@@ -21,10 +21,12 @@
 //! double-double's low word underflows first), so a scene with a Δt below
 //! 2⁻⁹⁶⁰ or above 2¹⁰⁰⁰ goes to MPFR whatever its tolerance.
 //!
-//! The order of cost is fixed (f64, dd, correct, MPFR, as `dtcheck bench`
-//! measures them) rather than taken from the run-time timings, so that
-//! the choice does not depend on the machine's load; the timings are
-//! reported beside it.
+//! The order of cost is fixed — f64 (about 25 ns), correct (about 75 ns:
+//! its double-double fast path fuses the exact products and almost never
+//! falls back), dd (about 100 ns, the unfused generic path), MPFR (from
+//! about 450 ns), as measured in a release build on a 2-core machine —
+//! rather than taken from the run-time timings, so that the choice does
+//! not depend on the machine's load; the timings are reported beside it.
 
 use crate::criterion::{Arithmetic, Precision, MAX_PRECISION};
 use serde::Serialize;
@@ -83,14 +85,14 @@ pub fn candidates(tolerance: f64, binary64_ok: bool) -> Vec<Candidate> {
             "≤ 2 ulp ≤ 2⁻⁵¹ relative (stable binary64 kernel)".to_string(),
         ),
         (
-            Arithmetic::DoubleDouble,
-            2f64.powi(-96),
-            "≤ 2⁻⁹⁶ relative (double-double, per-operation bounds)".to_string(),
-        ),
-        (
             Arithmetic::Correct,
             2f64.powi(-53),
             "≤ ½ ulp ≤ 2⁻⁵³ relative (correctly rounded binary64)".to_string(),
+        ),
+        (
+            Arithmetic::DoubleDouble,
+            2f64.powi(-96),
+            "≤ 2⁻⁹⁶ relative (double-double, per-operation bounds)".to_string(),
         ),
         (
             Arithmetic::Mpfr(precision),
@@ -133,7 +135,9 @@ mod tests {
         assert_eq!(chosen(1e-6), "f64");
         assert_eq!(chosen(1e-12), "f64");
         assert_eq!(chosen(4.5e-16), "f64");
-        assert_eq!(chosen(4e-16), "dd");
+        assert_eq!(chosen(4e-16), "correct");
+        assert_eq!(chosen(1.2e-16), "correct");
+        assert_eq!(chosen(1e-16), "dd");
         assert_eq!(chosen(1e-20), "dd");
         assert_eq!(chosen(1e-30), "mpfr:104");
         assert_eq!(chosen(1e-100), "mpfr:337");
