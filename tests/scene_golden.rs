@@ -58,6 +58,13 @@ fn every_example_scene_has_a_golden_test() {
     let mut listed: Vec<String> = EXAMPLES.iter().map(|s| s.to_string()).collect();
     listed.sort();
     assert_eq!(names, listed);
+    // And the compiled-in copies the report uses are the same files.
+    let mut built_in: Vec<String> = dtcheck::scene::EXAMPLES
+        .iter()
+        .map(|(file, _)| file.trim_end_matches(".toml").to_string())
+        .collect();
+    built_in.sort();
+    assert_eq!(names, built_in);
 }
 
 /// Replaces every measured time by a marker, leaving the rest intact.

@@ -27,6 +27,7 @@
 mod cost;
 mod diagnostic;
 mod error;
+mod examples;
 mod file;
 mod precision;
 mod report;
@@ -37,6 +38,7 @@ mod units;
 pub use cost::ns_per_eval;
 pub use diagnostic::{line_column, render_errors};
 pub use error::{SceneError, SceneErrorKind};
+pub use examples::EXAMPLES;
 pub use file::{
     parse_scene, Override, Scene, SceneFluid, Spacing, DEFAULT_TOLERANCE, KEYS, MAX_COUNT,
 };
@@ -51,3 +53,9 @@ pub use terms::{
 };
 pub use text::render_text;
 pub use units::{parse_quantity, parse_unit, Dimension, Quantity, UnitError};
+
+/// Parses and evaluates one scene source: what the report calls for each
+/// example or user file (`Err` holds every error, for [`render_errors`]).
+pub fn evaluate_source(source: &str, options: EvalOptions) -> Result<SceneReport, Vec<SceneError>> {
+    parse_scene(source).map(|scene| evaluate(&scene, options))
+}

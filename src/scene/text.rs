@@ -163,7 +163,7 @@ fn render_one(out: &mut String, r: &SceneReport) {
             let _ = writeln!(
                 out,
                 "  at {cap} of {total} spacing(s) the viscous term is negligible: the capillary bound √c suffices \
-                 (relative difference ≤ {} < tolerance)",
+                 (relative difference at most {} ≤ Z, below the tolerance)",
                 sci(worst)
             );
         }
@@ -176,7 +176,7 @@ fn render_one(out: &mut String, r: &SceneReport) {
             let _ = writeln!(
                 out,
                 "  at {visc} of {total} spacing(s) the capillary term is negligible: the viscous bound b suffices \
-                 (relative difference ≤ {} < tolerance)",
+                 (relative difference at most {} ≤ 1/(4Z²), below the tolerance)",
                 sci(worst)
             );
         }
