@@ -20,15 +20,19 @@ pub fn ns_per_eval(arithmetic: Arithmetic, points: &[Params]) -> Option<f64> {
         return None;
     }
     let mut evaluator = Evaluator::new(arithmetic);
-    let per_round = (EVALUATIONS / ROUNDS).max(points.len());
+    let per_round = EVALUATIONS / ROUNDS;
+    // A long range is sampled evenly, so the cost stays a few thousand
+    // evaluations whatever the count.
+    let stride = points.len().div_ceil(per_round).max(1);
+    let sample: Vec<&Params> = points.iter().step_by(stride).collect();
     // One warm-up pass: allocation of MPFR limbs, caches.
-    for p in points {
+    for p in &sample {
         black_box(evaluator.dt(p));
     }
     let mut rounds: Vec<f64> = (0..ROUNDS)
         .map(|_| {
             let start = Instant::now();
-            for p in points.iter().cycle().take(per_round) {
+            for p in sample.iter().cycle().take(per_round) {
                 black_box(evaluator.dt(black_box(p)));
             }
             start.elapsed().as_nanos() as f64 / per_round as f64

@@ -52,7 +52,11 @@ fn serialize_display<S: serde::Serializer>(a: &Arithmetic, s: S) -> Result<S::Ok
 /// The MPFR precision whose bound 2⁴⁻ᵖ meets `tolerance` (at least 53 bits,
 /// at most [`MAX_PRECISION`]).
 pub fn mpfr_bits_for(tolerance: f64) -> u32 {
-    let mut p = (16.0 / tolerance).log2().ceil().max(53.0) as u32;
+    // 4 − log₂ tolerance rather than log₂(16/tolerance): the quotient
+    // overflows for subnormal tolerances, the logarithm does not.
+    let mut p = (4.0 - tolerance.log2())
+        .ceil()
+        .clamp(53.0, f64::from(MAX_PRECISION)) as u32;
     // log₂ in floating point may be one off either way; settle it exactly.
     while p > 53 && mpfr_bound(p - 1) <= tolerance {
         p -= 1;
@@ -65,7 +69,18 @@ pub fn mpfr_bits_for(tolerance: f64) -> u32 {
 
 /// 2⁴⁻ᵖ, the relative error bound of MPFR at p bits (0 once it underflows).
 pub fn mpfr_bound(bits: u32) -> f64 {
-    2f64.powi(4 - bits as i32)
+    pow2(4 - bits as i32)
+}
+
+/// 2ᵉ exactly, subnormals included (`powi` flushes them to zero).
+fn pow2(e: i32) -> f64 {
+    if e >= -1022 {
+        f64::from_bits(((e + 1023) as u64) << 52)
+    } else if e >= -1074 {
+        f64::from_bits(1 << (e + 1074))
+    } else {
+        0.0
+    }
 }
 
 /// Whether Δt is far enough inside the binary64 range for the
@@ -150,6 +165,9 @@ mod tests {
             assert!(mpfr_bound(p) <= t && mpfr_bound(p - 1) > t, "{t}: {p}");
         }
         assert_eq!(mpfr_bits_for(2f64.powi(-200)), 204);
+        // Subnormal tolerances: 2⁻¹⁰⁷⁴ needs 1078 bits.
+        assert_eq!(mpfr_bits_for(f64::from_bits(1)), 1078);
+        assert!(mpfr_bound(mpfr_bits_for(1e-310)) <= 1e-310);
     }
 
     #[test]
