@@ -117,16 +117,23 @@ fn render_one(out: &mut String, r: &SceneReport) {
     out.push('\n');
 
     if r.no_limit.is_none() {
+        // Δt carries as many digits as the tolerance justifies: size its column to them.
+        let w = r
+            .points
+            .iter()
+            .filter_map(|p| p.note.as_ref())
+            .map(|n| n.dt_text.chars().count())
+            .fold(12, usize::max);
         let _ = writeln!(
             out,
-            "  {:<10}  {:<22}  {:<10}  {:<9}  {:<10}  {:<10}  sufficient",
+            "  {:<10}  {:<w$}  {:<10}  {:<9}  {:<10}  {:<10}  sufficient",
             "H (m)", "Δt (s)", "Z", "regime", "1 − √c/Δt", "1 − b/Δt"
         );
         for p in &r.points {
             let Some(n) = &p.note else { continue };
             let _ = writeln!(
                 out,
-                "  {:<10}  {:<22}  {:<10}  {:<9}  {:<10}  {:<10}  {}",
+                "  {:<10}  {:<w$}  {:<10}  {:<9}  {:<10}  {:<10}  {}",
                 sci(p.h),
                 n.dt_text,
                 sci(n.z),
