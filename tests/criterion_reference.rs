@@ -222,3 +222,43 @@ fn exact_ties_round_to_even() {
     let exact = reference(&tiny);
     assert_eq!(dt("correct", &tiny).to_f64(), round_to_f64(&exact));
 }
+
+/// b, c and Z are exposed from their own exponents: here c ≈ 7.45e-9 s² is
+/// far below b² ≈ 1.2e316 (so it vanishes in Δt's common scaling), yet it is
+/// a representable number and Z = b/(2√c) ≈ 6.36e161 is finite, in every
+/// arithmetic that tracks exponents.
+#[test]
+fn time_scales_survive_a_disparate_scaling() {
+    use dtcheck::criterion::{Arithmetic, Bound, Evaluator};
+    let params = dtcheck::criterion::Params::new(dtcheck::criterion::RawParams {
+        a: 1.0,
+        b: 1.0,
+        c: 3.794275180128377e81,
+        h: 3.637978807091713e-12,
+        sigma: 5.147557589468029e-85,
+        nu: 1.0,
+        eta: 4096.0,
+        rho: 7.965459555662261e-59,
+    })
+    .expect("valid");
+    // c = AB·ρH³/(σν), computed independently in binary64 (no overflow here).
+    let c_exact = params.a() * params.b() * params.rho() * params.h().powi(3)
+        / (params.sigma() * f64::from(params.nu()));
+    for name in ["f64", "dd", "correct", "mpfr:128", "interval:128"] {
+        let Bound::Limited(l) =
+            Evaluator::new(name.parse::<Arithmetic>().expect("name")).bound(&params)
+        else {
+            panic!("{name}: σν > 0");
+        };
+        let c = l.c.to_f64();
+        assert!(
+            (c / c_exact - 1.0).abs() < 1e-12,
+            "{name}: c = {c}, expected {c_exact}"
+        );
+        let z = l.z.to_f64();
+        assert!(
+            z.is_finite() && (z / 6.362424904190392e161 - 1.0).abs() < 1e-12,
+            "{name}: Z = {z}"
+        );
+    }
+}

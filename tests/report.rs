@@ -146,11 +146,31 @@ fn user_text_reaches_the_page_escaped() {
          step 1 \"<img src=x onerror=alert(2)>\" x = x given\n",
     )
     .expect("write");
+    let scene = dir.path().join("evil.toml");
+    std::fs::write(
+        &scene,
+        "name = \"<script>alert('scene')</script> droplet\"\n\
+         dimensions = 3\nfluid = \"water\"\nspacing = \"20 um\"\n",
+    )
+    .expect("write");
     let out = dir.path().join("out");
-    let o = quick_report(&out, &["--derivation", file.to_str().expect("utf-8")]);
+    let o = quick_report(
+        &out,
+        &[
+            "--derivation",
+            file.to_str().expect("utf-8"),
+            "--scene",
+            scene.to_str().expect("utf-8"),
+        ],
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let html = read(out.join("index.html"));
     assert!(!html.contains("<script"), "a script reached the page");
+    assert!(
+        html.contains("&lt;script&gt;alert(&#39;scene&#39;)&lt;/script&gt; droplet")
+            || html.contains("&lt;script&gt;alert(&#x27;scene&#x27;)&lt;/script&gt; droplet"),
+        "the scene name is not on the page, escaped"
+    );
     assert!(!html.contains("<img src=x"), "markup reached the page");
     assert!(
         !html.contains("<b>x</b>"),
@@ -227,6 +247,12 @@ fn report_json_matches_its_snapshot() {
     insta::assert_json_snapshot!(json, {
         ".timings[].ms" => "[ms]",
         ".trade[].ns_per_eval" => "[ns]",
+        ".scenes[].arithmetic.candidates[].ns_per_eval" => "[ns]",
+        // The trade figure's caption quotes a measured time.
+        ".figures[].caption" => insta::dynamic_redaction(|value, _| {
+            let text = value.as_str().unwrap_or_default().to_string();
+            if text.contains(" ns.") { "[caption with timings]".into() } else { value }
+        }),
         // Notes quote timings of alternative paths.
         ".trade[].note" => insta::dynamic_redaction(|value, _| {
             let text = value.as_str().unwrap_or_default().to_string();

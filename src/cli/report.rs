@@ -15,6 +15,9 @@ use dtcheck::criterion::Precision;
 use dtcheck::mutate::{mutate, MutateOptions};
 use dtcheck::render::render_diagnostics;
 use dtcheck::report::{render, FigureRef, Page, Settings, Templates, Timing, TradeRow};
+use dtcheck::scene::{
+    evaluate, parse_scene, render_errors, EvalOptions, Scene, SceneReport, EXAMPLES,
+};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -39,6 +42,10 @@ pub struct ReportArgs {
     /// Mutants of the self-test.
     #[arg(long, default_value_t = 400, value_parser = clap::value_parser!(u64).range(1..=100_000))]
     pub mutants: u64,
+    /// A scene file to evaluate and show (repeat for several; default: the
+    /// example scenes of derivation/scenes/, built in).
+    #[arg(long = "scene", value_name = "FILE")]
+    pub scenes: Vec<PathBuf>,
     /// Seed of the numeric cross-check and of the speed/accuracy sample.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -95,6 +102,41 @@ fn read_templates(dir: &Option<PathBuf>) -> Result<Templates, CliError> {
     })
 }
 
+/// The scenes named on the command line, or the built-in examples.
+fn read_scenes(files: &[PathBuf]) -> Result<Vec<Scene>, CliError> {
+    let sources: Vec<(String, String)> = if files.is_empty() {
+        EXAMPLES
+            .iter()
+            .map(|(name, text)| (format!("derivation/scenes/{name}"), text.to_string()))
+            .collect()
+    } else {
+        files
+            .iter()
+            .map(|path| {
+                std::fs::read_to_string(path)
+                    .map(|text| (path.display().to_string(), text))
+                    .map_err(|source| CliError::Io {
+                        action: "read the scene",
+                        path: path.clone(),
+                        source,
+                    })
+            })
+            .collect::<Result<_, _>>()?
+    };
+    sources
+        .iter()
+        .map(|(name, text)| {
+            parse_scene(text).map_err(|errors| CliError::BadInput {
+                path: name.clone(),
+                message: format!(
+                    "the scene is invalid:\n{}",
+                    render_errors(name, text, &errors)
+                ),
+            })
+        })
+        .collect()
+}
+
 fn build(args: &ReportArgs) -> Result<Output, CliError> {
     let started = Instant::now();
     let mut timings = Vec::new();
@@ -113,6 +155,7 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
             render_diagnostics(&name, &source, &diags, false)
         ),
     })?;
+    let scenes = read_scenes(&args.scenes)?;
     let bar = progress(4, "report");
     let options = Options {
         seed: args.seed,
@@ -161,8 +204,14 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
         ms: mutation_ms,
     });
     bar.inc(1);
+    let scenes: Vec<SceneReport> = timed(&mut timings, "scenes", || {
+        scenes
+            .iter()
+            .map(|s| evaluate(s, EvalOptions::default()))
+            .collect()
+    });
     let (figures, files_figures) = timed(&mut timings, "figures (SVG and PNG)", || {
-        figures(&trade, args.bench_points as usize)
+        figures(&trade, args.bench_points as usize, &scenes)
     })?;
     bar.inc(1);
     let certified = verify.all_certified();
@@ -175,6 +224,7 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
         mutation: Some(mutation),
         trade,
         figures,
+        scenes,
         settings: Settings {
             version: env!("CARGO_PKG_VERSION").to_string(),
             derivation: name,
@@ -214,6 +264,7 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
 fn figures(
     trade: &[TradeRow],
     bench_points: usize,
+    scenes: &[SceneReport],
 ) -> Result<(Vec<FigureRef>, Vec<OutputFile>), CliError> {
     use dtcheck::figures as f;
     use dtcheck::physics::{fluid, Scheme};
@@ -282,6 +333,22 @@ fn figures(
         (
             "published-criteria",
             f::published_comparison(&[known("water"), known("glycerol")], &scheme, (1e-6, 1e-2)),
+        ),
+        (
+            "scenes",
+            f::scenes_against_spacing(
+                &scenes
+                    .iter()
+                    .map(|s| f::ScenePoints {
+                        name: s.scene.name.clone(),
+                        points: s
+                            .points
+                            .iter()
+                            .filter_map(|p| Some((p.h, p.note.as_ref()?.dt)))
+                            .collect(),
+                    })
+                    .collect::<Vec<_>>(),
+            ),
         ),
     ];
     let rendered: Vec<Result<(String, Vec<u8>), f::FigureError>> = std::thread::scope(|scope| {

@@ -147,36 +147,33 @@ impl<T: Arith> Workspace<T> {
         };
         let mut dt = self.dt.clone();
         dt.mul_pow2(s);
+        // b, c and Z from their own mantissas and exponents: in the common
+        // scaling of Δt the smaller time scale may have underflowed, although
+        // it is representable on its own.
+        let (e_half_b, e_c) = self.mantissas(params);
         let mut b = self.half_b.clone();
-        b.mul_pow2(s + 1);
+        b.mul_pow2(e_half_b + 1);
         let mut c = self.c.clone();
-        c.mul_pow2(2 * s);
-        // Z = (b/2)/√c is scale-free, so it comes from the scaled values
-        // and exists even where b or c alone would overflow.
-        let mut z = self.c.clone();
-        z.sqrt();
-        let mut half_b = self.half_b.clone();
-        half_b.div(&z);
-        Bound::Limited(Limit {
-            dt,
-            b,
-            c,
-            z: half_b,
-        })
+        c.mul_pow2(e_c);
+        // Z = (b/2)/√c: an even exponent for c keeps the root exact in scale.
+        let (mut root, e_root) = if e_c.rem_euclid(2) == 0 {
+            (self.c.clone(), e_c / 2)
+        } else {
+            let mut twice = self.c.clone();
+            twice.mul_pow2(1);
+            (twice, (e_c - 1) / 2)
+        };
+        root.sqrt();
+        let mut z = self.half_b.clone();
+        z.div(&root);
+        z.mul_pow2(e_half_b - e_root);
+        Bound::Limited(Limit { dt, b, c, z })
     }
 
-    /// Δt·2⁻ˢ after `evaluate_scaled`.
-    pub(crate) fn scaled_dt(&self) -> &T {
-        &self.dt
-    }
-
-    /// The heart of the matter: leaves Δt·2⁻ˢ, (b/2)·2⁻ˢ and c·2⁻²ˢ in the
-    /// workspace and returns s, or `None` when σν = 0.
+    /// Leaves the mantissas of b/2 and c in the workspace and returns their
+    /// exponents (0 for arithmetics that do not track them).
     #[inline(always)]
-    pub(crate) fn evaluate_scaled(&mut self, p: &Params) -> Option<i64> {
-        if p.has_no_limit() {
-            return None;
-        }
+    fn mantissas(&mut self, p: &Params) -> (i64, i64) {
         let split = |x: f64| {
             if T::TRACKS_EXPONENTS {
                 split_f64(x)
@@ -217,6 +214,22 @@ impl<T: Arith> Workspace<T> {
             e_shared + ec + eeta + eh - 1
         };
 
+        (e_half_b, e_c)
+    }
+
+    /// Δt·2⁻ˢ after `evaluate_scaled`.
+    pub(crate) fn scaled_dt(&self) -> &T {
+        &self.dt
+    }
+
+    /// The heart of the matter: leaves Δt·2⁻ˢ, (b/2)·2⁻ˢ and c·2⁻²ˢ in the
+    /// workspace and returns s, or `None` when σν = 0.
+    #[inline(always)]
+    pub(crate) fn evaluate_scaled(&mut self, p: &Params) -> Option<i64> {
+        if p.has_no_limit() {
+            return None;
+        }
+        let (e_half_b, e_c) = self.mantissas(p);
         let s = if T::TRACKS_EXPONENTS {
             e_half_b.max(e_c.div_euclid(2))
         } else {

@@ -14,6 +14,7 @@ mod figure;
 mod font;
 mod published;
 mod render;
+mod scenes;
 mod spacing;
 mod ticks;
 mod trade;
@@ -28,6 +29,7 @@ pub use figure::{
 };
 pub use published::published_comparison;
 pub use render::{render_png, render_svg};
+pub use scenes::{scenes_against_spacing, ScenePoints};
 pub use spacing::dt_against_spacing;
 pub use trade::{speed_accuracy, TradePoint, TRADE_FLOOR};
 pub use universal::{universal_curve, universal_ratio};

@@ -99,6 +99,8 @@ pub struct Page {
     pub trade: Vec<TradeRow>,
     /// Figures beside the page.
     pub figures: Vec<FigureRef>,
+    /// The physical scenes evaluated.
+    pub scenes: Vec<crate::scene::SceneReport>,
     /// Settings.
     pub settings: Settings,
     /// Time per part.
@@ -184,6 +186,7 @@ pub fn render(
     );
     context.insert("all_certified", &page.verify.all_certified());
     context.insert("trade_rows", &trade_rows(&page.trade));
+    context.insert("scene_views", &scene_views(&page.scenes));
     if let Some(m) = &page.mutation {
         context.insert("mutation_score", &format!("{:.1} %", 100.0 * m.score));
     }
@@ -193,6 +196,71 @@ pub fn render(
         .map_err(|e| RenderError::Template(error_chain(&e)))?;
     tera.render("index.html", &context)
         .map_err(|e| RenderError::Template(error_chain(&e)))
+}
+
+/// The scenes with numbers formatted for people.
+fn scene_views(scenes: &[crate::scene::SceneReport]) -> Vec<serde_json::Value> {
+    let sci = |x: f64| format!("{x:.3e}");
+    scenes
+        .iter()
+        .map(|r| {
+            let candidates: Vec<serde_json::Value> = r
+                .arithmetic
+                .candidates
+                .iter()
+                .map(|c| {
+                    serde_json::json!({
+                        "name": c.candidate.arithmetic.to_string(),
+                        "bound": format!("{:.1e}", c.candidate.error_bound),
+                        "sufficient": c.candidate.sufficient,
+                        "chosen": c.chosen,
+                        "ns": c.ns_per_eval.map_or("–".to_string(), |n| format!("{n:.1}")),
+                    })
+                })
+                .collect();
+            let rows: Vec<serde_json::Value> = r
+                .points
+                .iter()
+                .filter_map(|p| {
+                    let n = p.note.as_ref()?;
+                    let published: Vec<String> = p
+                        .published
+                        .iter()
+                        .map(|q| {
+                            format!(
+                                "{}: {}",
+                                q.label,
+                                q.ratio_to_note.map_or("–".into(), |x| format!("×{x:.3}"))
+                            )
+                        })
+                        .collect();
+                    Some(serde_json::json!({
+                        "h": sci(p.h),
+                        "dt": n.dt_text,
+                        "z": sci(n.z),
+                        "regime": n.regime,
+                        "capillary": sci(n.capillary_only.relative_difference),
+                        "viscous": sci(n.viscous_only.relative_difference),
+                        "sufficient": n.sufficient_formula,
+                        "published": published.join("; "),
+                    }))
+                })
+                .collect();
+            serde_json::json!({
+                "name": r.scene.name,
+                "fluid": r.scene.fluid.label,
+                "source": r.scene.fluid.source,
+                "dimensions": r.nu + 1,
+                "tolerance": format!("{:e}", r.scene.tolerance),
+                "no_limit": r.no_limit,
+                "chosen": r.arithmetic.chosen,
+                "reason": r.arithmetic.reason,
+                "candidates": candidates,
+                "gv": r.equivalent_gv.map(|g| format!("c₁ = {:.4}, c₂ = {:.4}", g.c1, g.c2)),
+                "rows": rows,
+            })
+        })
+        .collect()
 }
 
 /// The trade table with numbers formatted for people.
