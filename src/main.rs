@@ -17,11 +17,25 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Certify every step of a derivation (default: the note, built in).
+    #[command(
+        after_help = "Exit status: 0 every step and limit certified, 1 something is \
+        not (refuted, unproved, dimensions), 2 bad input or usage."
+    )]
     Verify(cli::verify::VerifyArgs),
     /// Write the HTML report: the certified note, its limits, the
     /// speed/accuracy trade and the figures (default: reports/out/).
+    #[command(
+        after_help = "Exit status: 0 written and everything certified, 1 written but \
+        not everything certified (or an output error; the previous report is then kept), 2 bad \
+        input or usage."
+    )]
     Report(cli::report::ReportArgs),
     /// Mutate the derivation and report how many mutants the checker catches.
+    #[command(
+        after_help = "Exit status: 0 the derivation is certified and the score (caught \
+        over mutants that can be caught; equivalent mutants and mutants of given steps nothing \
+        uses are excluded) reaches 98%, 1 otherwise, 2 bad input or usage."
+    )]
     Mutate(cli::mutate::MutateArgs),
     /// Evaluate the time-step bound (1.9) for one parameter set or a CSV file.
     Eval(cli::eval::EvalArgs),

@@ -76,6 +76,9 @@ pub enum VarKind {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct TooLarge;
 
+/// Largest degree a power may produce.
+const MAX_DEGREE: u64 = 512;
+
 /// Largest number of terms a product may have before expansion is refused.
 const TERM_BUDGET: usize = 50_000;
 
@@ -265,6 +268,12 @@ impl Context {
 
     /// `a^n` for any integer `n` (`a ≠ 0` certified by the caller if `n < 0`).
     pub fn pow(&self, a: &RatFun, n: i64) -> Result<RatFun, TooLarge> {
+        // Nested powers multiply degrees ((x^64)^64 has degree 4096): refuse
+        // what no derivation needs before the coefficients explode.
+        let degree = u64::from(a.num.degree().max(a.den.degree()));
+        if degree.saturating_mul(n.unsigned_abs()) > MAX_DEGREE {
+            return Err(TooLarge);
+        }
         let base = if n < 0 { self.inv(a)? } else { a.clone() };
         let mut result = RatFun::constant(Rational::from(1));
         let mut square = base;

@@ -122,9 +122,15 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
                     subject: format!("step {}", s.id.value),
                     message: format!(
                         "the numeric re-evaluation ({} points at {} bits, largest residual \
-                         {:.3e}) disagrees with the exact verdict `{:?}`: this is a bug in \
+                         {:.3e}) disagrees with the exact verdict `{}`: this is a bug in \
                          dtcheck, please report it",
-                        n.points, n.precision, n.max_residual, outcome.verdict
+                        n.points,
+                        n.precision,
+                        n.max_residual,
+                        serde_json::to_value(outcome.verdict)
+                            .ok()
+                            .and_then(|v| v.as_str().map(str::to_string))
+                            .unwrap_or_default()
                     ),
                     steps: vec![s.id.value.clone()],
                 });

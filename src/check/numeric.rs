@@ -375,13 +375,14 @@ pub fn cross_check(
         || (matches!(rule.kind, RuleKind::Identity) && step.relation.op.value != RelOp::Eq);
     let agrees = match (outcome.verdict, outcome.orientation) {
         (Verdict::Certified, _) => holds_everywhere && sign_ok,
-        // For these rules the numbers test a sign pattern, which a rejected
-        // step may or may not show at random points: nothing to compare.
+        // "Unproved" claims nothing the numbers could contradict; neither do
+        // the sign patterns of a rejected square root or inequality.
+        (Verdict::Unproved | Verdict::Given, _) => true,
         _ if shape_only => true,
-        // The identity holds but a sign condition failed: the numbers must
-        // confirm the identity.
+        // Refuted although the identity holds (a sign failed): the numbers
+        // must confirm the identity.
         (_, Some(_)) => holds_everywhere || evaluated == 0,
-        // The identity was rejected: some point must show it.
+        // Refuted because the identity fails: some point must show it.
         (_, None) => !holds_everywhere || evaluated == 0,
     };
     Some(NumericReport {

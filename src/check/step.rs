@@ -101,8 +101,9 @@ fn lower_failed(e: LowerError) -> Outcome {
 fn condition_reports(setup: &Setup<'_>, conditions: &[Condition]) -> Vec<ConditionReport> {
     let mut out: Vec<ConditionReport> = Vec::new();
     for c in conditions {
-        // A nonzero number needs no certificate worth showing.
-        if c.value.as_constant().is_some_and(|q| q != 0) {
+        // A number that meets the requirement needs no certificate worth
+        // showing; one that fails it (√(−1)) must stay, and fail the step.
+        if c.holds() && c.value.as_constant().is_some() {
             continue;
         }
         let report = ConditionReport {

@@ -29,6 +29,9 @@ pub(crate) struct Line {
     pub(crate) exact_correction: f64,
     pub(crate) first_term: f64,
     pub(crate) relative_error: Vec<(String, f64)>,
+    /// |Δt − leading term| as each arithmetic's Δt gives it.
+    #[serde(skip)]
+    pub(crate) implied: Vec<(String, f64)>,
 }
 
 /// The approach to both limits: one line per η, with the relative error of
@@ -77,6 +80,7 @@ pub(crate) fn correction_lines() -> (Vec<Line>, Vec<Arithmetic>) {
             } else {
                 c.divided_by(&b).to_f64()
             };
+            let mut implied_all = Vec::new();
             let relative = arithmetics
                 .iter()
                 .map(|&arith| {
@@ -85,6 +89,7 @@ pub(crate) fn correction_lines() -> (Vec<Line>, Vec<Arithmetic>) {
                         .expect("σν > 0")
                         .to_mpfr(reference);
                     let implied = dt.minus(&leading);
+                    implied_all.push((arith.to_string(), implied.to_f64().abs()));
                     (
                         arith.to_string(),
                         relative_error(&Value::Mpfr(implied), &correction),
@@ -97,6 +102,7 @@ pub(crate) fn correction_lines() -> (Vec<Line>, Vec<Arithmetic>) {
                 exact_correction: correction.to_f64(),
                 first_term,
                 relative_error: relative,
+                implied: implied_all,
             });
         }
     }

@@ -235,6 +235,12 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
             bench_points: args.bench_points as usize,
             bench_seed: args.seed,
             reference_bits: 2048,
+            limits: format!(
+                "convergence tables: MPFR at {} bits with every other symbol at 1; figures: \
+                 f64-naive, f64, dd, mpfr:128 and mpfr:256 against MPFR at 1024 bits, water-like \
+                 scene with η from 1e-50 to 1e34 Pa s",
+                options.precision
+            ),
         },
         timings,
     };
@@ -298,6 +304,8 @@ fn figures(
             .map(|l| f::CorrectionPoint {
                 eta: l.eta,
                 errors: l.relative_error.clone(),
+                exact: l.exact_correction.abs(),
+                computed: l.implied.clone(),
             })
             .collect()
     };
@@ -313,6 +321,14 @@ fn figures(
         (
             "dt-vs-viscosity",
             f::dt_against_viscosity(known("water"), &scheme, 1e-4, (1e-6, 1e3)),
+        ),
+        (
+            "approach-eta-to-zero",
+            f::approach_at_precisions(&correction("eta->0"), "η → 0", "Δt − √c"),
+        ),
+        (
+            "approach-eta-to-infinity",
+            f::approach_at_precisions(&correction("eta->inf"), "η → ∞", "Δt − b"),
         ),
         (
             "limit-eta-to-zero",

@@ -54,11 +54,19 @@ pub fn load(file: &Option<PathBuf>) -> Result<dtcheck::syntax::ast::Derivation, 
         eprintln!("{e}");
         ExitCode::from(EXIT_BAD_INPUT)
     })?;
-    dtcheck::syntax::parse(&source).map_err(|diags| {
+    let derivation = dtcheck::syntax::parse(&source).map_err(|diags| {
         let color = std::io::stderr().is_terminal();
         eprint!("{}", render_diagnostics(&name, &source, &diags, color));
         ExitCode::from(EXIT_BAD_INPUT)
-    })
+    })?;
+    if derivation.steps.is_empty() {
+        eprintln!(
+            "error: {name} declares no steps, so there is nothing to certify\n  \
+             hint: a step reads `step ID \"title\" RELATION from PREMISES by RULE` (see derivation/README.md)"
+        );
+        return Err(ExitCode::from(EXIT_BAD_INPUT));
+    }
+    Ok(derivation)
 }
 
 /// Run `dtcheck verify`.

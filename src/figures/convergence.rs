@@ -20,6 +20,84 @@ pub struct CorrectionPoint {
     pub eta: f64,
     /// `(arithmetic, relative error of the correction)`.
     pub errors: Vec<(String, f64)>,
+    /// The exact |Δt − limit| (MPFR at 1024 bits).
+    pub exact: f64,
+    /// `(arithmetic, |Δt − limit|)` as that arithmetic's Δt gives it.
+    pub computed: Vec<(String, f64)>,
+}
+
+/// The approach itself: |Δt − limit| (log) against η (log), exact and as
+/// each arithmetic computes it. The exact curve has slope ±1 (the first
+/// correction b/2 or c/b); each arithmetic follows it until the correction
+/// drops below its resolution of Δt, then stays at its rounding noise.
+pub fn approach_at_precisions(
+    points: &[CorrectionPoint],
+    limit: &str,
+    correction: &str,
+) -> Captioned {
+    let mut fig = Figure::new(
+        format!("Approach to the limit as {limit}: |{correction}| at several precisions"),
+        Axis::log("viscosity η (Pa s)"),
+        Axis::log(format!("|{correction}| (s)")),
+    );
+    let exact: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|p| p.exact > 0.0 && p.exact.is_finite())
+        .map(|p| (p.eta, p.exact))
+        .collect();
+    fig.push("exact (MPFR, 1024 bits)", exact, Style::dashed(GREY));
+    let names: Vec<String> = points
+        .first()
+        .map(|p| p.computed.iter().map(|(a, _)| a.clone()).collect())
+        .unwrap_or_default();
+    let shapes = [
+        Shape::Circle,
+        Shape::Square,
+        Shape::Triangle,
+        Shape::Diamond,
+        Shape::Cross,
+    ];
+    for (i, name) in names.iter().enumerate() {
+        let series: Vec<(f64, f64)> = points
+            .iter()
+            .filter_map(|p| {
+                let v = p.computed.get(i)?.1;
+                (v.is_finite() && v > 0.0).then_some((p.eta, v))
+            })
+            .collect();
+        let style = Style {
+            color: PALETTE[i % PALETTE.len()],
+            line: Line::None,
+            marker: Some(Marker {
+                shape: shapes[i % shapes.len()],
+                filled: i % 2 == 0,
+            }),
+        };
+        fig.push(name.clone(), series, style);
+    }
+    // Below the exact curve nothing is drawn (the noise plateaus lie above
+    // it), so the legend goes to the lower corner on the side it falls to.
+    let shrinks_rightwards = points
+        .first()
+        .zip(points.last())
+        .is_some_and(|(a, b)| (a.eta < b.eta) == (a.exact > b.exact));
+    fig.legend = if shrinks_rightwards {
+        Corner::LowerLeft
+    } else {
+        Corner::LowerRight
+    };
+    let caption = format!(
+        "Water-like scene (A = B = 0.5, C = 4, H = 1 mm, σ = 0.0728 N/m, ν = 2, ρ = 998.2 kg/m³) \
+         with η varied. The dashed line is the exact distance of Δt from its limit as {limit} \
+         (MPFR at 1024 bits); it shrinks like the first correction term. The markers are the same \
+         distance computed from each arithmetic's Δt (minus the exact limit): each follows the exact \
+         curve until the correction falls below its resolution of Δt, then stays at its rounding \
+         noise (a computed distance of exactly 0 is not drawn)."
+    );
+    Captioned {
+        figure: fig,
+        caption,
+    }
 }
 
 /// Relative error of the correction (log) against η (log), one series per

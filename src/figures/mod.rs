@@ -21,7 +21,7 @@ mod trade;
 mod universal;
 mod viscosity;
 
-pub use convergence::{correction_precision, CorrectionPoint};
+pub use convergence::{approach_at_precisions, correction_precision, CorrectionPoint};
 pub use extremes::{binary64_extremes, binary64_sweep, SweepPoint};
 pub use figure::{
     log_space, Align, Annotation, Axis, Captioned, Corner, Figure, Line, Marker, Rgb, Scale,

@@ -118,12 +118,16 @@ fn step_block(out: &mut String, st: &Style, s: &StepReport) {
         _ => String::new(),
     };
     let numeric = s.numeric.as_ref().map_or(String::new(), |n| {
-        format!(
-            "; numeric {} ({} points, {} bits)",
-            if n.agrees { "agrees" } else { "DISAGREES" },
-            n.points,
-            n.precision
-        )
+        if n.points == 0 {
+            "; numeric check not evaluated (undefined at every point drawn)".to_string()
+        } else {
+            format!(
+                "; numeric {} ({} points, {} bits)",
+                if n.agrees { "agrees" } else { "DISAGREES" },
+                n.points,
+                n.precision
+            )
+        }
     });
     let _ = writeln!(
         out,

@@ -86,6 +86,8 @@ pub struct Settings {
     pub bench_seed: u64,
     /// Precision of its reference, bits.
     pub reference_bits: u64,
+    /// How the limits' numbers and figures were computed.
+    pub limits: String,
 }
 
 /// Everything the page shows.
@@ -175,6 +177,16 @@ pub fn render(
     context.insert("page", page);
     context.insert("views", &views);
     context.insert("limit_math", &limit_math);
+    let expansions: Vec<String> = page
+        .verify
+        .limits
+        .iter()
+        .map(|l| {
+            let terms: Vec<&str> = l.expansion.iter().map(|t| t.term.as_str()).collect();
+            format!("{} + …", terms.join(" + ")).replace("+ -", "− ")
+        })
+        .collect();
+    context.insert("expansions", &expansions);
     context.insert(
         "counts",
         &HashMap::from([
