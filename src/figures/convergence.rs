@@ -26,6 +26,40 @@ pub struct CorrectionPoint {
     pub computed: Vec<(String, f64)>,
 }
 
+/// One series per arithmetic: `value` picks the arithmetic's number at a
+/// point (or `None` to leave the point out); the k-th arithmetic gets the
+/// k-th colour and marker shape, joined by a line when `joined`.
+fn push_per_arithmetic(
+    fig: &mut Figure,
+    points: &[CorrectionPoint],
+    names: &[String],
+    joined: bool,
+    value: impl Fn(&CorrectionPoint, usize) -> Option<f64>,
+) {
+    let shapes = [
+        Shape::Circle,
+        Shape::Square,
+        Shape::Triangle,
+        Shape::Diamond,
+        Shape::Cross,
+    ];
+    for (i, name) in names.iter().enumerate() {
+        let series: Vec<(f64, f64)> = points
+            .iter()
+            .filter_map(|p| Some((p.eta, value(p, i)?)))
+            .collect();
+        let style = Style {
+            color: PALETTE[i % PALETTE.len()],
+            line: if joined { Line::Solid } else { Line::None },
+            marker: Some(Marker {
+                shape: shapes[i % shapes.len()],
+                filled: joined || i % 2 == 0,
+            }),
+        };
+        fig.push(name.clone(), series, style);
+    }
+}
+
 /// The approach itself: |Δt − limit| (log) against η (log), exact and as
 /// each arithmetic computes it. The exact curve has slope ±1 (the first
 /// correction b/2 or c/b); each arithmetic follows it until the correction
@@ -50,31 +84,10 @@ pub fn approach_at_precisions(
         .first()
         .map(|p| p.computed.iter().map(|(a, _)| a.clone()).collect())
         .unwrap_or_default();
-    let shapes = [
-        Shape::Circle,
-        Shape::Square,
-        Shape::Triangle,
-        Shape::Diamond,
-        Shape::Cross,
-    ];
-    for (i, name) in names.iter().enumerate() {
-        let series: Vec<(f64, f64)> = points
-            .iter()
-            .filter_map(|p| {
-                let v = p.computed.get(i)?.1;
-                (v.is_finite() && v > 0.0).then_some((p.eta, v))
-            })
-            .collect();
-        let style = Style {
-            color: PALETTE[i % PALETTE.len()],
-            line: Line::None,
-            marker: Some(Marker {
-                shape: shapes[i % shapes.len()],
-                filled: i % 2 == 0,
-            }),
-        };
-        fig.push(name.clone(), series, style);
-    }
+    push_per_arithmetic(&mut fig, points, &names, false, |p, i| {
+        let v = p.computed.get(i)?.1;
+        (v.is_finite() && v > 0.0).then_some(v)
+    });
     // Below the exact curve nothing is drawn (the noise plateaus lie above
     // it), so the legend goes to the lower corner on the side it falls to.
     let shrinks_rightwards = points
@@ -117,31 +130,10 @@ pub fn correction_precision(
         .first()
         .map(|p| p.errors.iter().map(|(a, _)| a.clone()).collect())
         .unwrap_or_default();
-    let shapes = [
-        Shape::Circle,
-        Shape::Square,
-        Shape::Triangle,
-        Shape::Diamond,
-        Shape::Cross,
-    ];
-    for (i, name) in names.iter().enumerate() {
-        let series: Vec<(f64, f64)> = points
-            .iter()
-            .filter_map(|p| {
-                let e = p.errors.get(i)?.1;
-                e.is_finite().then_some((p.eta, e.clamp(FLOOR, CEILING)))
-            })
-            .collect();
-        let style = Style {
-            color: PALETTE[i % PALETTE.len()],
-            line: Line::Solid,
-            marker: Some(Marker {
-                shape: shapes[i % shapes.len()],
-                filled: true,
-            }),
-        };
-        fig.push(name.clone(), series, style);
-    }
+    push_per_arithmetic(&mut fig, points, &names, true, |p, i| {
+        let e = p.errors.get(i)?.1;
+        e.is_finite().then_some(e.clamp(FLOOR, CEILING))
+    });
     let (first, last) = (
         points.iter().map(|p| p.eta).fold(f64::INFINITY, f64::min),
         points.iter().map(|p| p.eta).fold(0.0, f64::max),
