@@ -3,7 +3,7 @@
 //! limit drops, as η moves away from the crossover.
 
 use super::figure::{
-    Align, Annotation, Axis, Captioned, Corner, Figure, Line, Marker, Shape, Style, GREY, PALETTE,
+    Align, Annotation, Axis, Captioned, Corner, Figure, Line, Marker, Style, GREY, PALETTE, SHAPES,
 };
 
 /// Errors below this are drawn at it (0 cannot be shown on a log axis).
@@ -36,13 +36,7 @@ fn push_per_arithmetic(
     joined: bool,
     value: impl Fn(&CorrectionPoint, usize) -> Option<f64>,
 ) {
-    let shapes = [
-        Shape::Circle,
-        Shape::Square,
-        Shape::Triangle,
-        Shape::Diamond,
-        Shape::Cross,
-    ];
+    let shapes = SHAPES;
     for (i, name) in names.iter().enumerate() {
         let series: Vec<(f64, f64)> = points
             .iter()

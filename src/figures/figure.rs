@@ -98,6 +98,16 @@ pub enum Shape {
     Cross,
 }
 
+/// Marker shapes in the order series take them, so that series stay
+/// distinguishable without colour.
+pub const SHAPES: [Shape; 5] = [
+    Shape::Circle,
+    Shape::Square,
+    Shape::Triangle,
+    Shape::Diamond,
+    Shape::Cross,
+];
+
 /// A marker: a shape, filled or hollow.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Marker {

@@ -25,7 +25,7 @@ pub use convergence::{approach_at_precisions, correction_precision, CorrectionPo
 pub use extremes::{binary64_extremes, binary64_sweep, SweepPoint};
 pub use figure::{
     log_space, Align, Annotation, Axis, Captioned, Corner, Figure, Line, Marker, Rgb, Scale,
-    Series, Shape, Style, GREY, PALETTE,
+    Series, Shape, Style, GREY, PALETTE, SHAPES,
 };
 pub use published::published_comparison;
 pub use render::{render_png, render_svg};

@@ -1,7 +1,7 @@
 //! Δt against the particle spacing for the scenes of a run: each scene's
 //! points on the note's bound, so a reader sees where every set-up sits.
 
-use super::figure::{Axis, Captioned, Corner, Figure, Line, Marker, Shape, Style, PALETTE};
+use super::figure::{Axis, Captioned, Corner, Figure, Line, Marker, Style, PALETTE, SHAPES};
 
 /// One scene: its name and its `(H, Δt)` points (scenes without a limit
 /// have none).
@@ -20,13 +20,7 @@ pub fn scenes_against_spacing(scenes: &[ScenePoints]) -> Captioned {
         Axis::log("particle spacing H (m)"),
         Axis::log("Δt bound (s)"),
     );
-    let shapes = [
-        Shape::Circle,
-        Shape::Square,
-        Shape::Triangle,
-        Shape::Diamond,
-        Shape::Cross,
-    ];
+    let shapes = SHAPES;
     let mut drawn = 0;
     let mut skipped = Vec::new();
     for s in scenes {

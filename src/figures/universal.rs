@@ -3,7 +3,9 @@
 //! (Z ≪ 1) and the viscous asymptote 2Z (Z ≫ 1).
 
 use super::eval::{fluid_limit, length, limit};
-use super::figure::{log_space, Align, Annotation, Axis, Captioned, Figure, Shape, Style, PALETTE};
+use super::figure::{
+    log_space, Align, Annotation, Axis, Captioned, Figure, Style, PALETTE, SHAPES,
+};
 use crate::criterion::{Params, RawParams};
 use crate::physics::{Fluid, Scheme};
 
@@ -57,13 +59,7 @@ pub fn universal_curve(fluids: &[&Fluid], scheme: &Scheme, h_range: (f64, f64)) 
         vec![(0.25, 0.5), (z_hi, 2.0 * z_hi)],
         Style::dashed(PALETTE[1]),
     );
-    let shapes = [
-        Shape::Circle,
-        Shape::Square,
-        Shape::Triangle,
-        Shape::Diamond,
-        Shape::Cross,
-    ];
+    let shapes = SHAPES;
     for (i, f) in fluids.iter().enumerate() {
         let pts = log_space(h_range.0, h_range.1, 9)
             .into_iter()
