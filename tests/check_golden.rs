@@ -13,6 +13,8 @@
 //! (`snapshots/parse_errors__missing_premise.snap`); the test at the end of
 //! this file only makes sure that fixture still exercises it.
 
+mod common;
+
 use dtcheck::check::{check, Options, Report, Verdict};
 use dtcheck::render::render_report;
 use dtcheck::syntax::parse;
@@ -67,18 +69,7 @@ golden! {
 
 #[test]
 fn every_fixture_has_a_test() {
-    let dir = format!("{}/tests/fixtures/check", env!("CARGO_MANIFEST_DIR"));
-    let mut names: Vec<String> = std::fs::read_dir(&dir)
-        .expect("fixture directory")
-        .filter_map(|e| e.ok())
-        .filter_map(|e| {
-            e.file_name()
-                .to_str()
-                .and_then(|n| n.strip_suffix(".deriv"))
-                .map(String::from)
-        })
-        .collect();
-    names.sort();
+    let names = common::file_stems("tests/fixtures/check", ".deriv");
     let mut tested: Vec<String> = FIXTURES.iter().map(|s| s.to_string()).collect();
     tested.sort();
     assert_eq!(names, tested);

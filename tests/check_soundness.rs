@@ -33,15 +33,13 @@ fn square_roots_of_negative_numbers_are_never_certified() {
 
 #[test]
 fn nested_powers_are_refused_not_expanded() {
-    let start = std::time::Instant::now();
     let v = verdicts(
         "symbol H \"h\" sign positive dim 1\nsymbol k \"k\" sign real dim 1\n\
          step 1 k = 1/(((H^64)^64)^64) given\n\
          step 2 k*(((H^64)^64)^64) = 1 from 1 by multiply by (((H^64)^64)^64)\n",
     );
+    // Refused as too large to expand (H^262144 exactly would not finish).
     assert_eq!(v[1], Verdict::Unproved);
-    // Not a timing goal: a guard against expanding H^262144 exactly.
-    assert!(start.elapsed().as_secs() < 30);
 }
 
 #[test]

@@ -4,6 +4,8 @@
 //! Each `tests/fixtures/parse/NAME.deriv` must fail to parse; the plain-text
 //! rendering of all its diagnostics is compared with `snapshots/`.
 
+mod common;
+
 use dtcheck::render::render_diagnostics;
 use dtcheck::syntax::parse;
 
@@ -52,17 +54,6 @@ golden! {
 
 #[test]
 fn every_fixture_has_a_test() {
-    let dir = format!("{}/tests/fixtures/parse", env!("CARGO_MANIFEST_DIR"));
-    let mut names: Vec<String> = std::fs::read_dir(&dir)
-        .expect("fixture directory")
-        .filter_map(|e| e.ok())
-        .filter_map(|e| {
-            e.file_name()
-                .to_str()
-                .and_then(|n| n.strip_suffix(".deriv"))
-                .map(String::from)
-        })
-        .collect();
-    names.sort();
+    let names = common::file_stems("tests/fixtures/parse", ".deriv");
     assert_eq!(names.len(), 16, "{names:?}");
 }

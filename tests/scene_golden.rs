@@ -3,6 +3,8 @@
 //! as JSON (timings measured, then redacted); every error fixture under
 //! `tests/fixtures/scenes/` rendered with its file:line:column and hint.
 
+mod common;
+
 use dtcheck::scene::{evaluate, parse_scene, render_errors, render_text, EvalOptions, SceneReport};
 
 const UNTIMED: EvalOptions = EvalOptions {
@@ -43,18 +45,7 @@ golden_scene! {
 
 #[test]
 fn every_example_scene_has_a_golden_test() {
-    let dir = format!("{}/derivation/scenes", env!("CARGO_MANIFEST_DIR"));
-    let mut names: Vec<String> = std::fs::read_dir(&dir)
-        .expect("scene directory")
-        .filter_map(|e| e.ok())
-        .filter_map(|e| {
-            e.file_name()
-                .to_str()?
-                .strip_suffix(".toml")
-                .map(str::to_string)
-        })
-        .collect();
-    names.sort();
+    let names = common::file_stems("derivation/scenes", ".toml");
     let mut listed: Vec<String> = EXAMPLES.iter().map(|s| s.to_string()).collect();
     listed.sort();
     assert_eq!(names, listed);
@@ -157,18 +148,7 @@ mod errors {
 
     #[test]
     fn every_fixture_has_a_test() {
-        let dir = format!("{}/tests/fixtures/scenes", env!("CARGO_MANIFEST_DIR"));
-        let mut names: Vec<String> = std::fs::read_dir(&dir)
-            .expect("fixture directory")
-            .filter_map(|e| e.ok())
-            .filter_map(|e| {
-                e.file_name()
-                    .to_str()?
-                    .strip_suffix(".toml")
-                    .map(str::to_string)
-            })
-            .collect();
-        names.sort();
+        let names = common::file_stems("tests/fixtures/scenes", ".toml");
         let mut listed: Vec<String> = FIXTURES.iter().map(|s| s.to_string()).collect();
         listed.sort();
         assert_eq!(names, listed);

@@ -52,10 +52,6 @@ impl Interval {
         Interval { lo, hi }
     }
 
-    fn scale(&self, c: &Rational) -> Interval {
-        self.mul(&Interval::point(c.clone()))
-    }
-
     /// `1/x`, or `None` if the interval contains zero.
     pub fn inv(&self) -> Option<Interval> {
         if self.lo.cmp0() != Ordering::Greater && self.hi.cmp0() != Ordering::Less {
@@ -193,11 +189,6 @@ impl<'a> PointEvaluator<'a> {
         let n = self.poly(&r.num)?;
         let d = self.poly(&r.den)?;
         Some(n.mul(&d.inv()?))
-    }
-
-    /// `c · x`, exposed for callers that scale enclosures.
-    pub fn scaled(x: &Interval, c: &Rational) -> Interval {
-        x.scale(c)
     }
 }
 

@@ -169,7 +169,7 @@ pub fn check_limit(setup: &mut Setup<'_>, l: &LimitDecl, options: &Options) -> L
             term: term_text(setup, c, &x, point, *k),
         })
         .collect();
-    let convergence = convergence(setup, l, side, &x, point, v_diff - v_expected, options);
+    let convergence = convergence(setup, l, side, &x, point, options);
     LimitReport {
         name: l.name.value.clone(),
         of: format!("{} of {}", side_word(l.side.value), l.step.value),
@@ -204,7 +204,6 @@ fn convergence(
     side: &crate::syntax::ast::Expr,
     x: &str,
     point: Point,
-    rate: i32,
     options: &Options,
 ) -> Vec<ConvergenceRow> {
     let prec = options.precision;
@@ -223,7 +222,6 @@ fn convergence(
             Point::Zero => Float::with_val(prec, 1) / Float::with_val(prec, 10u32).pow(k as u32),
             Point::Infinity => Float::with_val(prec, 10u32).pow(k as u32),
         };
-        let _ = rate;
         env.insert(x.to_string(), at.clone());
         let (Some(s), Some(e)) = (
             evaluate(side, &env, prec),

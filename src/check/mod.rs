@@ -205,19 +205,12 @@ fn mismatch_text(source_of: impl Fn(Span) -> String, m: &Mismatch) -> String {
 /// for `add`/`subtract` the added term.
 fn dimension_report(setup: &Setup<'_>, s: &Step) -> DimensionReport {
     let r = &s.relation;
+    // A mismatch names sub-expressions by span: print the one found there.
     let text_of = |span: Span| {
-        // Find the sub-expression text by span in the relation's own printing
-        // is not possible in general; print the span's range instead when the
-        // expression is not one of the sides.
-        for e in [&r.lhs, &r.rhs] {
-            if e.span == span {
-                return e.to_string();
-            }
-            if let Some(found) = find_expr(e, span) {
-                return found;
-            }
-        }
-        format!("bytes {}..{}", span.start, span.end)
+        [&r.lhs, &r.rhs]
+            .into_iter()
+            .find_map(|e| find_expr(e, span))
+            .unwrap_or_else(|| format!("bytes {}..{}", span.start, span.end))
     };
     let sides = dimension_of(&r.lhs, &setup.dims).and_then(|l| {
         let rd = dimension_of(&r.rhs, &setup.dims)?;

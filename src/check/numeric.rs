@@ -368,7 +368,7 @@ pub fn cross_check(
             && !matches!(rule.kind, RuleKind::Identity)
             && step.relation.op.value != RelOp::Eq
         {
-            sign_ok &= multiplier_positive(step, &premises, rule, k, &env, prec).unwrap_or(true);
+            sign_ok &= multiplier_positive(rule, k, &env, prec).unwrap_or(true);
         }
     }
     let shape_only = matches!(rule.kind, RuleKind::TakeSquareRoots)
@@ -393,15 +393,14 @@ pub fn cross_check(
     })
 }
 
+/// Whether `k` times the rule's multiplier is positive at `env` (`None`
+/// where it is zero).
 fn multiplier_positive(
-    step: &Step,
-    premises: &[&Step],
     rule: &crate::syntax::ast::Rule,
     k: i8,
     env: &Env,
     prec: u32,
 ) -> Option<bool> {
-    let _ = (step, premises);
     let m = match &rule.kind {
         RuleKind::Multiply(x) => eval(x, env, prec)?.value,
         RuleKind::Divide(x) => eval(x, env, prec)?.value,
