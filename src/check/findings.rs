@@ -15,23 +15,36 @@ use super::step::{check_step, Outcome};
 use crate::algebra::context::RatFun;
 use crate::algebra::poly::Poly;
 use crate::algebra::sign::SignSet;
-use crate::syntax::ast::{Derivation, Justification, SignClass};
+use crate::syntax::ast::{Derivation, Justification, SignClass, SymbolDecl};
 
-/// Conditions the derivation uses but its stated domains do not give.
+/// The symbols whose stated domain is weaker than the assumed one, by index
+/// in the derivation: each may give an [`unstated_condition`].
+pub fn weakened_symbols(derivation: &Derivation) -> Vec<usize> {
+    derivation
+        .symbols
+        .iter()
+        .enumerate()
+        .filter(|(_, d)| d.stated.as_ref().is_some_and(|s| s.value.sign != d.domain.value.sign))
+        .map(|(i, _)| i)
+        .collect()
+}
+
+/// The condition on the symbol `decl` that the derivation uses but its
+/// stated domain does not give, if any.
 ///
 /// `base` is the setup the steps were checked in: its lowered relations are
 /// reused where no weakened sign could have shaped them.
-pub fn unstated_conditions(
+pub fn unstated_condition(
     base: &Setup<'_>,
     derivation: &Derivation,
+    decl: &SymbolDecl,
     steps: &[Outcome],
-) -> Vec<Finding> {
-    let mut out = Vec::new();
-    for decl in &derivation.symbols {
-        let Some(stated) = &decl.stated else { continue };
+) -> Option<Finding> {
+    {
+        let stated = decl.stated.as_ref()?;
         let assumed = decl.domain.value;
         if stated.value.sign == assumed.sign {
-            continue;
+            return None;
         }
         let mut setup = base.clone();
         setup.search_counterexamples = false;
@@ -64,7 +77,7 @@ pub fn unstated_conditions(
             }
         }
         if needing.is_empty() {
-            continue;
+            return None;
         }
         let name = display_name(decl);
         let assumed_set = SignSet::of_class(assumed.sign);
@@ -90,14 +103,13 @@ pub fn unstated_conditions(
                 message.push_str(&text);
             }
         }
-        out.push(Finding {
+        Some(Finding {
             kind: FindingKind::Unstated,
             subject: format!("{name} {assumed_set}"),
             message,
             steps: needing,
-        });
+        })
     }
-    out
 }
 
 /// Whether `name` occurs in the step, its premises or its rule.

@@ -20,6 +20,8 @@ use crate::syntax::ast::{Derivation, Justification, RuleKind, Step};
 use crate::syntax::span::Span;
 pub use report::*;
 use setup::{display_name, domain_words, Setup};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{mpsc, Mutex, OnceLock};
 
 /// Settings of a check.
 #[derive(Clone, Debug)]
@@ -56,53 +58,128 @@ impl Default for Options {
     }
 }
 
+/// A piece of a check that is independent of the others once the exact
+/// verdicts are known.
+enum Task {
+    /// The unstated-condition search for the symbol at this index.
+    Unstated(usize),
+    /// The numeric cross-check of the step at this index.
+    Numeric(usize),
+}
+
+enum TaskResult {
+    Unstated(Option<Finding>),
+    Numeric(Option<NumericReport>),
+}
+
 /// Check a whole derivation.
+///
+/// The exact verdicts come first, on the calling thread; meanwhile another
+/// thread computes the limits, which do not need them. Then the numeric
+/// cross-checks and the unstated-condition searches, which do, are shared
+/// out among all threads from one queue, heaviest first, so that the cores
+/// stay balanced whatever the derivation.
 pub fn check(derivation: &Derivation, options: &Options) -> Report {
     let mut setup = Setup::new(derivation);
     setup.search_counterexamples = options.counterexamples;
-    let outcomes: Vec<step::Outcome> = derivation
-        .steps
-        .iter()
-        .map(|s| step::check_step(&mut setup, s))
-        .collect();
-    // The unstated-condition search and the limits are independent of the
-    // numeric cross-check: they run on the second core, which balances the
-    // two (each is about half of the work on the note).
-    let base = setup.clone();
-    let (limits, unstated, numerics) = std::thread::scope(|scope| {
-        let side = scope.spawn(|| {
-            let base = base;
-            let mut own = base.clone();
-            let limits: Vec<LimitReport> = if options.limits {
-                derivation
-                    .limits
-                    .iter()
-                    .map(|l| limits::check_limit(&mut own, l, options))
-                    .collect()
-            } else {
-                Vec::new()
-            };
-            let unstated = if options.findings {
-                findings::unstated_conditions(&base, derivation, &outcomes)
-            } else {
-                Vec::new()
-            };
-            (limits, unstated)
-        });
-        let numerics: Vec<Option<NumericReport>> = derivation
-            .steps
-            .iter()
-            .zip(&outcomes)
-            .map(|(s, o)| {
-                options
-                    .numeric
-                    .then(|| numeric::cross_check(&setup, s, o, options))
-                    .flatten()
+    let mut tasks = Vec::new();
+    if options.findings {
+        tasks.extend(findings::weakened_symbols(derivation).into_iter().map(Task::Unstated));
+    }
+    if options.numeric {
+        tasks.extend((0..derivation.steps.len()).map(Task::Numeric));
+    }
+    let helpers = if tasks.is_empty() && !options.limits {
+        0
+    } else {
+        std::thread::available_parallelism().map_or(1, |n| n.get().clamp(2, 4)) - 1
+    };
+    let outcomes_cell: OnceLock<Vec<step::Outcome>> = OnceLock::new();
+    let next = AtomicUsize::new(0);
+    let run = |own: &mut Setup<'_>, outcomes: &[step::Outcome]| {
+        let mut done = Vec::new();
+        loop {
+            let i = next.fetch_add(1, Ordering::Relaxed);
+            let Some(task) = tasks.get(i) else { break };
+            done.push((
+                i,
+                match *task {
+                    Task::Unstated(k) => TaskResult::Unstated(findings::unstated_condition(
+                        own,
+                        derivation,
+                        &derivation.symbols[k],
+                        outcomes,
+                    )),
+                    Task::Numeric(k) => TaskResult::Numeric(numeric::cross_check(
+                        derivation,
+                        &derivation.steps[k],
+                        &outcomes[k],
+                        options,
+                    )),
+                },
+            ));
+        }
+        done
+    };
+    let (send, receive) = mpsc::channel::<Setup<'_>>();
+    let receive = Mutex::new(receive);
+    let (limits, mut results) = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..helpers)
+            .map(|h| {
+                let (receive, outcomes_cell, run) = (&receive, &outcomes_cell, &run);
+                scope.spawn(move || {
+                    let limits: Vec<LimitReport> = if h == 0 && options.limits {
+                        let mut own = Setup::new(derivation);
+                        own.search_counterexamples = options.counterexamples;
+                        derivation
+                            .limits
+                            .iter()
+                            .map(|l| limits::check_limit(&mut own, l, options))
+                            .collect()
+                    } else {
+                        Vec::new()
+                    };
+                    // The setup arrives once the exact verdicts are in the cell.
+                    let received = receive.lock().map(|r| r.recv());
+                    let done = match (received, outcomes_cell.get()) {
+                        (Ok(Ok(mut own)), Some(outcomes)) => run(&mut own, outcomes),
+                        _ => Vec::new(),
+                    };
+                    (limits, done)
+                })
             })
             .collect();
-        let (limits, unstated) = side.join().unwrap_or_default();
-        (limits, unstated, numerics)
+        let outcomes: Vec<step::Outcome> = derivation
+            .steps
+            .iter()
+            .map(|s| step::check_step(&mut setup, s))
+            .collect();
+        let outcomes = outcomes_cell.get_or_init(|| outcomes);
+        for _ in 0..helpers {
+            // A helper that has gone has nothing left to receive.
+            let _ = send.send(setup.clone());
+        }
+        let mut own = setup.clone();
+        let mut results = run(&mut own, outcomes);
+        let mut limits = Vec::new();
+        for h in handles {
+            let (l, done) = h.join().unwrap_or_else(|e| std::panic::resume_unwind(e));
+            limits.extend(l);
+            results.extend(done);
+        }
+        (limits, results)
     });
+    results.sort_by_key(|(i, _)| *i);
+    let outcomes = outcomes_cell.into_inner().unwrap_or_default();
+    let mut numerics: Vec<Option<NumericReport>> = vec![None; derivation.steps.len()];
+    let mut unstated = Vec::new();
+    for ((_, r), task) in results.into_iter().zip(&tasks) {
+        match (r, task) {
+            (TaskResult::Numeric(n), Task::Numeric(k)) => numerics[*k] = n,
+            (TaskResult::Unstated(f), _) => unstated.extend(f),
+            _ => {}
+        }
+    }
     let mut steps = Vec::with_capacity(derivation.steps.len());
     let mut findings = Vec::new();
     for ((s, outcome), numeric) in derivation.steps.iter().zip(outcomes).zip(numerics) {

@@ -12,11 +12,10 @@
 mod program;
 
 use super::report::{NumericReport, Verdict};
-use super::setup::Setup;
 use super::step::Outcome;
 use super::Options;
 use crate::syntax::ast::{
-    Constant, Expr, ExprKind, Justification, RelOp, Relation, Rule, RuleKind, SignClass, Step,
+    Constant, Derivation, Expr, ExprKind, Justification, RelOp, Relation, Rule, RuleKind, SignClass, Step,
 };
 use program::{log2_abs, log2_sum, Machine, Program};
 use rand::{Rng, SeedableRng};
@@ -167,8 +166,8 @@ fn log_relative(v: &Float, log_scale: f64) -> f64 {
     log2_abs(v) - log_scale
 }
 
-fn sample(setup: &Setup<'_>, rng: &mut ChaCha8Rng, extreme: bool, env: &mut [Float]) {
-    for (d, v) in setup.derivation.symbols.iter().zip(env.iter_mut()) {
+fn sample(derivation: &Derivation, rng: &mut ChaCha8Rng, extreme: bool, env: &mut [Float]) {
+    for (d, v) in derivation.symbols.iter().zip(env.iter_mut()) {
         if let Some(c) = &d.constant {
             match c.value {
                 Constant::Pi => v.assign(MpfrConstant::Pi),
@@ -359,7 +358,7 @@ fn same_sign_as_square(ev: &mut Evaluator, step: &CompiledStep, env: &[Float]) -
 
 /// Re-evaluate a derived step numerically and compare with its verdict.
 pub fn cross_check(
-    setup: &Setup<'_>,
+    derivation: &Derivation,
     step: &Step,
     outcome: &Outcome,
     options: &Options,
@@ -369,9 +368,9 @@ pub fn cross_check(
     };
     let premises: Vec<&Step> = premises
         .iter()
-        .filter_map(|p| setup.steps.get(p.value.as_str()).copied())
+        .filter_map(|p| derivation.steps.iter().find(|s| s.id.value == p.value))
         .collect();
-    let symbols = &setup.derivation.symbols;
+    let symbols = &derivation.symbols;
     let slots: HashMap<&str, usize> = symbols
         .iter()
         .enumerate()
@@ -394,7 +393,7 @@ pub fn cross_check(
     let mut holds_everywhere = true;
     let mut sign_ok = true;
     for i in 0..options.points {
-        sample(setup, &mut rng, i % 2 == 1, &mut env);
+        sample(derivation, &mut rng, i % 2 == 1, &mut env);
         if matches!(rule.kind, RuleKind::TakeSquareRoots) {
             if let Some(ok) = same_sign_as_square(&mut ev, &compiled, &env) {
                 evaluated += 1;
