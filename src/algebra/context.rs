@@ -90,8 +90,36 @@ pub struct Context {
     atoms: HashMap<(bool, Poly), Var>,
     assumptions: Vec<(Poly, SignSet)>,
     /// Signs of atoms, which are asked for again and again while certifying
-    /// (cleared whenever a symbol's sign or an assumption changes).
-    atom_signs: std::cell::RefCell<HashMap<Var, SignSet>>,
+    /// (cleared whenever a symbol's sign or an assumption changes), with the
+    /// symbols consulted to find them.
+    atom_signs: std::cell::RefCell<HashMap<Var, (SignSet, Consulted)>>,
+    /// The symbols whose signs were read since [`Context::take_consulted`].
+    consulted: std::cell::Cell<Consulted>,
+}
+
+/// A set of symbols whose signs were read, as a bit mask: bit `v` for
+/// symbol `v`, and the last bit for every variable from 63 on (so the set
+/// errs on the side of "consulted").
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Consulted(u64);
+
+impl Consulted {
+    /// No symbol.
+    pub const NONE: Consulted = Consulted(0);
+
+    fn bit(v: Var) -> u64 {
+        1u64 << v.min(63)
+    }
+
+    /// Whether the sign of `v` may have been read.
+    pub fn contains(self, v: Var) -> bool {
+        self.0 & Consulted::bit(v) != 0
+    }
+
+    /// Both sets.
+    pub fn union(self, other: Consulted) -> Consulted {
+        Consulted(self.0 | other.0)
+    }
 }
 
 impl Context {
@@ -118,8 +146,31 @@ impl Context {
     }
 
     /// The signs a symbol may take.
+    ///
+    /// Every use of a symbol's sign goes through here, and is recorded: a
+    /// computation that never read the sign of `v` gives the same result
+    /// whatever sign `v` is declared with.
     pub fn symbol_sign(&self, v: Var) -> SignSet {
+        self.note_consulted(Consulted(Consulted::bit(v)));
         self.symbol_signs.get(&v).copied().unwrap_or(SignSet::ALL)
+    }
+
+    /// The signs a symbol is declared with, without recording the read: for
+    /// describing a result, never for computing one.
+    pub fn declared_sign(&self, v: Var) -> SignSet {
+        self.symbol_signs.get(&v).copied().unwrap_or(SignSet::ALL)
+    }
+
+    /// The symbols whose signs were read since the last call, and start
+    /// recording afresh.
+    pub fn take_consulted(&self) -> Consulted {
+        self.consulted.replace(Consulted::NONE)
+    }
+
+    /// Record that the signs of `c` were read (a cached result that was
+    /// computed from them is being reused).
+    pub fn note_consulted(&self, c: Consulted) {
+        self.consulted.set(self.consulted.get().union(c));
     }
 
     /// Record the fact `p ∈ sign`.
@@ -481,11 +532,15 @@ impl Context {
         if let VarKind::Symbol { .. } = self.kind(v) {
             return self.symbol_sign(v);
         }
-        if let Some(s) = self.atom_signs.borrow().get(&v) {
-            return *s;
+        if let Some(&(s, used)) = self.atom_signs.borrow().get(&v) {
+            self.note_consulted(used);
+            return s;
         }
+        let outer = self.take_consulted();
         let s = self.atom_sign(v);
-        self.atom_signs.borrow_mut().insert(v, s);
+        let used = self.take_consulted();
+        self.note_consulted(outer.union(used));
+        self.atom_signs.borrow_mut().insert(v, (s, used));
         s
     }
 
@@ -692,6 +747,29 @@ mod tests {
 
     fn q(n: i64) -> RatFun {
         RatFun::constant(Rational::from(n))
+    }
+
+    #[test]
+    fn sign_reads_are_recorded_through_cached_atoms() {
+        let mut cx = Context::new();
+        let x = cx.add_symbol("x", SignSet::POS);
+        let y = cx.add_symbol("y", SignSet::POS);
+        let z = cx.add_symbol("z", SignSet::ALL);
+        let sum = cx.add(&RatFun::poly(Poly::var(x)), &q(1)).unwrap();
+        let root = cx.sqrt(&sum).unwrap();
+        cx.take_consulted();
+        // √(x + 1) · y: the atom's sign is computed from x's.
+        let p = cx.mul(&root, &RatFun::poly(Poly::var(y))).unwrap();
+        assert_eq!(cx.sign(&p), SignSet::POS);
+        let first = cx.take_consulted();
+        assert!(first.contains(x) && first.contains(y) && !first.contains(z));
+        // Asked again, the atom's sign comes from the cache: x still counts.
+        assert_eq!(cx.sign(&root), SignSet::POS);
+        let again = cx.take_consulted();
+        assert!(again.contains(x) && !again.contains(y));
+        // Describing a sign is not using it.
+        cx.declared_sign(z);
+        assert_eq!(cx.take_consulted(), Consulted::NONE);
     }
 
     #[test]

@@ -12,7 +12,7 @@
 use super::report::{Finding, FindingKind, StepReport, Verdict};
 use super::setup::{display_name, Kind, Setup};
 use super::step::{check_step, Outcome};
-use crate::algebra::context::RatFun;
+use crate::algebra::context::{Consulted, RatFun};
 use crate::algebra::poly::Poly;
 use crate::algebra::sign::SignSet;
 use crate::syntax::ast::{Derivation, Justification, SignClass, SymbolDecl};
@@ -24,7 +24,11 @@ pub fn weakened_symbols(derivation: &Derivation) -> Vec<usize> {
         .symbols
         .iter()
         .enumerate()
-        .filter(|(_, d)| d.stated.as_ref().is_some_and(|s| s.value.sign != d.domain.value.sign))
+        .filter(|(_, d)| {
+            d.stated
+                .as_ref()
+                .is_some_and(|s| s.value.sign != d.domain.value.sign)
+        })
         .map(|(i, _)| i)
         .collect()
 }
@@ -39,6 +43,7 @@ pub fn unstated_condition(
     derivation: &Derivation,
     decl: &SymbolDecl,
     steps: &[Outcome],
+    consulted: &[Consulted],
 ) -> Option<Finding> {
     {
         let stated = decl.stated.as_ref()?;
@@ -54,9 +59,14 @@ pub fn unstated_condition(
         setup.forget_sign_sensitive(var);
         let mut needing = Vec::new();
         let mut reasons = Vec::new();
-        for (s, report) in derivation.steps.iter().zip(steps) {
-            // A step that never mentions the symbol cannot depend on its sign.
-            if report.verdict != Verdict::Certified || !mentions(derivation, s, &decl.name.value) {
+        for ((s, report), used) in derivation.steps.iter().zip(steps).zip(consulted) {
+            // A certificate found without reading the symbol's sign holds
+            // whatever that sign is (see `Context::symbol_sign`); so does one
+            // for a step that never mentions the symbol.
+            if report.verdict != Verdict::Certified
+                || !used.contains(var)
+                || !mentions(derivation, s, &decl.name.value)
+            {
                 continue;
             }
             let weakened = check_step(&mut setup, s);

@@ -15,6 +15,7 @@ pub mod report;
 pub mod setup;
 pub mod step;
 
+use crate::algebra::context::Consulted;
 use crate::algebra::dimension::{dimension_of, is_zero_literal, same, Dimension, Mismatch};
 use crate::syntax::ast::{Derivation, Justification, RuleKind, Step};
 use crate::syntax::span::Span;
@@ -84,7 +85,11 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
     setup.search_counterexamples = options.counterexamples;
     let mut tasks = Vec::new();
     if options.findings {
-        tasks.extend(findings::weakened_symbols(derivation).into_iter().map(Task::Unstated));
+        tasks.extend(
+            findings::weakened_symbols(derivation)
+                .into_iter()
+                .map(Task::Unstated),
+        );
     }
     if options.numeric {
         tasks.extend((0..derivation.steps.len()).map(Task::Numeric));
@@ -94,9 +99,11 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
     } else {
         std::thread::available_parallelism().map_or(1, |n| n.get().clamp(2, 4)) - 1
     };
-    let outcomes_cell: OnceLock<Vec<step::Outcome>> = OnceLock::new();
+    // The exact verdicts, and the symbols whose signs each one read.
+    let outcomes_cell: OnceLock<(Vec<step::Outcome>, Vec<Consulted>)> = OnceLock::new();
     let next = AtomicUsize::new(0);
-    let run = |own: &mut Setup<'_>, outcomes: &[step::Outcome]| {
+    let run = |own: &mut Setup<'_>,
+               (outcomes, consulted): &(Vec<step::Outcome>, Vec<Consulted>)| {
         let mut done = Vec::new();
         loop {
             let i = next.fetch_add(1, Ordering::Relaxed);
@@ -109,6 +116,7 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
                         derivation,
                         &derivation.symbols[k],
                         outcomes,
+                        consulted,
                     )),
                     Task::Numeric(k) => TaskResult::Numeric(numeric::cross_check(
                         derivation,
@@ -149,12 +157,16 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
                 })
             })
             .collect();
-        let outcomes: Vec<step::Outcome> = derivation
+        let outcomes: Vec<(step::Outcome, Consulted)> = derivation
             .steps
             .iter()
-            .map(|s| step::check_step(&mut setup, s))
+            .map(|s| {
+                setup.cx.take_consulted();
+                let outcome = step::check_step(&mut setup, s);
+                (outcome, setup.cx.take_consulted())
+            })
             .collect();
-        let outcomes = outcomes_cell.get_or_init(|| outcomes);
+        let outcomes = outcomes_cell.get_or_init(|| outcomes.into_iter().unzip());
         for _ in 0..helpers {
             // A helper that has gone has nothing left to receive.
             let _ = send.send(setup.clone());
@@ -170,7 +182,7 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
         (limits, results)
     });
     results.sort_by_key(|(i, _)| *i);
-    let outcomes = outcomes_cell.into_inner().unwrap_or_default();
+    let (outcomes, _) = outcomes_cell.into_inner().unwrap_or_default();
     let mut numerics: Vec<Option<NumericReport>> = vec![None; derivation.steps.len()];
     let mut unstated = Vec::new();
     for ((_, r), task) in results.into_iter().zip(&tasks) {

@@ -2,7 +2,7 @@
 //! variable per symbol, the symbols' dimensions and names, and relations in
 //! normal form.
 
-use crate::algebra::context::{Context, RatFun, VarKind};
+use crate::algebra::context::{Consulted, Context, RatFun, VarKind};
 use crate::algebra::dimension::Dimension;
 use crate::algebra::lower::{Condition, LowerError, Lowerer};
 use crate::algebra::poly::Var;
@@ -49,6 +49,8 @@ struct CachedNormal {
     normal: Normal,
     conditions: Vec<Condition>,
     sign_sensitive: BTreeSet<Var>,
+    /// The symbols whose signs were read while lowering it.
+    consulted: Consulted,
 }
 
 /// Working state shared by all checks of one derivation.
@@ -133,6 +135,7 @@ impl<'d> Setup<'d> {
     /// computed once.
     pub fn normal_cached(&mut self, r: &Relation) -> Result<(Normal, Vec<Condition>), LowerError> {
         if let Some(hit) = self.normals.get(&r.span) {
+            self.cx.note_consulted(hit.consulted);
             // The lowered form does not depend on the signs (see
             // `forget_sign_sensitive`), but whether its conditions hold does.
             let conditions = hit
@@ -145,16 +148,21 @@ impl<'d> Setup<'d> {
                 .collect();
             return Ok((hit.normal.clone(), conditions));
         }
+        let outer = self.cx.take_consulted();
         let mut l = self.lowerer();
-        let n = normal_with(&mut l, r)?;
+        let n = normal_with(&mut l, r);
         let conditions = l.take_conditions();
         let sign_sensitive = l.take_sign_sensitive();
+        let consulted = self.cx.take_consulted();
+        self.cx.note_consulted(outer.union(consulted));
+        let n = n?;
         self.normals.insert(
             r.span,
             CachedNormal {
                 normal: n.clone(),
                 conditions: conditions.clone(),
                 sign_sensitive,
+                consulted,
             },
         );
         Ok((n, conditions))
@@ -191,7 +199,7 @@ impl<'d> Setup<'d> {
         }
         seen.into_iter()
             .filter_map(|v| {
-                let sign = self.cx.symbol_sign(v);
+                let sign = self.cx.declared_sign(v);
                 (sign != SignSet::ALL).then(|| format!("{} {}", self.display(v), sign))
             })
             .collect()

@@ -15,7 +15,8 @@ use super::report::{NumericReport, Verdict};
 use super::step::Outcome;
 use super::Options;
 use crate::syntax::ast::{
-    Constant, Derivation, Expr, ExprKind, Justification, RelOp, Relation, Rule, RuleKind, SignClass, Step,
+    Constant, Derivation, Expr, ExprKind, Justification, RelOp, Relation, Rule, RuleKind,
+    SignClass, Step,
 };
 use program::{log2_abs, log2_sum, Machine, Program};
 use rand::{Rng, SeedableRng};
