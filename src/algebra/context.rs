@@ -187,6 +187,16 @@ impl Context {
         &self.kinds[v as usize]
     }
 
+    /// Whether an atom (a square root or an absolute value) occurs in `p`;
+    /// a scan that allocates nothing, for the common case of none.
+    fn has_atom(&self, p: &Poly) -> bool {
+        p.terms().any(|(m, _)| {
+            m.factors()
+                .iter()
+                .any(|(v, _)| !matches!(self.kind(*v), VarKind::Symbol { .. }))
+        })
+    }
+
     /// Number of variables (symbols and atoms).
     pub fn var_count(&self) -> usize {
         self.kinds.len()
@@ -196,8 +206,10 @@ impl Context {
 
     /// Apply the atom rules `s² → P`, `|Q|² → Q²` until no atom occurs with
     /// exponent 2 or more.
-    pub fn reduce(&self, p: &Poly) -> Result<Poly, TooLarge> {
-        let mut p = p.clone();
+    pub fn reduce(&self, mut p: Poly) -> Result<Poly, TooLarge> {
+        if !self.has_atom(&p) {
+            return Ok(p);
+        }
         let mut atoms: Vec<Var> = p
             .vars()
             .into_iter()
@@ -228,7 +240,7 @@ impl Context {
                 if k % 2 == 1 {
                     term = term.mul_monomial(&Monomial::var(a, 1));
                 }
-                out = out.add(&term);
+                out.add_assign(&term);
             }
             p = out;
             for v in p.vars() {
@@ -250,7 +262,7 @@ impl Context {
 
     /// `a · b`, reduced.
     pub fn mul_reduced(&self, a: &Poly, b: &Poly) -> Result<Poly, TooLarge> {
-        self.reduce(&self.mul_poly(a, b)?)
+        self.reduce(self.mul_poly(a, b)?)
     }
 
     /// `a + b`.
@@ -358,6 +370,9 @@ impl Context {
         }
         // Rationalise: (n)/(a + b·t) = n·(a − b·t)/(a² − b²·t²).
         for _ in 0..8 {
+            if !self.has_atom(&den) {
+                break;
+            }
             let Some(atom) = den
                 .vars()
                 .into_iter()
@@ -398,6 +413,9 @@ impl Context {
         let mut content = den.content();
         if lead_negative {
             content = -content;
+        }
+        if content == 1 {
+            return Ok(RatFun { num, den });
         }
         let inverse = 1 / content;
         Ok(RatFun {

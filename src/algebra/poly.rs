@@ -221,6 +221,11 @@ impl Poly {
         }
     }
 
+    /// The only term, if there is exactly one.
+    fn single_term(&self) -> Option<(&Monomial, &Rational)> {
+        (self.terms.len() == 1).then(|| self.terms.iter().next())?
+    }
+
     /// The leading term in lexicographic order.
     pub fn leading(&self) -> Option<(&Monomial, &Rational)> {
         self.terms.iter().next_back()
@@ -247,10 +252,15 @@ impl Poly {
     /// `self + other`.
     pub fn add(&self, other: &Poly) -> Poly {
         let mut out = self.clone();
-        for (m, c) in &other.terms {
-            out.add_term(m.clone(), c.clone());
-        }
+        out.add_assign(other);
         out
+    }
+
+    /// `self += other`, without copying `self`.
+    pub fn add_assign(&mut self, other: &Poly) {
+        for (m, c) in &other.terms {
+            self.add_term(m.clone(), c.clone());
+        }
     }
 
     /// `self - other`.
@@ -271,6 +281,9 @@ impl Poly {
     pub fn scale(&self, c: &Rational) -> Poly {
         if *c == 0 {
             return Poly::zero();
+        }
+        if *c == 1 {
+            return self.clone();
         }
         Poly {
             terms: self
@@ -294,6 +307,26 @@ impl Poly {
 
     /// `self · other` (no reduction of any kind).
     pub fn mul(&self, other: &Poly) -> Poly {
+        // A single term multiplies every monomial of the other factor alike;
+        // the lexicographic order is a monomial order, so no two products
+        // collide and no coefficient can cancel.
+        let single = self
+            .single_term()
+            .or_else(|| other.single_term().filter(|_| self.len() > 1));
+        if let Some((m, a)) = single {
+            let rest = if self.len() == 1 { other } else { self };
+            return match (m.is_one(), *a == 1) {
+                (true, true) => rest.clone(),
+                (true, false) => rest.scale(a),
+                _ => Poly {
+                    terms: rest
+                        .terms
+                        .iter()
+                        .map(|(n, b)| (n.mul(m), Rational::from(a * b)))
+                        .collect(),
+                },
+            };
+        }
         let mut out = Poly::zero();
         for (m, a) in &self.terms {
             for (n, b) in &other.terms {
@@ -311,9 +344,11 @@ impl Poly {
         while let Some((rm, rc)) = rest.leading() {
             let qm = rm.div(dm)?;
             let qc = Rational::from(rc / dc);
-            let step = Poly::monomial(qm, qc);
-            rest = rest.sub(&step.mul(d));
-            quotient = quotient.add(&step);
+            // rest -= qc · qm · d, in place.
+            for (n, b) in &d.terms {
+                rest.add_term(n.mul(&qm), -Rational::from(&qc * b));
+            }
+            quotient.add_term(qm, qc);
         }
         Some(quotient)
     }
@@ -425,6 +460,27 @@ mod tests {
             .add(&y().mul(&y()));
         assert_eq!(sq, expected);
         assert_eq!(sq.sub(&expected), Poly::zero());
+    }
+
+    #[test]
+    fn a_single_term_factor_multiplies_like_any_other() {
+        // 3x²y · (x + y + 1/2), term by term.
+        let single = Poly::monomial(
+            Monomial::var(0, 2).mul(&Monomial::var(1, 1)),
+            Rational::from(3),
+        );
+        let sum = x().add(&y()).add(&Poly::constant(Rational::from((1, 2))));
+        let mut expected = Poly::zero();
+        for (m, c) in sum.terms() {
+            let (sm, sc) = single.leading().expect("one term");
+            expected.add_term(m.mul(sm), Rational::from(c * sc));
+        }
+        assert_eq!(single.mul(&sum), expected);
+        assert_eq!(sum.mul(&single), expected);
+        assert_eq!(c(1).mul(&sum), sum);
+        assert_eq!(sum.mul(&c(-2)), sum.scale(&Rational::from(-2)));
+        assert_eq!(single.mul(&Poly::zero()), Poly::zero());
+        assert_eq!(Poly::zero().mul(&single), Poly::zero());
     }
 
     #[test]
