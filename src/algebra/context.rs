@@ -13,6 +13,7 @@
 //! the sign of a monomial from the signs of its variables, of a sum from its
 //! terms, of `a + b·√R` by comparing `b²R` with `a²`.
 
+use super::coeff::Coeff;
 use super::poly::{Monomial, Poly, Var};
 use super::sign::SignSet;
 use rug::{Integer, Rational};
@@ -37,7 +38,7 @@ impl RatFun {
     }
 
     /// A rational constant.
-    pub fn constant(q: Rational) -> Self {
+    pub fn constant(q: impl Into<Coeff>) -> Self {
         RatFun::poly(Poly::constant(q))
     }
 
@@ -391,7 +392,7 @@ impl Context {
             den = self.mul_reduced(&den, &conjugate)?;
         }
         if let Some(c) = den.as_constant() {
-            return Ok(RatFun::poly(num.scale(&(1 / c))));
+            return Ok(RatFun::poly(num.scale(1 / c)));
         }
         let g = num.monomial_content().gcd(&den.monomial_content());
         if !g.is_one() {
@@ -409,18 +410,18 @@ impl Context {
                 return Ok(RatFun::poly(q));
             }
         }
-        let lead_negative = den.leading().is_some_and(|(_, c)| *c < 0);
+        let lead_negative = den.leading().is_some_and(|(_, c)| c.is_negative());
         let mut content = den.content();
         if lead_negative {
-            content = -content;
+            content = content.neg();
         }
-        if content == 1 {
+        if content.is_one() {
             return Ok(RatFun { num, den });
         }
-        let inverse = 1 / content;
+        let inverse = content.recip().unwrap_or(Coeff::ONE);
         Ok(RatFun {
-            num: num.scale(&inverse),
-            den: den.scale(&inverse),
+            num: num.scale(inverse.clone()),
+            den: den.scale(inverse),
         })
     }
 
@@ -460,7 +461,9 @@ impl Context {
         }
         let content = p.content();
         let m = p.monomial_content();
-        let rest = p.div_monomial(&m).scale(&Rational::from(1 / &content));
+        let rest = p
+            .div_monomial(&m)
+            .scale(content.recip().unwrap_or(Coeff::ONE));
         let mut out = Poly::constant(content);
         for &(v, e) in m.factors() {
             let sv = self.var_sign(v);
@@ -483,7 +486,7 @@ impl Context {
         } else if rest_sign.within(SignSet::NONPOS) {
             rest.neg()
         } else {
-            let oriented = if rest.leading().is_some_and(|(_, c)| *c < 0) {
+            let oriented = if rest.leading().is_some_and(|(_, c)| c.is_negative()) {
                 rest.neg()
             } else {
                 rest
@@ -508,11 +511,14 @@ impl Context {
         let abs_den = RatFun::poly(self.abs_poly(&a.den)?);
         let content = nd.content();
         let m = nd.monomial_content();
-        let rest = nd.div_monomial(&m).scale(&Rational::from(1 / &content));
+        let rest = nd
+            .div_monomial(&m)
+            .scale(content.recip().unwrap_or(Coeff::ONE));
         // content = p/q ⇒ √content = √(p·q)/q = k·√f / q with p·q = k²·f.
-        let (k, f) = square_part(&(content.numer().clone() * content.denom()));
-        let mut outside = Poly::constant(Rational::from((k, content.denom().clone())));
-        let mut inside = rest.scale(&Rational::from(f));
+        let (p, q) = content.parts();
+        let (k, f) = square_part(&(p * &q));
+        let mut outside = Poly::constant(Rational::from((k, q)));
+        let mut inside = rest.scale(Rational::from(f));
         for &(v, e) in m.factors() {
             let half = e / 2;
             if half > 0 {
@@ -583,10 +589,10 @@ impl Context {
         }
     }
 
-    fn monomial_sign(&self, m: &Monomial, c: &Rational) -> SignSet {
+    fn monomial_sign(&self, m: &Monomial, c: &Coeff) -> SignSet {
         m.factors()
             .iter()
-            .fold(SignSet::of_rational(c), |acc, &(v, e)| {
+            .fold(SignSet::of_ordering(c.cmp0()), |acc, &(v, e)| {
                 acc.mul(self.var_sign(v).pow(e))
             })
     }
@@ -723,12 +729,12 @@ fn is_decided(s: SignSet) -> bool {
 /// coefficient, and whether that flipped its sign.
 fn normal_form(p: &Poly) -> Option<(Poly, bool)> {
     let (_, lead) = p.leading()?;
-    let flip = *lead < 0;
+    let flip = lead.is_negative();
     let mut c = p.content();
     if flip {
-        c = -c;
+        c = c.neg();
     }
-    Some((p.scale(&(1 / c)), flip))
+    Some((p.scale(c.recip()?), flip))
 }
 
 /// Split `n > 0` as `k² · f` with small prime squares taken out of `f`
@@ -809,7 +815,7 @@ mod tests {
         // √(4x²) = 2x for x > 0
         let x2 = cx.pow(&RatFun::poly(Poly::var(x)), 2).unwrap();
         let r = cx.sqrt(&cx.mul(&q(4), &x2).unwrap()).unwrap();
-        assert_eq!(r, RatFun::poly(Poly::var(x).scale(&Rational::from(2))));
+        assert_eq!(r, RatFun::poly(Poly::var(x).scale(Rational::from(2))));
         // √(y²) = |y|
         let y2 = cx.pow(&RatFun::poly(Poly::var(y)), 2).unwrap();
         let r = cx.sqrt(&y2).unwrap();

@@ -171,7 +171,7 @@ impl<'a> PointEvaluator<'a> {
     pub fn poly(&mut self, p: &Poly) -> Option<Interval> {
         let mut sum = Interval::point(Rational::new());
         for (m, c) in p.terms() {
-            let mut term = Interval::point(c.clone());
+            let mut term = Interval::point(c.to_rational());
             for &(v, e) in m.factors() {
                 let x = self.var(v)?;
                 for _ in 0..e {

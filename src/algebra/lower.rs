@@ -139,7 +139,7 @@ impl<'a> Lowerer<'a> {
     pub fn lower(&mut self, e: &Expr) -> Result<RatFun, LowerError> {
         let too_large = |_: TooLarge| LowerError::TooLarge(e.span);
         Ok(match &e.kind {
-            ExprKind::Number(q) => RatFun::constant(q.clone()),
+            ExprKind::Number(q) => RatFun::constant(q),
             ExprKind::Symbol(name) => {
                 if let Some(r) = self.overrides.get(name) {
                     r.clone()

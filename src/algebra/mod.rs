@@ -1,4 +1,5 @@
 //! The exact algebra engine.
+pub mod coeff;
 pub mod context;
 pub mod dimension;
 pub mod interval;

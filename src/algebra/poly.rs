@@ -7,6 +7,7 @@
 //! most significant, so the last entry of the map is the leading term, which
 //! is what exact division needs.
 
+use super::coeff::Coeff;
 use rug::{Integer, Rational};
 use std::cmp::Ordering;
 use std::collections::BTreeMap;
@@ -128,6 +129,13 @@ impl Monomial {
     }
 }
 
+fn gcd_u64(mut a: u64, mut b: u64) -> u64 {
+    while b != 0 {
+        (a, b) = (b, a % b);
+    }
+    a
+}
+
 impl Ord for Monomial {
     /// Lexicographic order, variable 0 most significant.
     fn cmp(&self, other: &Self) -> Ordering {
@@ -156,7 +164,7 @@ impl PartialOrd for Monomial {
 /// A polynomial: monomials with nonzero rational coefficients.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, Default)]
 pub struct Poly {
-    terms: BTreeMap<Monomial, Rational>,
+    terms: BTreeMap<Monomial, Coeff>,
 }
 
 impl Poly {
@@ -166,7 +174,7 @@ impl Poly {
     }
 
     /// A constant.
-    pub fn constant(c: Rational) -> Self {
+    pub fn constant(c: impl Into<Coeff>) -> Self {
         let mut p = Poly::zero();
         p.add_term(Monomial::one(), c);
         p
@@ -174,23 +182,23 @@ impl Poly {
 
     /// The constant 1.
     pub fn one() -> Self {
-        Poly::constant(Rational::from(1))
+        Poly::constant(Coeff::ONE)
     }
 
     /// The polynomial `x`.
     pub fn var(x: Var) -> Self {
-        Poly::monomial(Monomial::var(x, 1), Rational::from(1))
+        Poly::monomial(Monomial::var(x, 1), Coeff::ONE)
     }
 
     /// `c · m`.
-    pub fn monomial(m: Monomial, c: Rational) -> Self {
+    pub fn monomial(m: Monomial, c: impl Into<Coeff>) -> Self {
         let mut p = Poly::zero();
         p.add_term(m, c);
         p
     }
 
     /// Iterate over `(monomial, coefficient)` in increasing order.
-    pub fn terms(&self) -> impl DoubleEndedIterator<Item = (&Monomial, &Rational)> + '_ {
+    pub fn terms(&self) -> impl DoubleEndedIterator<Item = (&Monomial, &Coeff)> + '_ {
         self.terms.iter()
     }
 
@@ -215,25 +223,26 @@ impl Poly {
             0 => Some(Rational::new()),
             1 => {
                 let (m, c) = self.terms.iter().next()?;
-                m.is_one().then(|| c.clone())
+                m.is_one().then(|| c.to_rational())
             }
             _ => None,
         }
     }
 
     /// The only term, if there is exactly one.
-    fn single_term(&self) -> Option<(&Monomial, &Rational)> {
+    fn single_term(&self) -> Option<(&Monomial, &Coeff)> {
         (self.terms.len() == 1).then(|| self.terms.iter().next())?
     }
 
     /// The leading term in lexicographic order.
-    pub fn leading(&self) -> Option<(&Monomial, &Rational)> {
+    pub fn leading(&self) -> Option<(&Monomial, &Coeff)> {
         self.terms.iter().next_back()
     }
 
     /// Add `c · m` in place.
-    pub fn add_term(&mut self, m: Monomial, c: Rational) {
-        if c == 0 {
+    pub fn add_term(&mut self, m: Monomial, c: impl Into<Coeff>) {
+        let c = c.into();
+        if c.is_zero() {
             return;
         }
         match self.terms.entry(m) {
@@ -241,9 +250,11 @@ impl Poly {
                 slot.insert(c);
             }
             std::collections::btree_map::Entry::Occupied(mut slot) => {
-                *slot.get_mut() += c;
-                if *slot.get() == 0 {
+                let sum = slot.get().add(&c);
+                if sum.is_zero() {
                     slot.remove();
+                } else {
+                    *slot.get_mut() = sum;
                 }
             }
         }
@@ -267,29 +278,36 @@ impl Poly {
     pub fn sub(&self, other: &Poly) -> Poly {
         let mut out = self.clone();
         for (m, c) in &other.terms {
-            out.add_term(m.clone(), Rational::from(-c));
+            out.add_term(m.clone(), c.neg());
         }
         out
     }
 
     /// `-self`.
     pub fn neg(&self) -> Poly {
-        self.scale(&Rational::from(-1))
+        Poly {
+            terms: self
+                .terms
+                .iter()
+                .map(|(m, a)| (m.clone(), a.neg()))
+                .collect(),
+        }
     }
 
     /// `c · self`.
-    pub fn scale(&self, c: &Rational) -> Poly {
-        if *c == 0 {
+    pub fn scale(&self, c: impl Into<Coeff>) -> Poly {
+        let c = c.into();
+        if c.is_zero() {
             return Poly::zero();
         }
-        if *c == 1 {
+        if c.is_one() {
             return self.clone();
         }
         Poly {
             terms: self
                 .terms
                 .iter()
-                .map(|(m, a)| (m.clone(), Rational::from(a * c)))
+                .map(|(m, a)| (m.clone(), a.mul(&c)))
                 .collect(),
         }
     }
@@ -315,14 +333,14 @@ impl Poly {
             .or_else(|| other.single_term().filter(|_| self.len() > 1));
         if let Some((m, a)) = single {
             let rest = if self.len() == 1 { other } else { self };
-            return match (m.is_one(), *a == 1) {
+            return match (m.is_one(), a.is_one()) {
                 (true, true) => rest.clone(),
-                (true, false) => rest.scale(a),
+                (true, false) => rest.scale(a.clone()),
                 _ => Poly {
                     terms: rest
                         .terms
                         .iter()
-                        .map(|(n, b)| (n.mul(m), Rational::from(a * b)))
+                        .map(|(n, b)| (n.mul(m), a.mul(b)))
                         .collect(),
                 },
             };
@@ -330,7 +348,7 @@ impl Poly {
         let mut out = Poly::zero();
         for (m, a) in &self.terms {
             for (n, b) in &other.terms {
-                out.add_term(m.mul(n), Rational::from(a * b));
+                out.add_term(m.mul(n), a.mul(b));
             }
         }
         out
@@ -343,10 +361,10 @@ impl Poly {
         let mut quotient = Poly::zero();
         while let Some((rm, rc)) = rest.leading() {
             let qm = rm.div(dm)?;
-            let qc = Rational::from(rc / dc);
+            let qc = rc.div(dc)?;
             // rest -= qc · qm · d, in place.
             for (n, b) in &d.terms {
-                rest.add_term(n.mul(&qm), -Rational::from(&qc * b));
+                rest.add_term(n.mul(&qm), qc.mul(b).neg());
             }
             quotient.add_term(qm, qc);
         }
@@ -407,17 +425,39 @@ impl Poly {
 
     /// The positive rational `q` such that `self / q` has coprime integer
     /// coefficients (`1` for zero).
-    pub fn content(&self) -> Rational {
+    pub fn content(&self) -> Coeff {
+        // Machine integers while they suffice; GMP when the lcm outgrows them.
+        let mut num: u64 = 0;
+        let mut den: u64 = 1;
+        for c in self.terms.values() {
+            let Coeff::Small(n, d) = c else {
+                return self.content_big();
+            };
+            num = gcd_u64(num, n.unsigned_abs());
+            let lcm = u128::from(den / gcd_u64(den, *d as u64)) * (*d as u128);
+            match i64::try_from(lcm) {
+                Ok(l) => den = l as u64,
+                Err(_) => return self.content_big(),
+            }
+        }
+        if num == 0 {
+            return Coeff::ONE;
+        }
+        Coeff::from((num as i64, den as i64))
+    }
+
+    fn content_big(&self) -> Coeff {
         let mut num = Integer::new();
         let mut den = Integer::from(1);
         for c in self.terms.values() {
-            num.gcd_mut(c.numer());
-            den.lcm_mut(c.denom());
+            let (n, d) = c.parts();
+            num.gcd_mut(&n);
+            den.lcm_mut(&d);
         }
         if num == 0 {
-            return Rational::from(1);
+            return Coeff::ONE;
         }
-        Rational::from((num, den))
+        Coeff::from(Rational::from((num, den)))
     }
 
     /// Replace `x` by `value` everywhere.
@@ -456,7 +496,7 @@ mod tests {
         let sq = s.mul(&s);
         let expected = x()
             .mul(&x())
-            .add(&x().mul(&y()).scale(&Rational::from(2)))
+            .add(&x().mul(&y()).scale(Rational::from(2)))
             .add(&y().mul(&y()));
         assert_eq!(sq, expected);
         assert_eq!(sq.sub(&expected), Poly::zero());
@@ -473,12 +513,12 @@ mod tests {
         let mut expected = Poly::zero();
         for (m, c) in sum.terms() {
             let (sm, sc) = single.leading().expect("one term");
-            expected.add_term(m.mul(sm), Rational::from(c * sc));
+            expected.add_term(m.mul(sm), c.mul(sc));
         }
         assert_eq!(single.mul(&sum), expected);
         assert_eq!(sum.mul(&single), expected);
         assert_eq!(c(1).mul(&sum), sum);
-        assert_eq!(sum.mul(&c(-2)), sum.scale(&Rational::from(-2)));
+        assert_eq!(sum.mul(&c(-2)), sum.scale(Rational::from(-2)));
         assert_eq!(single.mul(&Poly::zero()), Poly::zero());
         assert_eq!(Poly::zero().mul(&single), Poly::zero());
     }
@@ -506,7 +546,7 @@ mod tests {
         let p = x()
             .mul(&x())
             .mul(&y())
-            .add(&x().scale(&Rational::from(3)))
+            .add(&x().scale(Rational::from(3)))
             .add(&y());
         let cs = p.coefficients_in(0);
         assert_eq!(cs, vec![y(), c(3), y()]);
@@ -517,7 +557,7 @@ mod tests {
             q,
             y1.mul(&y1)
                 .mul(&y())
-                .add(&y1.scale(&Rational::from(3)))
+                .add(&y1.scale(Rational::from(3)))
                 .add(&y())
         );
     }
@@ -526,9 +566,9 @@ mod tests {
     fn content_and_monomial_content() {
         let p = x()
             .mul(&y())
-            .scale(&Rational::from((4, 3)))
-            .add(&x().mul(&x()).scale(&Rational::from(2)));
-        assert_eq!(p.content(), Rational::from((2, 3)));
+            .scale(Rational::from((4, 3)))
+            .add(&x().mul(&x()).scale(Rational::from(2)));
+        assert_eq!(p.content(), Coeff::from((2, 3)));
         assert_eq!(p.monomial_content(), Monomial::var(0, 1));
     }
 }

@@ -370,7 +370,7 @@ mod tests {
         let mut ex = Expander::new(&mut cx, x, Point::Infinity, 5);
         let s = ex.ratfun(&root).unwrap();
         assert_eq!(s.valuation(), Some(-1));
-        let half_c = RatFun::poly(Poly::var(c).scale(&Rational::from((1, 2))));
+        let half_c = RatFun::poly(Poly::var(c).scale(Rational::from((1, 2))));
         assert!(ex.cx.equal(&s.terms[&1], &half_c).unwrap());
     }
 }

@@ -49,7 +49,12 @@ impl SignSet {
 
     /// The sign of a rational constant.
     pub fn of_rational(q: &rug::Rational) -> SignSet {
-        match q.cmp0() {
+        SignSet::of_ordering(q.cmp0())
+    }
+
+    /// The sign of a number given as its comparison with zero.
+    pub fn of_ordering(o: std::cmp::Ordering) -> SignSet {
+        match o {
             std::cmp::Ordering::Less => SignSet::NEG,
             std::cmp::Ordering::Equal => SignSet::ZERO,
             std::cmp::Ordering::Greater => SignSet::POS,

@@ -2,6 +2,7 @@
 //! the derivation format's expression syntax (so a printed term can be
 //! pasted back into a derivation file).
 
+use super::coeff::Coeff;
 use super::context::{Context, RatFun, VarKind};
 use super::poly::{Monomial, Poly, Var};
 use rug::Rational;
@@ -29,9 +30,9 @@ fn monomial_text(cx: &Context, m: &Monomial) -> String {
         .join("*")
 }
 
-fn coefficient_prefix(c: &Rational, monomial_is_one: bool) -> (bool, String) {
-    let negative = *c < 0;
-    let a = Rational::from(c.abs_ref());
+fn coefficient_prefix(c: &Coeff, monomial_is_one: bool) -> (bool, String) {
+    let negative = c.is_negative();
+    let a = Rational::from(c.to_rational().abs_ref());
     let text = if monomial_is_one {
         a.to_string()
     } else if a == 1 {
@@ -51,7 +52,7 @@ pub fn poly_text(cx: &Context, p: &Poly) -> String {
     if p.is_zero() {
         return "0".into();
     }
-    let mut terms: Vec<(&Monomial, &Rational)> = p.terms().collect();
+    let mut terms: Vec<(&Monomial, &Coeff)> = p.terms().collect();
     terms.sort_by(|a, b| b.0.degree().cmp(&a.0.degree()).then_with(|| b.0.cmp(a.0)));
     let mut out = String::new();
     for (i, (m, c)) in terms.iter().enumerate() {
