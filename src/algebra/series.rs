@@ -10,7 +10,7 @@
 //! `end`, the rest is `O(t^end)`.
 
 use super::context::{Context, RatFun, TooLarge, VarKind};
-use super::poly::{Poly, Var};
+use super::poly::{Monomial, Poly, Var};
 use super::sign::SignSet;
 use rug::Rational;
 use std::collections::{BTreeMap, HashMap};
@@ -301,8 +301,19 @@ impl<'a> Expander<'a> {
     pub fn poly(&mut self, p: &Poly) -> Result<Series, SeriesError> {
         let mut sum = Series::constant(RatFun::constant(Rational::new()));
         for (m, c) in p.terms() {
-            let mut term = Series::constant(RatFun::constant(c.clone()));
+            // The factors free of x form one constant coefficient; only the
+            // others need series products.
+            let mut free = Monomial::one();
+            let mut dependent = Vec::new();
             for &(v, e) in m.factors() {
+                if self.depends_on_x(v) {
+                    dependent.push((v, e));
+                } else {
+                    free = free.mul(&Monomial::var(v, e));
+                }
+            }
+            let mut term = Series::constant(RatFun::poly(Poly::monomial(free, c.clone())));
+            for (v, e) in dependent {
                 let s = self.var_series(v)?;
                 for _ in 0..e {
                     term = self.mul(&term, &s)?;

@@ -9,7 +9,7 @@
 //! decreasing (or increasing) values of the variable show the error shrinking
 //! at the certified rate.
 
-use super::numeric::evaluate;
+use super::numeric::PointEvaluator;
 use super::report::{ConvergenceRow, LimitReport, SeriesTerm};
 use super::setup::Setup;
 use super::Options;
@@ -20,7 +20,6 @@ use crate::syntax::ast::{Constant, LimitDecl, LimitPoint, Side};
 use rug::float::Constant as MpfrConstant;
 use rug::ops::Pow;
 use rug::Float;
-use std::collections::HashMap;
 
 fn power_text(x: &str, point: Point, k: i32) -> String {
     let e = match point {
@@ -207,14 +206,27 @@ fn convergence(
     options: &Options,
 ) -> Vec<ConvergenceRow> {
     let prec = options.precision;
-    let mut env: HashMap<String, Float> = HashMap::new();
-    for d in &setup.derivation.symbols {
-        let v = match d.constant.as_ref().map(|c| c.value) {
+    let names: Vec<&str> = setup
+        .derivation
+        .symbols
+        .iter()
+        .map(|d| d.name.value.as_str())
+        .collect();
+    let mut values: Vec<Float> = setup
+        .derivation
+        .symbols
+        .iter()
+        .map(|d| match d.constant.as_ref().map(|c| c.value) {
             Some(Constant::Pi) => Float::with_val(prec, MpfrConstant::Pi),
             None => Float::with_val(prec, 1),
-        };
-        env.insert(d.name.value.clone(), v);
-    }
+        })
+        .collect();
+    let (Some(at_x), Some(mut evaluator)) = (
+        names.iter().position(|n| *n == x),
+        PointEvaluator::new(&[side, &l.expected], &names, prec),
+    ) else {
+        return Vec::new();
+    };
     let mut rows = Vec::new();
     let mut previous: Option<(Float, Float)> = None;
     for k in 1..=6 {
@@ -222,11 +234,8 @@ fn convergence(
             Point::Zero => Float::with_val(prec, 1) / Float::with_val(prec, 10u32).pow(k as u32),
             Point::Infinity => Float::with_val(prec, 10u32).pow(k as u32),
         };
-        env.insert(x.to_string(), at.clone());
-        let (Some(s), Some(e)) = (
-            evaluate(side, &env, prec),
-            evaluate(&l.expected, &env, prec),
-        ) else {
+        values[at_x] = at.clone();
+        let (Some(s), Some(e)) = (evaluator.value(0, &values), evaluator.value(1, &values)) else {
             continue;
         };
         let error = match point {

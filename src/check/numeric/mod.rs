@@ -470,12 +470,33 @@ fn multiplier_positive(
     Some((k == 1) != m.is_sign_negative())
 }
 
-/// The value of `e` at `env` (symbol name → value) with `prec` bits, or
-/// `None` where it is undefined.
-pub fn evaluate(e: &Expr, env: &HashMap<String, Float>, prec: u32) -> Option<Float> {
-    let names: Vec<&str> = env.keys().map(String::as_str).collect();
-    let values: Vec<Float> = names.iter().map(|n| env[*n].clone()).collect();
-    let program = Program::compile(e, &|s: &str| names.iter().position(|n| *n == s))?;
-    let mut machine = Machine::new(prec);
-    machine.run(&program, &values).map(|n| n.value.clone())
+/// Expressions compiled once over a fixed list of symbol names, then
+/// evaluated at many points by one machine (no compilation or register
+/// allocation per point).
+pub struct PointEvaluator {
+    programs: Vec<Program>,
+    machine: Machine,
+}
+
+impl PointEvaluator {
+    /// Compile `exprs` over `names` (the order of the values given to
+    /// [`PointEvaluator::at`]); `None` if an expression uses another name.
+    pub fn new(exprs: &[&Expr], names: &[&str], prec: u32) -> Option<Self> {
+        let slot = |s: &str| names.iter().position(|n| *n == s);
+        let programs = exprs
+            .iter()
+            .map(|e| Program::compile(e, &slot))
+            .collect::<Option<Vec<_>>>()?;
+        Some(PointEvaluator {
+            programs,
+            machine: Machine::new(prec),
+        })
+    }
+
+    /// The value of the `i`-th expression at `values`, or `None` where it is
+    /// undefined.
+    pub fn value(&mut self, i: usize, values: &[Float]) -> Option<Float> {
+        let program = self.programs.get(i)?;
+        self.machine.run(program, values).map(|n| n.value.clone())
+    }
 }
