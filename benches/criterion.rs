@@ -3,8 +3,8 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use dtcheck::criterion::{
-    dt_batch_f64, Arith, CorrectWorkspace, DoubleDouble, Interval, Mpfr, Naive, Params, Precision,
-    Sampler, Scaled, Workspace,
+    dt_batch_f64, dt_batch_naive_f64, Arith, CorrectWorkspace, DoubleDouble, Interval, Mpfr, Naive,
+    ParamColumns, ParamSlice, Params, Precision, Sampler, Scaled, Workspace,
 };
 use std::hint::black_box;
 
@@ -31,12 +31,19 @@ fn kernels(c: &mut Criterion) {
     batch::<Naive<f64>>(c, "f64-naive", (), &points);
     batch::<Scaled<f64>>(c, "f64", (), &points);
     batch::<DoubleDouble>(c, "dd", (), &points);
-    {
+    let columns = ParamColumns::new(&points);
+    for (name, kernel) in [
+        (
+            "f64-naive-batch",
+            dt_batch_naive_f64 as fn(ParamSlice<'_>, &mut [f64]),
+        ),
+        ("f64-batch", dt_batch_f64),
+    ] {
         let mut group = c.benchmark_group("bound");
         group.throughput(Throughput::Elements(points.len() as u64));
         let mut out = vec![0.0; points.len()];
-        group.bench_function(BenchmarkId::from_parameter("f64-batch"), |bencher| {
-            bencher.iter(|| dt_batch_f64(black_box(&points), &mut out))
+        group.bench_function(BenchmarkId::from_parameter(name), |bencher| {
+            bencher.iter(|| kernel(black_box(columns.all()), &mut out))
         });
         group.finish();
     }

@@ -139,7 +139,7 @@ impl SignSet {
         self.singletons().fold(SignSet::EMPTY, |acc, s| {
             let p = if n == 0 {
                 1
-            } else if n % 2 == 0 {
+            } else if n.is_multiple_of(2) {
                 s * s
             } else {
                 s

@@ -10,12 +10,14 @@
 
 use super::{progress, CliError, Format};
 use dtcheck::criterion::{
-    dt_batch_f64, relative_error, round_to_f64, ulp_error, Arith, Arithmetic, CorrectWorkspace,
-    DoubleDouble, Interval, Mpfr, Naive, Params, Precision, Sampler, Scaled, Value, Workspace,
+    dt_batch_f64, dt_batch_naive_f64, relative_error, round_to_f64, ulp_error, Arith, Arithmetic,
+    CorrectWorkspace, DoubleDouble, Interval, Mpfr, Naive, ParamColumns, ParamSlice, Params,
+    Precision, Sampler, Scaled, Value, Workspace,
 };
 use indicatif::ProgressBar;
 use std::hint::black_box;
 use std::io::Write;
+use std::ops::Range;
 use std::time::Instant;
 
 /// Arguments of `dtcheck bench`.
@@ -120,9 +122,10 @@ pub(crate) fn measure_all(
     } else {
         ProgressBar::hidden()
     };
+    let columns = ParamColumns::new(&sample);
     let mut rows = Vec::new();
     for arithmetic in arithmetics {
-        rows.push(measure(arithmetic, &sample, &reference));
+        rows.push(measure(arithmetic, &sample, &columns, &reference));
         bar.inc(1);
     }
     rows.push(measure_straightforward_rug(&sample, &reference));
@@ -179,25 +182,40 @@ fn build_sample(
     (sample, reference)
 }
 
-/// Times `kernel` over chunks of `points`, stopping when the budget is
-/// spent; returns (median ns per evaluation, number of points run).
-fn time_chunks(points: &[Params], mut kernel: impl FnMut(&[Params], usize)) -> (f64, usize) {
+/// Times `kernel` over consecutive chunks of `0..n`, stopping when the
+/// budget is spent; returns (median ns per evaluation, number of points run).
+fn time_chunks(n: usize, mut kernel: impl FnMut(Range<usize>)) -> (f64, usize) {
     let mut per_eval = Vec::new();
     let mut spent = 0.0;
     let mut done = 0;
-    for (i, chunk) in points.chunks(CHUNK).enumerate() {
+    while done < n {
+        let chunk = done..(done + CHUNK).min(n);
+        let len = chunk.len();
         let start = Instant::now();
-        kernel(chunk, i * CHUNK);
+        kernel(chunk);
         let ns = start.elapsed().as_nanos() as f64;
-        per_eval.push(ns / chunk.len() as f64);
+        per_eval.push(ns / len as f64);
         spent += ns;
-        done += chunk.len();
+        done += len;
         if spent > BUDGET_NS {
             break;
         }
     }
     per_eval.sort_by(f64::total_cmp);
     (per_eval[per_eval.len() / 2], done)
+}
+
+/// Times a batch kernel over the sample in columns, chunk by chunk like
+/// the per-point kernels, after one untimed warm-up chunk.
+fn batch_kernel(columns: &ParamColumns, kernel: fn(ParamSlice<'_>, &mut [f64])) -> (f64, Vec<f64>) {
+    let mut out = vec![0.0; columns.len()];
+    let warm = CHUNK.min(columns.len());
+    kernel(columns.range(0..warm), &mut out[..warm]);
+    let (ns, done) = time_chunks(columns.len(), |chunk| {
+        kernel(black_box(columns.range(chunk.clone())), &mut out[chunk]);
+    });
+    out.truncate(done);
+    (ns, out)
 }
 
 fn generic_kernel<T: Arith>(precision: T::Precision, points: &[Params]) -> (f64, usize, Vec<T>) {
@@ -207,8 +225,8 @@ fn generic_kernel<T: Arith>(precision: T::Precision, points: &[Params]) -> (f64,
     for (p, o) in points.iter().take(CHUNK).zip(out.iter_mut()) {
         ws.dt_into(p, o);
     }
-    let (ns, done) = time_chunks(points, |chunk, offset| {
-        for (p, o) in chunk.iter().zip(&mut out[offset..offset + chunk.len()]) {
+    let (ns, done) = time_chunks(points.len(), |chunk| {
+        for (p, o) in points[chunk.clone()].iter().zip(&mut out[chunk]) {
             ws.dt_into(black_box(p), o);
         }
     });
@@ -216,7 +234,12 @@ fn generic_kernel<T: Arith>(precision: T::Precision, points: &[Params]) -> (f64,
     (ns, done, out)
 }
 
-fn measure(arithmetic: Arithmetic, sample: &[Params], reference: &[Mpfr]) -> Row {
+fn measure(
+    arithmetic: Arithmetic,
+    sample: &[Params],
+    columns: &ParamColumns,
+    reference: &[Mpfr],
+) -> Row {
     let (ns, values, note): (f64, Vec<Value>, String) = match arithmetic {
         Arithmetic::F32 => {
             let (ns, _, out) = generic_kernel::<Naive<f32>>((), sample);
@@ -227,19 +250,15 @@ fn measure(arithmetic: Arithmetic, sample: &[Params], reference: &[Mpfr]) -> Row
             )
         }
         Arithmetic::F64Naive => {
-            let (ns, _, out) = generic_kernel::<Naive<f64>>((), sample);
-            (
-                ns,
-                out.into_iter().map(|x| Value::F64(x.0)).collect(),
-                String::new(),
-            )
+            let (ns, out) = batch_kernel(columns, dt_batch_naive_f64);
+            let (scalar_ns, _, _) = generic_kernel::<Naive<f64>>((), sample);
+            let note = format!(
+                "batch kernel dt_batch_naive_f64; the per-point Naive<f64> path: {scalar_ns:.1} ns"
+            );
+            (ns, out.into_iter().map(Value::F64).collect(), note)
         }
         Arithmetic::F64 => {
-            let mut out = vec![0.0; sample.len()];
-            let (ns, done) = time_chunks(sample, |chunk, offset| {
-                dt_batch_f64(black_box(chunk), &mut out[offset..offset + chunk.len()]);
-            });
-            out.truncate(done);
+            let (ns, out) = batch_kernel(columns, dt_batch_f64);
             let (scalar_ns, _, scalar) = generic_kernel::<Scaled<f64>>((), sample);
             let worst = scalar
                 .iter()
@@ -278,8 +297,8 @@ fn measure(arithmetic: Arithmetic, sample: &[Params], reference: &[Mpfr]) -> Row
         Arithmetic::Correct => {
             let mut ws = CorrectWorkspace::new();
             let mut out = vec![0.0; sample.len()];
-            let (ns, done) = time_chunks(sample, |chunk, offset| {
-                for (p, o) in chunk.iter().zip(&mut out[offset..offset + chunk.len()]) {
+            let (ns, done) = time_chunks(sample.len(), |chunk| {
+                for (p, o) in sample[chunk.clone()].iter().zip(&mut out[chunk]) {
                     *o = ws.dt(black_box(p)).unwrap_or(f64::INFINITY);
                 }
             });
@@ -301,8 +320,8 @@ fn measure(arithmetic: Arithmetic, sample: &[Params], reference: &[Mpfr]) -> Row
 fn measure_straightforward_rug(sample: &[Params], reference: &[Mpfr]) -> Row {
     use rug::Float;
     let mut out = Vec::with_capacity(sample.len());
-    let (ns, done) = time_chunks(sample, |chunk, _| {
-        for p in chunk {
+    let (ns, done) = time_chunks(sample.len(), |chunk| {
+        for p in &sample[chunk] {
             let p = black_box(p);
             let f = |x: f64| Float::with_val(53, x);
             let sigma_nu = f(p.sigma()) * f64::from(p.nu());

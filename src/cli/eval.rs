@@ -358,7 +358,7 @@ fn run_batch(
                 });
             }
         }
-        if row % 4096 == 0 {
+        if row.is_multiple_of(4096) {
             bar.set_position(record.position().map(|p| p.byte()).unwrap_or(0));
         }
     }

@@ -85,7 +85,7 @@ pub fn round_to_f64(exact: &Mpfr) -> f64 {
     match x.partial_cmp(&mid) {
         Some(std::cmp::Ordering::Less) => below,
         Some(std::cmp::Ordering::Greater) => above,
-        _ if below.to_bits() % 2 == 0 => below,
+        _ if below.to_bits().is_multiple_of(2) => below,
         _ => above,
     }
 }

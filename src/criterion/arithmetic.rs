@@ -2,11 +2,12 @@
 //! type for printing their results, and an [`Evaluator`] that dispatches to
 //! the right workspace.
 
+use super::batch::dt_point_f64;
 use super::bound::{Bound, Workspace};
 use super::correct::CorrectWorkspace;
 use super::dd::DoubleDouble;
 use super::mpfr::{Interval, Mpfr, Precision, PrecisionError};
-use super::native::{dt_batch_f64, Naive, Scaled};
+use super::native::{Naive, Scaled};
 use super::params::Params;
 use rug::Float;
 use std::fmt;
@@ -180,12 +181,6 @@ impl fmt::Display for Value {
     }
 }
 
-fn f64_batch_point(params: &Params) -> f64 {
-    let mut out = [0.0];
-    dt_batch_f64(std::slice::from_ref(params), &mut out);
-    out[0]
-}
-
 /// Evaluates the bound repeatedly in one arithmetic, reusing its storage.
 #[derive(Debug)]
 pub struct Evaluator {
@@ -233,7 +228,7 @@ impl Evaluator {
                 // Δt as the batch kernel computes it, so that every path
                 // of `f64` gives the same number on one machine.
                 Bound::Limited(mut limit) => {
-                    limit.dt = Scaled(f64_batch_point(params));
+                    limit.dt = Scaled(dt_point_f64(params));
                     Bound::Limited(limit).map(|x| Value::F64(x.0))
                 }
                 Bound::NoLimit => Bound::NoLimit,
@@ -250,7 +245,7 @@ impl Evaluator {
         match &mut self.kind {
             Kind::F32(ws) => ws.dt(params).map(|x| Value::F32(x.0)),
             Kind::F64Naive(ws) => ws.dt(params).map(|x| Value::F64(x.0)),
-            Kind::F64(_) => (!params.has_no_limit()).then(|| Value::F64(f64_batch_point(params))),
+            Kind::F64(_) => (!params.has_no_limit()).then(|| Value::F64(dt_point_f64(params))),
             Kind::DoubleDouble(ws) => ws.dt(params).map(Value::DoubleDouble),
             Kind::Correct(ws) => ws.dt(params).map(Value::F64),
             Kind::Mpfr(ws) => ws.dt(params).map(Value::Mpfr),

@@ -216,7 +216,7 @@ fn decide_by_midpoint(p: &Params, lo: f64, hi: f64) -> f64 {
         std::cmp::Ordering::Less => hi,
         std::cmp::Ordering::Greater => lo,
         std::cmp::Ordering::Equal => {
-            if lo.to_bits() % 2 == 0 {
+            if lo.to_bits().is_multiple_of(2) {
                 lo
             } else {
                 hi

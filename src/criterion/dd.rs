@@ -25,14 +25,14 @@ pub struct DoubleDouble {
 pub const DD_OP_BOUNDS: (f64, f64, f64, f64, f64) = (2.0, 7.0, 16.0, 4.0, 4.0);
 
 #[inline(always)]
-fn two_sum(a: f64, b: f64) -> (f64, f64) {
+pub(crate) fn two_sum(a: f64, b: f64) -> (f64, f64) {
     let s = a + b;
     let bb = s - a;
     (s, (a - (s - bb)) + (b - bb))
 }
 
 #[inline(always)]
-fn fast_two_sum(a: f64, b: f64) -> (f64, f64) {
+pub(crate) fn fast_two_sum(a: f64, b: f64) -> (f64, f64) {
     let s = a + b;
     (s, b - (s - a))
 }
@@ -44,7 +44,7 @@ fn fast_two_sum(a: f64, b: f64) -> (f64, f64) {
 /// generic algorithm feeds it. `FUSED` may only be set in code compiled
 /// with the `fma` target feature (see `correct`).
 #[inline(always)]
-fn two_prod<const FUSED: bool>(a: f64, b: f64) -> (f64, f64) {
+pub(crate) fn two_prod<const FUSED: bool>(a: f64, b: f64) -> (f64, f64) {
     let p = a * b;
     if FUSED || cfg!(target_feature = "fma") {
         (p, a.mul_add(b, -p))

@@ -10,8 +10,6 @@
 //! result within 2 ulp.
 
 use super::arith::{scale_f64, Arith};
-use super::bound::Workspace;
-use super::params::Params;
 use num_traits::{Float, NumCast};
 
 /// The note's formula evaluated directly in `F` (intermediates may overflow,
@@ -192,61 +190,5 @@ mod tests {
             let err = (Float::with_val(512, got) - &exact).abs() / &exact;
             assert!(err.to_f64() <= 2f64.powi(-53) * 1.01, "n = {n}");
         }
-    }
-}
-
-/// The stable binary64 with the products behind b and c formed by a
-/// compensated product (Graillat's CompProd: the exact error of every
-/// multiplication, from a fused multiply-add, is carried along), which like
-/// the integer products leaves one rounding per product. Only for code
-/// compiled with the `fma` target feature: see [`dt_batch_f64`].
-#[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
-pub(crate) struct ScaledFused(pub(crate) f64);
-
-#[allow(clippy::assign_op_pattern)]
-impl Arith for ScaledFused {
-    type Precision = ();
-    const TRACKS_EXPONENTS: bool = true;
-    hardware_ops!(ScaledFused, f64);
-
-    #[inline(always)]
-    fn set_ratio(&mut self, factors: &[f64], divisor: f64) {
-        let mut p = factors[0] * factors[1];
-        let mut err = factors[0].mul_add(factors[1], -p);
-        for &f in &factors[2..] {
-            let q = p * f;
-            // err·f + (p·f − q): the running error, then this step's exact one.
-            err = err.mul_add(f, p.mul_add(f, -q));
-            p = q;
-        }
-        self.0 = (p + err) / divisor;
-    }
-}
-
-/// Δt in the stable binary64 arithmetic for a batch of parameter sets
-/// (`inf` where there is no limit). On CPUs with fused multiply-add the
-/// products use it (same error bounds, about a third of the cost); the
-/// results may then differ from [`Scaled`] by an ulp.
-pub fn dt_batch_f64(params: &[Params], out: &mut [f64]) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("fma") {
-        // SAFETY: the CPU has just been checked for FMA.
-        unsafe { dt_batch_fused(params, out) };
-        return;
-    }
-    let mut ws = Workspace::<Scaled<f64>>::new(());
-    for (p, o) in params.iter().zip(out.iter_mut()) {
-        *o = ws.dt(p).map_or(f64::INFINITY, |x| x.0);
-    }
-}
-
-/// # Safety
-/// The CPU must support the `fma` target feature.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "fma")]
-unsafe fn dt_batch_fused(params: &[Params], out: &mut [f64]) {
-    let mut ws = Workspace::<ScaledFused>::new(());
-    for (p, o) in params.iter().zip(out.iter_mut()) {
-        *o = ws.dt(p).map_or(f64::INFINITY, |x| x.0);
     }
 }
