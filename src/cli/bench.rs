@@ -298,14 +298,18 @@ fn measure(
             let mut ws = CorrectWorkspace::new();
             let mut out = vec![0.0; sample.len()];
             let (ns, done) = time_chunks(sample.len(), |chunk| {
-                for (p, o) in sample[chunk.clone()].iter().zip(&mut out[chunk]) {
-                    *o = ws.dt(black_box(p)).unwrap_or(f64::INFINITY);
-                }
+                ws.dt_batch(black_box(columns.range(chunk.clone())), &mut out[chunk]);
             });
             out.truncate(done);
             let stats = ws.stats();
+            let mut point = CorrectWorkspace::new();
+            let (point_ns, _) = time_chunks(sample.len(), |chunk| {
+                for p in &sample[chunk] {
+                    black_box(point.dt(black_box(p)));
+                }
+            });
             let note = format!(
-                "decided by double-double {}, MPFR interval {}, exact midpoint test {}",
+                "batch kernel CorrectWorkspace::dt_batch, decided by double-double {}, MPFR interval {}, exact midpoint test {}; per point: {point_ns:.1} ns",
                 stats.fast, stats.interval, stats.exact
             );
             (ns, out.into_iter().map(Value::F64).collect(), note)

@@ -97,6 +97,22 @@ pub fn scale_f64(x: f64, e: i64) -> f64 {
     x * two_pow(first) * two_pow(second)
 }
 
+/// 2^k for −1022 ≤ k ≤ 1023, as bits.
+#[inline(always)]
+pub(crate) fn pow2(k: i64) -> f64 {
+    f64::from_bits(((k + 1023) as u64) << 52)
+}
+
+/// `x · 2^s` with one rounding for x ≥ 2⁻⁵³, in two exact-range steps and
+/// without a branch: the first step never goes below 2⁻⁹⁶⁹, so only the
+/// second rounds (into the subnormals or to infinity if need be).
+#[inline(always)]
+pub(crate) fn scale(x: f64, s: i64) -> f64 {
+    let first = s.clamp(-969, 1023);
+    let second = (s - first).clamp(-1022, 1023);
+    x * pow2(first) * pow2(second)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -130,5 +146,17 @@ mod tests {
         assert_eq!(scale_f64(1.0, 1024), f64::INFINITY);
         assert_eq!(scale_f64(1.0, 1023), 2f64.powi(1023));
         assert_eq!(scale_f64(3.0, -2000), 0.0);
+    }
+
+    #[test]
+    fn branch_free_scaling_rounds_once() {
+        assert_eq!(scale(1.5, -1074), f64::from_bits(2));
+        assert_eq!(scale(1.25, -1074), f64::from_bits(1));
+        assert_eq!(scale(1.0, -1075), 0.0);
+        assert_eq!(scale(1.0, 1024), f64::INFINITY);
+        assert_eq!(scale(1.0, 1023), 2f64.powi(1023));
+        assert_eq!(scale(3.0, -3000), 0.0);
+        assert_eq!(scale(3.0, 3000), f64::INFINITY);
+        assert_eq!(scale(1.75, -1000), 1.75 * 2f64.powi(-1000));
     }
 }

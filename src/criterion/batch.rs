@@ -2,44 +2,27 @@
 //! and, as its yardstick, the naive formula `f64-naive`.
 //!
 //! Both loops are written without per-element branches so that the
-//! compiler vectorises them; on x86-64 CPUs with AVX2 and FMA they are
-//! compiled a second time for those features and chosen at run time (the
-//! two naive builds measure like with like). The stable kernel splits
+//! compiler vectorises them, and both come in the same builds of
+//! [`super::dispatch`] (so the two measure like with like). The stable kernel splits
 //! every input into mantissa and exponent by masking bits, forms the
 //! products behind b and c as compensated products, tracks all powers of
 //! two as integers and rescales once, as the generic algorithm of
-//! [`super::bound`] does. Lanes with a subnormal input (or σν = 0) are
-//! marked in the vector loop and recomputed afterwards from the exact
-//! scalar split, by the same arithmetic.
+//! [`super::bound`] does.
 //!
 //! The arithmetic is the same with and without FMA (a fused multiply-add
 //! only ever computes an exact product error, which Dekker's product gives
 //! as well), so `f64` is the same number on every machine and for every
 //! batch length.
 
-use super::columns::{split_lane, split_params, OnePoint, ParamSlice, Split};
+use super::arith::{pow2, scale};
+use super::columns::{split_lane, OnePoint, ParamSlice, Split};
 use super::dd::two_prod;
+use super::dispatch::{vectors, Vectors};
 use super::params::Params;
-
-/// 2^k for −1022 ≤ k ≤ 1023, as bits.
-#[inline(always)]
-fn pow2(k: i64) -> f64 {
-    f64::from_bits(((k + 1023) as u64) << 52)
-}
 
 /// The lowest power of two the smaller of b'/2 and c' is scaled by (see
 /// [`stable`]).
 const FLOOR: i64 = -256;
-
-/// `x · 2^s` with one rounding for x ≥ 2⁻⁵³, in two exact-range steps and
-/// without a branch: the first step never goes below 2⁻⁹⁶⁹, so only the
-/// second rounds (into the subnormals or to infinity if need be).
-#[inline(always)]
-fn scale(x: f64, s: i64) -> f64 {
-    let first = s.clamp(-969, 1023);
-    let second = (s - first).clamp(-1022, 1023);
-    x * pow2(first) * pow2(second)
-}
 
 /// The product `start · f₀ · f₁ · …` of non-zero mantissas (or a zero η)
 /// with its error carried along (Graillat's CompProd): `start` is exact as
@@ -81,31 +64,15 @@ fn stable<const FUSED: bool>(s: &Split) -> f64 {
     scale(x + (x * x + y).sqrt(), common)
 }
 
-/// The stable kernel over a batch: vector loop, then the marked lanes.
+/// The stable kernel over a batch.
 #[inline(always)]
 fn stable_batch<const FUSED: bool>(p: ParamSlice<'_>, out: &mut [f64]) {
     let n = p.len();
     let (p, out) = (p.truncated(n), &mut out[..n]);
     for (i, o) in out.iter_mut().enumerate() {
-        let (split, valid) = split_lane(&p, i);
+        let (split, limited) = split_lane(&p, i);
         let dt = stable::<FUSED>(&split);
-        *o = if valid { dt } else { f64::NAN };
-    }
-    for (i, o) in out.iter_mut().enumerate() {
-        if o.is_nan() {
-            *o = stable_point::<FUSED>(&p.get(i));
-        }
-    }
-}
-
-/// One point from its exact scalar split (`inf` without a limit).
-#[inline(never)]
-#[cold]
-fn stable_point<const FUSED: bool>(params: &Params) -> f64 {
-    if params.has_no_limit() {
-        f64::INFINITY
-    } else {
-        stable::<FUSED>(&split_params(params))
+        *o = if limited { dt } else { f64::INFINITY };
     }
 }
 
@@ -123,35 +90,6 @@ fn naive_batch(p: ParamSlice<'_>, out: &mut [f64]) {
         let dt = (half_b * half_b + c).sqrt() + half_b;
         *o = if divisor == 0.0 { f64::INFINITY } else { dt };
     }
-}
-
-/// Which build of the kernels the CPU can run.
-#[derive(Clone, Copy)]
-#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
-enum Vectors {
-    /// x86-64 with AVX-512F (and AVX2, FMA): eight lanes.
-    Avx512,
-    /// x86-64 with AVX2 and FMA: four lanes.
-    Avx2,
-    /// Whatever the target guarantees (two lanes of SSE2 on x86-64).
-    Baseline,
-}
-
-/// The widest build the CPU supports (feature detection is cached by the
-/// standard library, so this is cheap enough per batch).
-fn vectors() -> Vectors {
-    #[cfg(target_arch = "x86_64")]
-    {
-        use std::arch::is_x86_feature_detected as has;
-        if has!("avx2") && has!("fma") {
-            return if has!("avx512f") {
-                Vectors::Avx512
-            } else {
-                Vectors::Avx2
-            };
-        }
-    }
-    Vectors::Baseline
 }
 
 /// # Safety
@@ -223,18 +161,44 @@ pub fn dt_batch_naive_f64(params: ParamSlice<'_>, out: &mut [f64]) {
     }
 }
 
-/// `f64` for one point, by the batch kernel.
+/// `f64` for one point: the batch kernel's arithmetic without its loop,
+/// which for a single point costs more than it saves.
 pub(crate) fn dt_point_f64(params: &Params) -> f64 {
     let point = OnePoint::new(params);
-    let mut out = [0.0];
-    dt_batch_f64(point.slice(), &mut out);
-    out[0]
+    let (split, limited) = split_lane(&point.slice(), 0);
+    if !limited {
+        return f64::INFINITY;
+    }
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU has just been checked for FMA.
+        return unsafe { stable_fma(&split) };
+    }
+    stable::<false>(&split)
+}
+
+/// # Safety
+/// The CPU must support FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "fma")]
+unsafe fn stable_fma(split: &Split) -> f64 {
+    stable::<true>(split)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::criterion::columns::split_params;
     use crate::criterion::{Naive, ParamColumns, Sampler, Workspace};
+
+    /// One point from the scalar split, without FMA.
+    fn stable_point(params: &Params) -> f64 {
+        if params.has_no_limit() {
+            f64::INFINITY
+        } else {
+            stable::<false>(&split_params(params))
+        }
+    }
 
     fn sample() -> Vec<Params> {
         Sampler::new(11).take(5000).collect()
@@ -262,7 +226,7 @@ mod tests {
         let mut portable = vec![0.0; points.len()];
         stable_batch::<false>(columns.all(), &mut portable);
         for (i, p) in points.iter().enumerate() {
-            let scalar = stable_point::<false>(p);
+            let scalar = stable_point(p);
             assert_eq!(batch[i].to_bits(), scalar.to_bits(), "{p:?}");
             assert_eq!(portable[i].to_bits(), scalar.to_bits(), "{p:?}");
             assert_eq!(dt_point_f64(p).to_bits(), scalar.to_bits(), "{p:?}");
@@ -273,17 +237,5 @@ mod tests {
             dt_batch_f64(columns.range(start..start + len), &mut part);
             assert_eq!(part[..], batch[start..start + len]);
         }
-    }
-
-    #[test]
-    fn scaling_rounds_once() {
-        assert_eq!(scale(1.5, -1074), f64::from_bits(2));
-        assert_eq!(scale(1.25, -1074), f64::from_bits(1));
-        assert_eq!(scale(1.0, -1075), 0.0);
-        assert_eq!(scale(1.0, 1024), f64::INFINITY);
-        assert_eq!(scale(1.0, 1023), 2f64.powi(1023));
-        assert_eq!(scale(3.0, -3000), 0.0);
-        assert_eq!(scale(3.0, 3000), f64::INFINITY);
-        assert_eq!(scale(1.75, -1000), 1.75 * 2f64.powi(-1000));
     }
 }

@@ -217,11 +217,6 @@ impl<T: Arith> Workspace<T> {
         (e_half_b, e_c)
     }
 
-    /// Δt·2⁻ˢ after `evaluate_scaled`.
-    pub(crate) fn scaled_dt(&self) -> &T {
-        &self.dt
-    }
-
     /// The heart of the matter: leaves Δt·2⁻ˢ, (b/2)·2⁻ˢ and c·2⁻²ˢ in the
     /// workspace and returns s, or `None` when σν = 0.
     #[inline(always)]

@@ -2,12 +2,11 @@
 //! the batch kernels vectorise over, and the split of one point into the
 //! mantissas and exponents those kernels compute with.
 //!
-//! The split exists twice: [`split_lane`] is branch-free bit manipulation
-//! that the compiler turns into vector instructions, [`split_params`] the
-//! scalar one of the generic algorithm. Both are exact, so they produce
-//! the same numbers and a kernel gives the same result whichever one it
-//! used.
+//! [`split_lane`] is branch-free bit manipulation that the compiler turns
+//! into vector instructions; it is exact, and tested against the scalar
+//! split of the generic algorithm.
 
+#[cfg(test)]
 use super::arith::split_f64;
 use super::params::{Params, RawParams};
 use std::ops::Range;
@@ -215,9 +214,9 @@ fn exponents(
     (e_half_b, e_c)
 }
 
-/// The split of a point with σν > 0, whatever its inputs (subnormals
-/// included).
-#[inline]
+/// The split of a point with σν > 0 as the generic algorithm makes it:
+/// the reference [`split_lane`] is tested against.
+#[cfg(test)]
 pub(crate) fn split_params(p: &Params) -> Split {
     debug_assert!(!p.has_no_limit());
     let (a, ea) = split_f64(p.a());

@@ -1,36 +1,27 @@
 //! The correctly rounded binary64 value of the exact bound for binary64
 //! inputs (round to nearest, ties to even), by Ziv's strategy.
 //!
-//! 1. Fast path: the generic algorithm in double-double (with fused
-//!    multiply-add for the exact products when the CPU has it). Its relative error
-//!    is below 40u² ≈ 2⁻¹⁰⁰·⁷, u = 2⁻⁵³: with the per-operation bounds of
-//!    [`super::dd::DD_OP_BOUNDS`], b/2 carries 4 products and a division
-//!    (24u²), c 5 products and a division (26u²), (b/2)² 2·24 + 7 = 55u²,
-//!    the sum 59u², its square root 59/2 + 4 ≤ 34u² and the final sum
-//!    38u²; products of errors are far smaller, and [`FAST_PATH_ERROR`] allows 2⁻⁹⁶. If the whole
-//!    interval `hi + lo ± ε·hi` rounds to one binary64, that is the answer,
-//!    provided rescaling by 2ˢ keeps it normal (then rescaling commutes with
-//!    rounding). This decides all but about one point in 2⁴³.
-//! 2. Otherwise (subnormal or overflowing results, or a value within 2⁻⁹⁶
-//!    of a rounding boundary): MPFR interval arithmetic with directed
-//!    rounding at 128 bits, then 256, 512, …, until both ends round to the
-//!    same binary64.
+//! 1. Fast path ([`super::correct_fast`]): the bound in double-double with
+//!    a proven relative error below 2⁻¹⁰¹, and a rounding test that
+//!    returns the binary64 (normal or subnormal) when everything within
+//!    [`FAST_PATH_ERROR`](super::FAST_PATH_ERROR) of the double-double
+//!    rounds to it. This decides all but about one point in 2⁴² (and
+//!    possible overflows).
+//! 2. Otherwise: MPFR interval arithmetic with directed rounding at 128
+//!    bits, then 256, 512, …, until both ends round to the same binary64.
 //! 3. Once the two ends round to adjacent binary64 numbers, the midpoint m
 //!    between them decides: Δt is the positive root of Δt² − bΔt − c, so
 //!    Δt > m exactly when σν·m² − ABCηH·m − ABρH³ < 0, which is evaluated
 //!    in exact rational arithmetic. This also settles exact ties, on which
 //!    escalating precision alone would never terminate.
 
-use super::arith::split_f64;
 use super::bound::{Bound, Workspace};
-use super::dd::{DoubleDouble, Fused};
+use super::columns::ParamSlice;
+use super::correct_fast::{fast_batch, fast_point};
 use super::mpfr::{Interval, Precision};
 use super::native::Scaled;
 use super::params::Params;
 use rug::Rational;
-
-/// The relative error the fast path assumes for its double-double result.
-pub const FAST_PATH_ERROR: f64 = f64::from_bits((1023 - 96) << 52); // 2^-96
 
 /// How often each stage of Ziv's strategy answered.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -46,10 +37,6 @@ pub struct ZivStats {
 /// Reusable state for correctly rounded evaluation.
 #[derive(Debug)]
 pub struct CorrectWorkspace {
-    dd: Workspace<DoubleDouble>,
-    fused: Workspace<Fused>,
-    /// The CPU has fused multiply-add: the fast path may use it.
-    has_fma: bool,
     stable: Workspace<Scaled<f64>>,
     intervals: Vec<(Precision, Workspace<Interval>)>,
     stats: ZivStats,
@@ -65,9 +52,6 @@ impl CorrectWorkspace {
     /// An empty workspace; MPFR storage is created on first need.
     pub fn new() -> CorrectWorkspace {
         CorrectWorkspace {
-            dd: Workspace::new(()),
-            fused: Workspace::new(()),
-            has_fma: cpu_has_fma(),
             stable: Workspace::new(()),
             intervals: Vec::new(),
             stats: ZivStats::default(),
@@ -96,37 +80,40 @@ impl CorrectWorkspace {
 
     /// Δt correctly rounded to binary64, or `None` when σν = 0.
     pub fn dt(&mut self, params: &Params) -> Option<f64> {
-        let (scaled, s) = if self.has_fma {
-            // SAFETY: `has_fma` is only true when the CPU reports FMA.
-            unsafe { fused_fast_path(&mut self.fused, params)? }
-        } else {
-            let s = self.dd.evaluate_scaled(params)?;
-            (*self.dd.scaled_dt(), s)
-        };
-        if let Some(dt) = Self::fast_path(scaled, s) {
-            self.stats.fast += 1;
-            return Some(dt);
-        }
-        Some(self.slow_path(params))
-    }
-
-    #[inline]
-    fn fast_path(scaled: DoubleDouble, s: i64) -> Option<f64> {
-        let DoubleDouble { hi, lo } = scaled;
-        // Twice the bound covers the rounding of lo ± ε (at most 2⁻¹⁰⁶·hi).
-        let eps = 2.0 * FAST_PATH_ERROR * hi;
-        let down = hi + (lo - eps);
-        let up = hi + (lo + eps);
-        if down != hi || up != hi {
+        if params.has_no_limit() {
             return None;
         }
-        let (_, e) = split_f64(hi);
-        let exponent = e + s;
-        if (-1022..=1023).contains(&exponent) {
-            Some(super::arith::scale_f64(hi, s))
-        } else {
-            None
+        let dt = fast_point(params);
+        if dt.is_nan() {
+            return Some(self.slow_path(params));
         }
+        self.stats.fast += 1;
+        Some(dt)
+    }
+
+    /// Δt correctly rounded for every point of `params`, into `out` (`inf`
+    /// where there is no limit): the fast path as a vectorised batch
+    /// kernel, then Ziv's slow path for the few points it left undecided.
+    /// The same numbers as [`CorrectWorkspace::dt`] point by point.
+    ///
+    /// # Panics
+    /// If `out` is shorter than `params`.
+    pub fn dt_batch(&mut self, params: ParamSlice<'_>, out: &mut [f64]) {
+        let out = &mut out[..params.len()];
+        fast_batch(params, out);
+        let mut undecided = 0;
+        for (i, o) in out.iter_mut().enumerate() {
+            if o.is_nan() {
+                let p = params.get(i);
+                *o = if p.has_no_limit() {
+                    f64::INFINITY
+                } else {
+                    self.slow_path(&p)
+                };
+                undecided += 1;
+            }
+        }
+        self.stats.fast += (out.len() - undecided) as u64;
     }
 
     #[cold]
@@ -155,39 +142,6 @@ impl CorrectWorkspace {
             }
         }
     }
-}
-
-/// Whether fused multiply-add may be used, decided once per workspace.
-fn cpu_has_fma() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("fma")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
-}
-
-/// The double-double evaluation compiled with FMA, so that every exact
-/// product is one instruction instead of Dekker's seventeen.
-///
-/// # Safety
-/// The CPU must support the `fma` target feature.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "fma")]
-unsafe fn fused_fast_path(
-    ws: &mut Workspace<Fused>,
-    params: &Params,
-) -> Option<(DoubleDouble, i64)> {
-    let s = ws.evaluate_scaled(params)?;
-    Some((ws.scaled_dt().0, s))
-}
-
-/// Never called: `cpu_has_fma` is false off x86-64.
-#[cfg(not(target_arch = "x86_64"))]
-unsafe fn fused_fast_path(_: &mut Workspace<Fused>, _: &Params) -> Option<(DoubleDouble, i64)> {
-    None
 }
 
 /// The next binary64 above a non-negative finite `x` (infinity above MAX).
@@ -229,4 +183,101 @@ fn decide_by_midpoint(p: &Params, lo: f64, hi: f64) -> f64 {
 /// [`CorrectWorkspace`] in loops).
 pub fn correct_dt(params: &Params) -> Option<f64> {
     CorrectWorkspace::new().dt(params)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::criterion::{round_to_f64, Mpfr, ParamColumns, RawParams, Sampler};
+
+    /// A capillary point (η = 0) with Δt = √(A·H³/σ).
+    fn capillary(a: f64, h: f64, sigma: f64) -> Params {
+        Params::new(RawParams {
+            a,
+            b: 1.0,
+            c: 4.0,
+            h,
+            sigma,
+            nu: 1.0,
+            eta: 0.0,
+            rho: 1.0,
+        })
+        .expect("valid")
+    }
+
+    fn exact(p: &Params) -> f64 {
+        let mut ws = Workspace::<Mpfr>::new(Precision::new(4096).expect("in range"));
+        round_to_f64(&ws.dt(p).expect("σν > 0"))
+    }
+
+    /// With H = 2⁻⁷⁰⁰ and σ = 2⁵⁰, Δt = √A·2⁻¹⁰⁷⁵: A = 1, 9, 25 put it on
+    /// the subnormal ties 0.5, 1.5 and 2.5 × 2⁻¹⁰⁷⁴ (to even: 0, 2, 2), and
+    /// the neighbours of 9 just either side of one. σ = 2⁻⁵⁶ puts it at the
+    /// smallest normal number and just below it; a quarter of the
+    /// subnormal spacing below it, the double-double is 2^-1022 minus a
+    /// tie of the binade below, which the fast path conservatively leaves
+    /// to MPFR.
+    #[test]
+    fn subnormal_results_at_and_next_to_rounding_boundaries() {
+        let h = 2f64.powi(-700);
+        let below = |x: f64| f64::from_bits(x.to_bits() - 1);
+        let above = |x: f64| f64::from_bits(x.to_bits() + 1);
+        let cases = [
+            (capillary(1.0, h, 2f64.powi(50)), 0.0, false),
+            (capillary(9.0, h, 2f64.powi(50)), f64::from_bits(2), false),
+            (capillary(25.0, h, 2f64.powi(50)), f64::from_bits(2), false),
+            (
+                capillary(below(9.0), h, 2f64.powi(50)),
+                f64::from_bits(1),
+                true,
+            ),
+            (
+                capillary(above(9.0), h, 2f64.powi(50)),
+                f64::from_bits(2),
+                true,
+            ),
+            (capillary(1.0, h, 2f64.powi(-56)), f64::MIN_POSITIVE, true),
+            (
+                capillary(below(1.0), h, 2f64.powi(-56)),
+                f64::MIN_POSITIVE,
+                false,
+            ),
+            // 2^-1022 − 0.75·2^-1074: the largest subnormal.
+            (
+                capillary(below(below(below(1.0))), h, 2f64.powi(-56)),
+                below(f64::MIN_POSITIVE),
+                true,
+            ),
+        ];
+        for (p, want, fast) in cases {
+            assert_eq!(exact(&p).to_bits(), want.to_bits(), "{p:?}");
+            let mut ws = CorrectWorkspace::new();
+            assert_eq!(ws.dt(&p).map(f64::to_bits), Some(want.to_bits()), "{p:?}");
+            assert_eq!(ws.stats().fast == 1, fast, "{p:?}: {:?}", ws.stats());
+            let mut out = [0.0];
+            ws.dt_batch(ParamColumns::new(&[p]).all(), &mut out);
+            assert_eq!(out[0].to_bits(), want.to_bits(), "{p:?}");
+        }
+    }
+
+    /// The batch kernel gives the per-point numbers, and both are the
+    /// correctly rounded bound, on the extremes of the sample.
+    #[test]
+    fn batch_and_point_agree_with_mpfr() {
+        let points: Vec<Params> = Sampler::new(21).take(6000).collect();
+        let columns = ParamColumns::new(&points);
+        let mut batch = CorrectWorkspace::new();
+        let mut out = vec![0.0; points.len()];
+        batch.dt_batch(columns.all(), &mut out);
+        let mut point = CorrectWorkspace::new();
+        for (p, got) in points.iter().zip(&out) {
+            let want = exact(p);
+            assert_eq!(got.to_bits(), want.to_bits(), "{p:?}");
+            assert_eq!(point.dt(p).map(f64::to_bits), Some(want.to_bits()), "{p:?}");
+        }
+        assert_eq!(batch.stats(), point.stats());
+        // Only overflows leave the fast path.
+        let overflows = out.iter().filter(|x| x.is_infinite()).count() as u64;
+        assert_eq!(batch.stats().fast, points.len() as u64 - overflows);
+    }
 }

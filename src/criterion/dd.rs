@@ -75,7 +75,7 @@ impl DoubleDouble {
     /// JMP Algorithm 7 (DWTimesFP1): relative error ≤ 1.5u² + 4u³; with
     /// FMA, Algorithm 9.
     #[inline(always)]
-    fn times_f64<const FUSED: bool>(self, y: f64) -> DoubleDouble {
+    pub(crate) fn times_f64<const FUSED: bool>(self, y: f64) -> DoubleDouble {
         if FUSED {
             // JMP Algorithm 9 (DWTimesFP3): relative error ≤ 2u².
             let (ch, cl1) = two_prod::<FUSED>(self.hi, y);
@@ -94,7 +94,7 @@ impl DoubleDouble {
     /// JMP Algorithm 10 (DWTimesDW1, no FMA): relative error ≤ 7u²; with
     /// FMA, Algorithm 12.
     #[inline(always)]
-    fn times<const FUSED: bool>(self, y: DoubleDouble) -> DoubleDouble {
+    pub(crate) fn times<const FUSED: bool>(self, y: DoubleDouble) -> DoubleDouble {
         if FUSED {
             // JMP Algorithm 12 (DWTimesDW3): relative error ≤ 5u².
             let (ch, cl1) = two_prod::<FUSED>(self.hi, y.hi);
@@ -129,7 +129,7 @@ impl DoubleDouble {
 
     /// JMP Algorithm 6 (AccurateDWPlusDW): relative error ≤ 3u² + 13u³.
     #[inline(always)]
-    fn plus(self, y: DoubleDouble) -> DoubleDouble {
+    pub(crate) fn plus(self, y: DoubleDouble) -> DoubleDouble {
         let (sh, sl) = two_sum(self.hi, y.hi);
         let (th, tl) = two_sum(self.lo, y.lo);
         let c = sl + th;
@@ -142,7 +142,7 @@ impl DoubleDouble {
     /// Square root by one Newton correction with an exact residual
     /// (Lefèvre, Louvet, Muller et al. 2022): relative error ≤ 25/8 u².
     #[inline(always)]
-    fn square_root<const FUSED: bool>(self) -> DoubleDouble {
+    pub(crate) fn square_root<const FUSED: bool>(self) -> DoubleDouble {
         if self.hi <= 0.0 {
             return DoubleDouble::default();
         }
@@ -158,106 +158,64 @@ impl DoubleDouble {
     }
 }
 
-/// Double-double with a fused multiply-add in the exact product: the same
-/// algorithms and error bounds as [`DoubleDouble`], for code compiled with
-/// the `fma` target feature only (the `correct` fast path checks the CPU).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub(crate) struct Fused(pub(crate) DoubleDouble);
+impl Arith for DoubleDouble {
+    type Precision = ();
+    const TRACKS_EXPONENTS: bool = true;
 
-/// Access to the double-double inside either type, so one macro writes
-/// both `Arith` implementations.
-trait Word: Copy {
-    fn get(self) -> DoubleDouble;
-    fn put(&mut self, x: DoubleDouble);
-}
-
-impl Word for DoubleDouble {
     #[inline(always)]
-    fn get(self) -> DoubleDouble {
-        self
+    fn zero(_: ()) -> Self {
+        DoubleDouble::default()
     }
     #[inline(always)]
-    fn put(&mut self, x: DoubleDouble) {
-        *self = x;
-    }
-}
-
-impl Word for Fused {
-    #[inline(always)]
-    fn get(self) -> DoubleDouble {
-        self.0
+    fn set_f64(&mut self, x: f64) {
+        *self = DoubleDouble::from_f64(x);
     }
     #[inline(always)]
-    fn put(&mut self, x: DoubleDouble) {
-        self.0 = x;
+    fn set(&mut self, other: &Self) {
+        *self = *other;
     }
-}
-
-macro_rules! double_double_arith {
-    ($t:ty, $fused:literal) => {
-        impl Arith for $t {
-            type Precision = ();
-            const TRACKS_EXPONENTS: bool = true;
-
-            #[inline(always)]
-            fn zero(_: ()) -> Self {
-                <$t>::default()
-            }
-            #[inline(always)]
-            fn set_f64(&mut self, x: f64) {
-                self.put(DoubleDouble::from_f64(x));
-            }
-            #[inline(always)]
-            fn set(&mut self, other: &Self) {
-                *self = *other;
-            }
-            #[inline(always)]
-            fn mul_f64(&mut self, x: f64) {
-                self.put(self.get().times_f64::<$fused>(x));
-            }
-            #[inline(always)]
-            fn mul(&mut self, other: &Self) {
-                self.put(self.get().times::<$fused>(other.get()));
-            }
-            #[inline(always)]
-            fn square(&mut self) {
-                self.put(self.get().times::<$fused>(self.get()));
-            }
-            #[inline(always)]
-            fn div(&mut self, other: &Self) {
-                self.put(self.get().divided_by::<$fused>(other.get()));
-            }
-            #[inline(always)]
-            fn div_f64(&mut self, x: f64) {
-                self.put(self.get().divided_by::<$fused>(DoubleDouble::from_f64(x)));
-            }
-            #[inline(always)]
-            fn add(&mut self, other: &Self) {
-                self.put(self.get().plus(other.get()));
-            }
-            #[inline(always)]
-            fn sqrt(&mut self) {
-                self.put(self.get().square_root::<$fused>());
-            }
-            #[inline(always)]
-            fn mul_pow2(&mut self, e: i64) {
-                if e != 0 {
-                    // Exact while both parts stay normal; in the subnormal
-                    // range the low part is what is lost, as for any
-                    // double-double.
-                    let x = self.get();
-                    self.put(DoubleDouble {
-                        hi: scale_f64(x.hi, e),
-                        lo: scale_f64(x.lo, e),
-                    });
-                }
-            }
+    #[inline(always)]
+    fn mul_f64(&mut self, x: f64) {
+        *self = (*self).times_f64::<false>(x);
+    }
+    #[inline(always)]
+    fn mul(&mut self, other: &Self) {
+        *self = (*self).times::<false>(*other);
+    }
+    #[inline(always)]
+    fn square(&mut self) {
+        *self = (*self).times::<false>(*self);
+    }
+    #[inline(always)]
+    fn div(&mut self, other: &Self) {
+        *self = (*self).divided_by::<false>(*other);
+    }
+    #[inline(always)]
+    fn div_f64(&mut self, x: f64) {
+        *self = (*self).divided_by::<false>(DoubleDouble::from_f64(x));
+    }
+    #[inline(always)]
+    fn add(&mut self, other: &Self) {
+        *self = (*self).plus(*other);
+    }
+    #[inline(always)]
+    fn sqrt(&mut self) {
+        *self = (*self).square_root::<false>();
+    }
+    #[inline(always)]
+    fn mul_pow2(&mut self, e: i64) {
+        if e != 0 {
+            // Exact while both parts stay normal; in the subnormal
+            // range the low part is what is lost, as for any
+            // double-double.
+            let x = *self;
+            *self = DoubleDouble {
+                hi: scale_f64(x.hi, e),
+                lo: scale_f64(x.lo, e),
+            };
         }
-    };
+    }
 }
-
-double_double_arith!(DoubleDouble, false);
-double_double_arith!(Fused, true);
 
 #[cfg(test)]
 mod tests {
