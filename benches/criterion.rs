@@ -1,5 +1,6 @@
 //! Kernel benchmarks of the bound (1.9): each arithmetic over a fixed batch
-//! of the seeded sample (scenes and binary64 extremes), per evaluation.
+//! of the seeded sample (scenes and binary64 extremes), per evaluation;
+//! `f64`, `f64-naive` and `correct` also as batch kernels over columns.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use dtcheck::criterion::{
@@ -56,6 +57,10 @@ fn kernels(c: &mut Criterion) {
                 black_box(ws.dt(black_box(p)));
             }
         })
+    });
+    let mut out = vec![0.0; points.len()];
+    group.bench_function(BenchmarkId::from_parameter("correct-batch"), |bencher| {
+        bencher.iter(|| ws.dt_batch(black_box(columns.all()), &mut out))
     });
     group.finish();
     let small: Vec<Params> = points[..512].to_vec();

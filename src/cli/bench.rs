@@ -6,7 +6,10 @@
 //! interruptions on a shared machine). Accuracy is measured afterwards,
 //! outside the timed region, on every point the arithmetic was run on. Slow
 //! arithmetics run on a prefix of the sample sized to a time budget; the
-//! output says how many points each one saw.
+//! output says how many points each one saw. `f64-naive`, `f64` and
+//! `correct` are timed as batch kernels over the sample in columns (the
+//! same harness for all three; the accuracy is that of the batch output),
+//! and their notes give the per-point cost.
 
 use super::{progress, CliError, Format};
 use dtcheck::criterion::{

@@ -103,9 +103,9 @@ pub(crate) fn pow2(k: i64) -> f64 {
     f64::from_bits(((k + 1023) as u64) << 52)
 }
 
-/// `x · 2^s` with one rounding for x ≥ 2⁻⁵³, in two exact-range steps and
-/// without a branch: the first step never goes below 2⁻⁹⁶⁹, so only the
-/// second rounds (into the subnormals or to infinity if need be).
+/// [`scale_f64`] without its branch, for vectorised loops: always the two
+/// steps, the first never below 2⁻⁹⁶⁹, so for x ≥ 2⁻⁵³ only the second
+/// rounds (into the subnormals or to infinity if need be).
 #[inline(always)]
 pub(crate) fn scale(x: f64, s: i64) -> f64 {
     let first = s.clamp(-969, 1023);

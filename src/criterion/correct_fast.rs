@@ -23,7 +23,7 @@
 //! - A·B by an exact product: 0;
 //! - P_b, three dd × f64 products: 6.01; P_c·σ, five: 10.01;
 //! - X² (dd × dd): 2·6.01 + 7 = 19.03;
-//! - X² + Y, both positive, so no worse than the worse term: 19.03 + 4 = 23.04;
+//! - X² + Y, both non-negative, so no worse than the worse term: 19.03 + 4 = 23.04;
 //! - the square root halves that: 11.52 + 4 = 15.53;
 //! - N = X + √…: 15.53 + 4 = 19.54;
 //! - N/σ: q = RN(N_hi/σ), the remainder r = N_hi − q·σ exactly (it is
@@ -31,7 +31,7 @@
 //!   Dekker's product and two subtractions that are exact by Sterbenz's
 //!   lemma), then q_lo = RN(RN(r + N_lo)/σ). With |r| ≤ u·q·σ and
 //!   |N_lo| ≤ u·N_hi, the correction (r + N_lo)/σ is below 2u·q(1 + u) and
-//!   carries two roundings, so its error is below 4.01·q: 19.54 + 4.01 ≤ 24.
+//!   carries two roundings, so its error is below 4.01u²·q: 19.54 + 4.01 ≤ 24.
 //!
 //! The smaller of X and Y is scaled by at least 2⁻²⁵⁶ (as in the `f64`
 //! kernel), so nothing is ever subnormal; that changes N by less than 2⁻²⁴⁸
@@ -53,9 +53,9 @@
 //!   With C = 2⁵²·G > hi, the binary64 numbers in [C, 2C] are C plus the
 //!   multiples of G. TwoSum gives t = RN(C + hi) with r = C + hi − t, then
 //!   r + lo = w + w_err, all exactly. t' = RN(t + w) is t or t ± G (as
-//!   |w| < G; and t' ≥ C, since w > 0 when t = C), and q = t' − C is the
-//!   candidate. d = RN((t − t') + w) is exact: it is w when t' = t, and
-//!   otherwise |w| ≥ G/2 and Sterbenz's lemma applies. So V − q = d + w_err
+//!   |w| ≤ G/2 + ulp(hi)/2 ≤ 3G/4; and t' ≥ C, since w > 0 when t = C),
+//!   and q = t' − C is the candidate. d = RN((t − t') + w) is exact: it is
+//!   w when t' = t, and otherwise |w| ≥ G/2 and Sterbenz's lemma applies. So V − q = d + w_err
 //!   exactly, |d| ≤ G/2, and q is the answer when |d| + |w_err| + E·V <
 //!   G/2. The test is slack = RN(G/2 − |d|) ≥ RN(RN(|w_err| + ε)(1 + 2⁻⁵⁰)):
 //!   the factor covers the two roundings on the right; the slack is exact
@@ -63,8 +63,8 @@
 //!   conclusion holds anyway (|w_err| ≤ u·G and ε < 2⁻⁴³·G). Then q·2ˢ is
 //!   exact.
 //! - Tiny result (hi·2ˢ < 2^-1076, so Δt < 2^-1075): zero.
-//! - Anything else (a possible overflow, or a value within
-//!   about E of a rounding boundary) is left undecided.
+//! - Anything else (a possible overflow, or a value within about E of a
+//!   rounding boundary) is left undecided.
 
 use super::arith::{pow2, scale};
 #[cfg(test)]
