@@ -7,8 +7,10 @@
 //! arithmetics are the naive reference points (`f32`, `f64-naive`), the
 //! stable binary64 default (`f64`), double-double, MPFR at any precision,
 //! MPFR intervals, and the correctly rounded binary64 (`correct`).
-//! [`Arithmetic`] names them and [`Evaluator`] dispatches by name. No I/O
-//! happens here.
+//! [`Arithmetic`] names them and [`Evaluator`] dispatches by name. For many
+//! points, [`ParamColumns`] stores them column by column for the vectorised
+//! batch kernels [`dt_batch_f64`], [`dt_batch_naive_f64`] and
+//! [`CorrectWorkspace::dt_batch`]. No I/O happens here.
 //!
 //! ```
 //! use dtcheck::criterion::{Bound, Params, RawParams, Scaled, Workspace};
