@@ -7,8 +7,10 @@
 //! arithmetics are the naive reference points (`f32`, `f64-naive`), the
 //! stable binary64 default (`f64`), double-double, MPFR at any precision,
 //! MPFR intervals, and the correctly rounded binary64 (`correct`).
-//! [`Arithmetic`] names them and [`Evaluator`] dispatches by name. No I/O
-//! happens here.
+//! [`Arithmetic`] names them and [`Evaluator`] dispatches by name. For many
+//! points, [`ParamColumns`] stores them column by column for the vectorised
+//! batch kernels [`dt_batch_f64`], [`dt_batch_naive_f64`] and
+//! [`CorrectWorkspace::dt_batch`]. No I/O happens here.
 //!
 //! ```
 //! use dtcheck::criterion::{Bound, Params, RawParams, Scaled, Workspace};
@@ -24,9 +26,13 @@
 mod accuracy;
 mod arith;
 mod arithmetic;
+mod batch;
 mod bound;
+mod columns;
 mod correct;
+mod correct_fast;
 mod dd;
+mod dispatch;
 mod mpfr;
 mod native;
 mod params;
@@ -35,10 +41,13 @@ mod sample;
 pub use accuracy::{encloses, relative_error, round_to_f64, ulp_error, ulp_error_f64};
 pub use arith::{scale_f64, split_f64, Arith};
 pub use arithmetic::{shortest_f64, Arithmetic, ArithmeticError, Evaluator, Value};
+pub use batch::{dt_batch_f64, dt_batch_naive_f64};
 pub use bound::{bound, Bound, Limit, Regime, Workspace};
-pub use correct::{correct_dt, CorrectWorkspace, ZivStats, FAST_PATH_ERROR};
+pub use columns::{ParamColumns, ParamSlice};
+pub use correct::{correct_dt, CorrectWorkspace, ZivStats};
+pub use correct_fast::FAST_PATH_ERROR;
 pub use dd::{DoubleDouble, DD_OP_BOUNDS};
 pub use mpfr::{Interval, Mpfr, Precision, PrecisionError, MAX_PRECISION, MIN_PRECISION};
-pub use native::{dt_batch_f64, Naive, Scaled};
+pub use native::{Naive, Scaled};
 pub use params::{ParamError, ParamName, Params, RawParams};
 pub use sample::Sampler;
