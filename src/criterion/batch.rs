@@ -17,7 +17,7 @@
 use super::arith::{pow2, scale};
 use super::columns::{split_lane, OnePoint, ParamSlice, Split};
 use super::dd::two_prod;
-use super::dispatch::{vectors, Vectors};
+use super::dispatch::{run_point, run_widest, BatchKernel, PointKernel};
 use super::params::Params;
 
 /// The lowest power of two the smaller of b'/2 and c' is scaled by (see
@@ -92,36 +92,31 @@ fn naive_batch(p: ParamSlice<'_>, out: &mut [f64]) {
     }
 }
 
-/// # Safety
-/// The CPU must support AVX-512F, AVX2 and FMA.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn stable_batch_avx512(p: ParamSlice<'_>, out: &mut [f64]) {
-    stable_batch::<true>(p, out);
+struct Stable;
+
+impl BatchKernel for Stable {
+    #[inline(always)]
+    fn run<const FUSED: bool>(p: ParamSlice<'_>, out: &mut [f64]) {
+        stable_batch::<FUSED>(p, out);
+    }
 }
 
-/// # Safety
-/// The CPU must support AVX-512F, AVX2 and FMA.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn naive_batch_avx512(p: ParamSlice<'_>, out: &mut [f64]) {
-    naive_batch(p, out);
+impl PointKernel for Stable {
+    #[inline(always)]
+    fn run<const FUSED: bool>(s: &Split) -> f64 {
+        stable::<FUSED>(s)
+    }
 }
 
-/// # Safety
-/// The CPU must support AVX2 and FMA.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn stable_batch_avx2(p: ParamSlice<'_>, out: &mut [f64]) {
-    stable_batch::<true>(p, out);
-}
+struct NaiveFormula;
 
-/// # Safety
-/// The CPU must support AVX2 and FMA.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn naive_batch_avx2(p: ParamSlice<'_>, out: &mut [f64]) {
-    naive_batch(p, out);
+impl BatchKernel for NaiveFormula {
+    /// The naive formula never fuses (Rust does not contract `a * b + c`),
+    /// so both forms are the same loop.
+    #[inline(always)]
+    fn run<const FUSED: bool>(p: ParamSlice<'_>, out: &mut [f64]) {
+        naive_batch(p, out);
+    }
 }
 
 /// Δt in the stable binary64 arithmetic (`f64`) for every point of
@@ -132,15 +127,7 @@ unsafe fn naive_batch_avx2(p: ParamSlice<'_>, out: &mut [f64]) {
 /// # Panics
 /// If `out` is shorter than `params`.
 pub fn dt_batch_f64(params: ParamSlice<'_>, out: &mut [f64]) {
-    match vectors() {
-        // SAFETY: `vectors` has checked the CPU for the features.
-        #[cfg(target_arch = "x86_64")]
-        Vectors::Avx512 => unsafe { stable_batch_avx512(params, out) },
-        // SAFETY: as above.
-        #[cfg(target_arch = "x86_64")]
-        Vectors::Avx2 => unsafe { stable_batch_avx2(params, out) },
-        _ => stable_batch::<false>(params, out),
-    }
+    run_widest::<Stable>(params, out);
 }
 
 /// Δt by the note's formula evaluated directly in binary64 (`f64-naive`,
@@ -150,15 +137,7 @@ pub fn dt_batch_f64(params: ParamSlice<'_>, out: &mut [f64]) {
 /// # Panics
 /// If `out` is shorter than `params`.
 pub fn dt_batch_naive_f64(params: ParamSlice<'_>, out: &mut [f64]) {
-    match vectors() {
-        // SAFETY: `vectors` has checked the CPU for the features.
-        #[cfg(target_arch = "x86_64")]
-        Vectors::Avx512 => unsafe { naive_batch_avx512(params, out) },
-        // SAFETY: as above.
-        #[cfg(target_arch = "x86_64")]
-        Vectors::Avx2 => unsafe { naive_batch_avx2(params, out) },
-        _ => naive_batch(params, out),
-    }
+    run_widest::<NaiveFormula>(params, out);
 }
 
 /// `f64` for one point: the batch kernel's arithmetic without its loop,
@@ -169,20 +148,7 @@ pub(crate) fn dt_point_f64(params: &Params) -> f64 {
     if !limited {
         return f64::INFINITY;
     }
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("fma") {
-        // SAFETY: the CPU has just been checked for FMA.
-        return unsafe { stable_fma(&split) };
-    }
-    stable::<false>(&split)
-}
-
-/// # Safety
-/// The CPU must support FMA.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "fma")]
-unsafe fn stable_fma(split: &Split) -> f64 {
-    stable::<true>(split)
+    run_point::<Stable>(&split)
 }
 
 #[cfg(test)]

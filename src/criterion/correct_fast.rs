@@ -71,6 +71,7 @@ use super::arith::{pow2, scale};
 use super::columns::split_params;
 use super::columns::{split_lane, OnePoint, ParamSlice, Split};
 use super::dd::{fast_two_sum, two_prod, two_sum, DoubleDouble};
+use super::dispatch::{run_point, run_widest, BatchKernel, PointKernel};
 use super::params::Params;
 
 /// The relative error the fast path assumes for its double-double result
@@ -194,20 +195,20 @@ fn batch<const FUSED: bool>(p: ParamSlice<'_>, out: &mut [f64]) {
     }
 }
 
-/// # Safety
-/// The CPU must support AVX-512F, AVX2 and FMA.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn batch_avx512(p: ParamSlice<'_>, out: &mut [f64]) {
-    batch::<true>(p, out);
+struct FastPath;
+
+impl BatchKernel for FastPath {
+    #[inline(always)]
+    fn run<const FUSED: bool>(p: ParamSlice<'_>, out: &mut [f64]) {
+        batch::<FUSED>(p, out);
+    }
 }
 
-/// # Safety
-/// The CPU must support AVX2 and FMA.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn batch_avx2(p: ParamSlice<'_>, out: &mut [f64]) {
-    batch::<true>(p, out);
+impl PointKernel for FastPath {
+    #[inline(always)]
+    fn run<const FUSED: bool>(s: &Split) -> f64 {
+        decide::<FUSED>(s)
+    }
 }
 
 /// The fast path over `params` into `out`: the correctly rounded Δt where
@@ -216,16 +217,7 @@ unsafe fn batch_avx2(p: ParamSlice<'_>, out: &mut [f64]) {
 /// # Panics
 /// If `out` is shorter than `params`.
 pub(crate) fn fast_batch(params: ParamSlice<'_>, out: &mut [f64]) {
-    use super::dispatch::{vectors, Vectors};
-    match vectors() {
-        // SAFETY: `vectors` has checked the CPU for the features.
-        #[cfg(target_arch = "x86_64")]
-        Vectors::Avx512 => unsafe { batch_avx512(params, out) },
-        // SAFETY: as above.
-        #[cfg(target_arch = "x86_64")]
-        Vectors::Avx2 => unsafe { batch_avx2(params, out) },
-        _ => batch::<false>(params, out),
-    }
+    run_widest::<FastPath>(params, out);
 }
 
 /// The fast path for one point with σν > 0: the batch kernel's arithmetic
@@ -233,20 +225,7 @@ pub(crate) fn fast_batch(params: ParamSlice<'_>, out: &mut [f64]) {
 pub(crate) fn fast_point(params: &Params) -> f64 {
     let point = OnePoint::new(params);
     let (split, _) = split_lane(&point.slice(), 0);
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("fma") {
-        // SAFETY: the CPU has just been checked for FMA.
-        return unsafe { decide_fma(&split) };
-    }
-    decide::<false>(&split)
-}
-
-/// # Safety
-/// The CPU must support FMA.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "fma")]
-unsafe fn decide_fma(split: &Split) -> f64 {
-    decide::<true>(split)
+    run_point::<FastPath>(&split)
 }
 
 /// The fast path from the scalar split, without FMA: what the batch
