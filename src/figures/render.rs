@@ -708,6 +708,18 @@ fn draw_annotations<DB: DrawingBackend>(
                     .find(|b| b.inside(&f.area) && !taken.iter().any(|t| t.overlaps(b)))
                     .or_else(|| boxes.iter().find(|b| b.inside(&f.area)))
                     .unwrap_or(&boxes[0]);
+                // A light backing keeps the label legible where a curve or
+                // a reference line runs through it (markers are avoided).
+                let pad = 1.5 * k;
+                c.root
+                    .draw(&Rectangle::new(
+                        [
+                            ipt((chosen.x0 - pad, chosen.y0)),
+                            ipt((chosen.x1 + pad, chosen.y1)),
+                        ],
+                        WHITE.mix(0.85).filled(),
+                    ))
+                    .map_err(drawing)?;
                 draw_text(
                     c,
                     text,
