@@ -175,12 +175,32 @@ impl Context {
     }
 
     /// Record the fact `p ∈ sign`.
-    pub fn add_assumption(&mut self, p: &Poly, sign: SignSet) {
+    /// Returns whether it was kept (a zero polynomial says nothing).
+    pub fn add_assumption(&mut self, p: &Poly, sign: SignSet) -> bool {
         self.atom_signs.borrow_mut().clear();
         if let Some((q, flip)) = normal_form(p) {
             self.assumptions
                 .push((q, if flip { sign.neg() } else { sign }));
+            return true;
         }
+        false
+    }
+
+    /// Number of assumptions kept by [`Context::add_assumption`].
+    pub fn assumption_count(&self) -> usize {
+        self.assumptions.len()
+    }
+
+    /// The signs `r` may take when assumption `i` (in the order added) is
+    /// left out: what that assumption contributes to a certificate. It
+    /// copies the context, so it is for reports, not for the search.
+    pub fn sign_without_assumption(&self, r: &RatFun, i: usize) -> SignSet {
+        let mut without = self.clone();
+        if i < without.assumptions.len() {
+            without.assumptions.remove(i);
+        }
+        without.atom_signs.borrow_mut().clear();
+        without.sign(r)
     }
 
     /// What variable `v` stands for.

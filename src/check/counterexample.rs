@@ -202,7 +202,8 @@ pub fn search(
             point.insert(v, Interval::point(value));
         }
         let mut ev = PointEvaluator::new(&setup.cx, &point);
-        for p in premises {
+        // The point must satisfy the `assume` facts as well as the premises.
+        for p in premises.iter().chain(setup.assumed.iter().map(|(_, n)| n)) {
             match ev.ratfun(&p.d).and_then(|x| x.sign()) {
                 Some(s) if SignSet::of_rational(&Rational::from(s)).within(p.kind.true_signs()) => {
                 }

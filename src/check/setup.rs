@@ -76,6 +76,9 @@ pub struct Setup<'d> {
     /// by the relation's span: a step's conclusion is the next step's
     /// premise, and lowering is the checker's main cost.
     normals: HashMap<Span, CachedNormal>,
+    /// The `assume` facts as normal forms, with their names, in the order
+    /// the context holds them.
+    pub assumed: Vec<(String, Normal)>,
 }
 
 impl<'d> Setup<'d> {
@@ -108,13 +111,15 @@ impl<'d> Setup<'d> {
             decls,
             search_counterexamples: true,
             normals: HashMap::new(),
+            assumed: Vec::new(),
         };
         for a in &derivation.assumptions {
             if let Ok(n) = setup.normal(&a.relation) {
                 let sign = n.kind.true_signs();
-                setup
-                    .cx
-                    .add_assumption(&n.d.num, sign.mul(setup.cx.sign_poly(&n.d.den)));
+                let den_sign = setup.cx.sign_poly(&n.d.den);
+                if setup.cx.add_assumption(&n.d.num, sign.mul(den_sign)) {
+                    setup.assumed.push((a.name.value.clone(), n));
+                }
             }
         }
         setup
@@ -197,12 +202,23 @@ impl<'d> Setup<'d> {
                 VarKind::Abs { inner } => stack.extend(inner.vars()),
             }
         }
-        seen.into_iter()
+        let mut reasons: Vec<String> = seen
+            .into_iter()
             .filter_map(|v| {
                 let sign = self.cx.declared_sign(v);
                 (sign != SignSet::ALL).then(|| format!("{} {}", self.display(v), sign))
             })
-            .collect()
+            .collect();
+        // An `assume` fact is named when the sign is weaker without it.
+        if !self.assumed.is_empty() {
+            let sign = self.cx.sign(r);
+            for (i, (name, _)) in self.assumed.iter().enumerate() {
+                if self.cx.sign_without_assumption(r, i) != sign {
+                    reasons.push(format!("the assumption \"{name}\""));
+                }
+            }
+        }
+        reasons
     }
 }
 

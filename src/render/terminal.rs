@@ -119,7 +119,7 @@ fn step_block(out: &mut String, st: &Style, s: &StepReport) {
     };
     let numeric = s.numeric.as_ref().map_or(String::new(), |n| {
         if n.points == 0 {
-            "; numeric check not evaluated (undefined at every point drawn)".to_string()
+            "; numeric check not evaluated (no point drawn where the step is defined and the assumptions hold)".to_string()
         } else {
             format!(
                 "; numeric {} ({} points, {} bits)",

@@ -103,6 +103,22 @@ fn difference(machine: &mut Machine, r: &Compiled, env: &[Float], out: &mut Floa
     Some(log2_sum(ml, mr))
 }
 
+/// Draws per point before giving up on meeting the `assume` facts.
+const ASSUMPTION_ATTEMPTS: usize = 64;
+
+/// Whether the relation `r` holds at `env` (`false` where undefined). Only
+/// used to pick points, so rounding at the boundary does not matter.
+fn satisfies(machine: &mut Machine, r: &Compiled, env: &[Float], d: &mut Float) -> bool {
+    if difference(machine, r, env, d).is_none() {
+        return false;
+    }
+    match r.op {
+        RelOp::Eq => d.is_zero(),
+        RelOp::Lt | RelOp::Gt => d.is_sign_negative() && !d.is_zero(),
+        RelOp::Le | RelOp::Ge => d.is_sign_negative() || d.is_zero(),
+    }
+}
+
 /// The value of `p` at `env` into `out`; `false` where it is undefined.
 fn value(machine: &mut Machine, p: &Program, env: &[Float], out: &mut Float) -> bool {
     machine.run(p, env).map(|n| out.assign(n.value)).is_some()
@@ -379,6 +395,11 @@ pub fn cross_check(
         .collect();
     let slot = |name: &str| slots.get(name).copied();
     let compiled = CompiledStep::new(step, &premises, rule, &slot)?;
+    let assumed: Vec<Compiled> = derivation
+        .assumptions
+        .iter()
+        .filter_map(|a| Compiled::new(&a.relation, &slot))
+        .collect();
     let prec = options.precision;
     let mut ev = Evaluator::new(prec, symbols.len());
     let seed = step
@@ -394,7 +415,17 @@ pub fn cross_check(
     let mut holds_everywhere = true;
     let mut sign_ok = true;
     for i in 0..options.points {
-        sample(derivation, &mut rng, i % 2 == 1, &mut env);
+        // Points must satisfy the `assume` facts too; a fact that random
+        // points never meet (an equation) leaves the step unevaluated.
+        let admissible = (0..ASSUMPTION_ATTEMPTS).any(|_| {
+            sample(derivation, &mut rng, i % 2 == 1, &mut env);
+            assumed
+                .iter()
+                .all(|a| satisfies(&mut ev.machine, a, &env, &mut d))
+        });
+        if !admissible {
+            continue;
+        }
         if matches!(rule.kind, RuleKind::TakeSquareRoots) {
             if let Some(ok) = same_sign_as_square(&mut ev, &compiled, &env) {
                 evaluated += 1;
