@@ -191,7 +191,7 @@ fn many_mutants_reach_the_checker() {
     let mut runner = TestRunner::deterministic();
     let strategy = mutations();
     let (mut parsed, mut not_certified) = (0, 0);
-    for _ in 0..64 {
+    for _ in 0..128 {
         let m = strategy
             .new_tree(&mut runner)
             .expect("a mutation")
@@ -204,9 +204,10 @@ fn many_mutants_reach_the_checker() {
             }
         }
     }
-    assert!(parsed >= 16, "only {parsed} of 64 mutants parse");
+    // 28 of these 128 parse today, and 13 of those fail.
+    assert!(parsed >= 20, "only {parsed} of 128 mutants parse");
     assert!(
-        not_certified >= 4,
+        not_certified >= 6,
         "only {not_certified} parsed mutants fail"
     );
 }

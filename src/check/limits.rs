@@ -73,6 +73,7 @@ fn failure(l: &LimitDecl, approach: String, reason: String) -> LimitReport {
         statement: String::new(),
         expansion: Vec::new(),
         error_order: None,
+        error_required: l.error.as_ref().map(|e| e.value as i32),
         error_measure: String::new(),
         convergence: Vec::new(),
         reason: Some(reason),
@@ -112,8 +113,12 @@ pub fn check_limit(setup: &mut Setup<'_>, l: &LimitDecl, options: &Options) -> L
         return failure(l, approach, "the expressions could not be lowered".into());
     };
     let order = l.order.as_ref().map_or(3, |o| o.value.clamp(1, 12)) as i32;
+    let required = l.error.as_ref().map(|e| e.value as i32);
+    // Enough relative terms to see the required error order, whatever the
+    // valuation of the expected expression.
+    let terms = (order + 3).max(required.map_or(0, |r| r + 3));
     let expanded = (|| {
-        let mut ex = Expander::new(&mut setup.cx, var, point, order + 3);
+        let mut ex = Expander::new(&mut setup.cx, var, point, terms);
         let sf = ex.ratfun(&f)?;
         let se = ex.ratfun(&e)?;
         let diff = ex.sub(&sf, &se)?;
@@ -134,7 +139,12 @@ pub fn check_limit(setup: &mut Setup<'_>, l: &LimitDecl, options: &Options) -> L
         return failure(l, approach, "the expected expression vanishes".into());
     };
     let v_diff = diff.valuation().unwrap_or(diff.end);
-    let certified = v_diff > v_expected;
+    let error_order = match point {
+        Point::Zero => v_diff,
+        Point::Infinity => v_diff - v_expected,
+    };
+    let leading = v_diff > v_expected;
+    let certified = leading && required.is_none_or(|r| error_order >= r);
     let big_o = power_text(&x, point, v_diff);
     let statement = match point {
         Point::Zero => format!(
@@ -175,23 +185,32 @@ pub fn check_limit(setup: &mut Setup<'_>, l: &LimitDecl, options: &Options) -> L
         approach,
         expected: l.expected.to_string(),
         certified,
-        statement: if certified {
+        statement: if leading {
             statement
         } else {
             format!("the expansions differ already at order {v_diff}")
         },
         expansion,
-        error_order: Some(match point {
-            Point::Zero => v_diff,
-            Point::Infinity => v_diff - v_expected,
-        }),
+        error_order: Some(error_order),
+        error_required: required,
         error_measure: match point {
             Point::Zero => "|side − expected|".into(),
             Point::Infinity => "|side/expected − 1|".into(),
         },
         convergence,
-        reason: (!certified)
-            .then(|| "the side and the expected expression differ at leading order".into()),
+        reason: match (leading, certified) {
+            (false, _) => {
+                Some("the side and the expected expression differ at leading order".into())
+            }
+            (true, false) => Some(format!(
+                "the leading behaviour agrees, but the error is only O({}) where `error {}` \
+                 asks for O({}): a correction term of the expected expression is wrong",
+                power_text(&x, point, error_order),
+                required.unwrap_or_default(),
+                power_text(&x, point, required.unwrap_or_default()),
+            )),
+            (true, true) => None,
+        },
     }
 }
 

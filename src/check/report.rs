@@ -215,6 +215,8 @@ pub struct LimitReport {
     pub expansion: Vec<SeriesTerm>,
     /// The first order at which side and expected differ.
     pub error_order: Option<i32>,
+    /// The error order the declaration asks for (`error N`), if any.
+    pub error_required: Option<i32>,
     /// What the convergence rows measure: `|side − expected|` at 0,
     /// `|side/expected − 1|` at ∞.
     pub error_measure: String,

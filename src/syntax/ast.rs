@@ -285,6 +285,10 @@ pub struct LimitDecl {
     pub expected: Expr,
     /// Number of expansion terms to show.
     pub order: Option<Spanned<u32>>,
+    /// `error N`: the order to which side and expected must agree (at 0
+    /// `side − expected = O(x^N)`, at ∞ `side/expected − 1 = O(1/x^N)`);
+    /// without it only the leading behaviour is certified.
+    pub error: Option<Spanned<u32>>,
     /// The whole declaration.
     pub span: Span,
 }

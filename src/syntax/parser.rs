@@ -37,7 +37,7 @@
 //!                 | "solve" "for" IDENT | "take" "square" "roots"
 //!                 | "identity"
 //! limit         ::= "limit" STRING ( "lhs" | "rhs" ) "of" STEP-ID
-//!                   "as" IDENT "->" ( "0" | "inf" ) ":" expr [ "order" INT ]
+//!                   "as" IDENT "->" ( "0" | "inf" ) ":" expr [ "order" INT ] [ "error" INT ]
 //! relation      ::= expr ( "=" | "<" | "<=" | ">" | ">=" ) expr
 //! expr          ::= term { ( "+" | "-" ) term }
 //! term          ::= unary { ( "*" | "/" ) unary }
@@ -820,25 +820,44 @@ impl<'a> Parser<'a> {
             return Err(self.expected("`:` before the expected expression", None));
         }
         let (expected, _) = self.expr(0)?;
-        let order = if self.at_keyword("order") {
-            self.advance();
+        // `order N` and `error N`, each at most once, in either order.
+        let (mut order, mut error) = (None, None);
+        loop {
+            let (slot, what, example) = if self.at_keyword("order") {
+                (&mut order, "order", "`order 3`")
+            } else if self.at_keyword("error") {
+                (&mut error, "error", "`error 4`")
+            } else {
+                break;
+            };
+            let keyword = self.advance().span;
+            if let Some(first) = slot.as_ref().map(|f: &Spanned<u32>| f.span) {
+                self.error(
+                    Diagnostic::error(
+                        "duplicate-attribute",
+                        keyword,
+                        format!("`{what}` is given twice in this limit"),
+                    )
+                    .with_label("given again here")
+                    .with_related(first, "first given here")
+                    .with_hint(format!("keep one `{what}`")),
+                );
+            }
             let token = self.peek().clone();
             match &token.kind {
                 TokenKind::Number(n) if n.is_integer() && *n >= 1 && *n <= MAX_ORDER => {
                     self.advance();
                     let value = n.numer().to_u32().unwrap_or(MAX_ORDER);
-                    Some(Spanned::new(value, token.span))
+                    *slot = Some(Spanned::new(value, token.span));
                 }
                 _ => {
                     return Err(self.expected(
-                        "a whole number of terms after `order`",
-                        Some(format!("write e.g. `order 3`; at most {MAX_ORDER}")),
+                        &format!("a whole number after `{what}`"),
+                        Some(format!("write e.g. {example}; at most {MAX_ORDER}")),
                     ))
                 }
             }
-        } else {
-            None
-        };
+        }
         let span = start.to(self.prev_span());
         self.derivation.limits.push(LimitDecl {
             name,
@@ -848,6 +867,7 @@ impl<'a> Parser<'a> {
             point,
             expected,
             order,
+            error,
             span,
         });
         Ok(())
