@@ -257,6 +257,22 @@ fn a_missing_file_exits_2_with_a_clear_message() {
 }
 
 #[test]
+fn a_file_that_is_not_utf8_is_located_at_its_first_bad_byte() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    std::fs::write(
+        dir.path().join("binary.deriv"),
+        b"title \"x\"\nsymbol x \"\xc3\xa9\" sign positive dim 1\nstep a \xff\xfe x = 1 given\n",
+    )
+    .expect("written");
+    let o = dtcheck_in(Some(dir.path()), &["verify", "binary.deriv"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(err.starts_with("error: binary.deriv:3:8: "), "{err}");
+    assert!(err.contains("not UTF-8") && err.contains("hint:"), "{err}");
+    assert!(stdout(&o).is_empty());
+}
+
+#[test]
 fn out_of_range_options_exit_2() {
     for args in [
         &["verify", "--precision", "10"][..],

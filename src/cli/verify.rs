@@ -41,10 +41,32 @@ pub struct VerifyArgs {
 pub fn read_source(file: &Option<PathBuf>) -> Result<(String, String), String> {
     match file {
         None => Ok((BUILTIN_NAME.to_string(), BUILTIN_NOTE.to_string())),
-        Some(path) => std::fs::read_to_string(path)
-            .map(|text| (path.display().to_string(), text))
-            .map_err(|e| format!("error: cannot read {}: {e}", path.display())),
+        Some(path) => {
+            let bytes = std::fs::read(path)
+                .map_err(|e| format!("error: cannot read {}: {e}", path.display()))?;
+            let name = path.display().to_string();
+            String::from_utf8(bytes)
+                .map(|text| (name.clone(), text))
+                .map_err(|e| not_utf8(&name, e.as_bytes(), e.utf8_error().valid_up_to()))
+        }
     }
+}
+
+/// The error for a file that is not UTF-8 text, at the first bad byte.
+fn not_utf8(name: &str, bytes: &[u8], valid_up_to: usize) -> String {
+    let before = &bytes[..valid_up_to];
+    let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+    let line_start = before
+        .iter()
+        .rposition(|&b| b == b'\n')
+        .map_or(0, |i| i + 1);
+    // Columns count characters, and everything before the bad byte is valid.
+    let column = std::str::from_utf8(&before[line_start..]).map_or(1, |t| t.chars().count() + 1);
+    format!(
+        "error: {name}:{line}:{column}: the file is not UTF-8 text (byte 0x{:02x} at offset \
+         {valid_up_to})\n  hint: a derivation is a plain text file; save it as UTF-8",
+        bytes[valid_up_to]
+    )
 }
 
 /// Read and parse a derivation; on failure, print why (diagnostics with

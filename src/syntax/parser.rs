@@ -1282,6 +1282,12 @@ impl<'a> Parser<'a> {
             TokenKind::Star | TokenKind::Slash | TokenKind::Caret => Some(format!(
                 "two operators in a row: an operand is missing before this `{text}`"
             )),
+            TokenKind::Eq | TokenKind::Lt | TokenKind::Le | TokenKind::Gt | TokenKind::Ge => {
+                Some(format!(
+                    "a relation compares exactly two expressions: an operand is missing \
+                     before this `{text}`, or it is one relation too many"
+                ))
+            }
             TokenKind::Ident(_) => Some(format!(
                 "`{text}` is a keyword: is the expression before it missing?"
             )),
