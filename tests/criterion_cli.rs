@@ -71,7 +71,7 @@ fn no_limit_prints_inf() {
 
 #[test]
 fn bad_command_lines_exit_with_2_and_explain() {
-    let cases: [(&[&str], &str); 6] = [
+    let cases: [(&[&str], &str); 7] = [
         (
             &["eval", "A=0.5"],
             "missing parameter(s): B, C, H, sigma, nu, eta, rho",
@@ -84,6 +84,10 @@ fn bad_command_lines_exit_with_2_and_explain() {
             "outside the supported range",
         ),
         (&["eval", "--arith", "quad", "A=1"], "unknown arithmetic"),
+        (
+            &["eval", "--input", "rows.csv", "--format", "json"],
+            "cannot be used with",
+        ),
     ];
     for (args, message) in cases {
         let out = dtcheck(args);

@@ -29,7 +29,8 @@ pub struct BenchArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
-    /// Number of sample points (each with a representable exact bound).
+    /// Number of sample points (each with a representable exact bound); at
+    /// least 512, one timing chunk.
     #[arg(long, default_value_t = 100_000)]
     pub points: usize,
     /// Seed of the sample.

@@ -24,8 +24,8 @@ pub struct EvalArgs {
     /// The arithmetic: f32, f64-naive, f64, dd, correct, mpfr:BITS, interval:BITS.
     #[arg(long, default_value = "f64")]
     pub arith: Arithmetic,
-    /// Output format for a single evaluation.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
+    /// Output format for a single evaluation (the batch mode writes CSV).
+    #[arg(long, value_enum, default_value_t = Format::Text, conflicts_with = "input")]
     pub format: Format,
     /// Evaluate every row of this CSV file (header names the columns).
     #[arg(long, conflicts_with = "params")]
