@@ -51,11 +51,13 @@ fn check_robust(p: &Params) -> f64 {
 
     let f64_stable = dt("f64", p).to_f64();
     assert!(
-        ulp_error_f64(f64_stable, &exact) <= 2.0,
+        ulp_error_f64(f64_stable, &exact) <= 1.0,
         "f64 {f64_stable:e} vs exact {exact} ({} ulp)",
         ulp_error_f64(f64_stable, &exact)
     );
-    // The portable path (integer mantissa products), whatever the CPU.
+    // The generic `Scaled<f64>` (integer mantissa products), which gives
+    // `f64` its b, c and Z: b/2 and c are rounded twice each, so its Δt
+    // is only within about 2 ulp (slightly more at rare points).
     let portable = Workspace::<Scaled<f64>>::new(()).dt(p).unwrap().0;
     assert!(
         ulp_error_f64(portable, &exact) <= 2.0,
