@@ -14,8 +14,8 @@
 use super::{progress, CliError, Format};
 use dtcheck::criterion::{
     dt_batch_f64, dt_batch_naive_f64, relative_error, round_to_f64, ulp_error, Arith, Arithmetic,
-    CorrectWorkspace, DoubleDouble, Interval, Mpfr, Naive, ParamColumns, ParamSlice, Params,
-    Precision, Sampler, Scaled, Value, Workspace,
+    CorrectWorkspace, DoubleDouble, Evaluator, Interval, Mpfr, Naive, ParamColumns, ParamSlice,
+    Params, Precision, Sampler, Scaled, Value, Workspace,
 };
 use indicatif::ProgressBar;
 use std::hint::black_box;
@@ -262,6 +262,15 @@ fn measure(
         }
         Arithmetic::F64 => {
             let (ns, out) = batch_kernel(columns, dt_batch_f64);
+            // The same arithmetic one point at a time (as `dtcheck eval`
+            // computes it), and the generic `Scaled<f64>` that gives `f64`
+            // its b, c and Z.
+            let mut point = Evaluator::new(Arithmetic::F64);
+            let (point_ns, _) = time_chunks(sample.len(), |chunk| {
+                for p in &sample[chunk] {
+                    black_box(point.dt(black_box(p)));
+                }
+            });
             let (scalar_ns, _, scalar) = generic_kernel::<Scaled<f64>>((), sample);
             let worst = scalar
                 .iter()
@@ -269,7 +278,7 @@ fn measure(
                 .map(|(x, exact)| ulp_error(&Value::F64(x.0), exact))
                 .fold(0.0, f64::max);
             let note = format!(
-                "batch kernel dt_batch_f64; the per-point Scaled<f64> path: {scalar_ns:.1} ns, max {worst:.3} ulp"
+                "batch kernel dt_batch_f64; per point: {point_ns:.1} ns; the generic Scaled<f64> path: {scalar_ns:.1} ns, max {worst:.3} ulp"
             );
             (ns, out.into_iter().map(Value::F64).collect(), note)
         }
