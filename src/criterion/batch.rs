@@ -35,35 +35,38 @@
 //! rounded value except where Δt lies within 2⁻¹⁰¹ relative of a midpoint
 //! between two binary64 numbers, and in the subnormal range.
 //!
-//! The double-double is [`scaled_dt_reproducible`]: the algorithms without
-//! FMA throughout, an FMA only ever computing an exact product error
-//! (which Dekker's product gives as well), so `f64` is the same number on
-//! every machine and for every batch length.
+//! Every build evaluates the same double-double algorithms, those with
+//! fused multiply-adds: `mul_add` is the correctly rounded IEEE operation
+//! on every target (an instruction in the AVX2 and AVX-512 builds and
+//! wherever the CPU has FMA, a call to libm's exact `fma` in the x86-64
+//! baseline build, which is therefore much slower), and Rust never
+//! contracts or reassociates floating-point operations. So `f64` is the
+//! same number on every machine and for every batch length.
 
 use super::arith::scale;
 use super::columns::{split_lane, OnePoint, ParamSlice, Split};
-use super::correct_fast::scaled_dt_reproducible;
+use super::correct_fast::scaled_dt;
 use super::dispatch::{run_point, run_widest, BatchKernel, PointKernel};
 use super::params::Params;
 
-/// Δt for a split point: the double-double V = Δt·2⁻ˢ of
-/// [`scaled_dt_reproducible`] rounded to binary64 (its high word) and
+/// Δt for a split point: the double-double V = Δt·2⁻ˢ of [`scaled_dt`]
+/// with its fused multiply-adds, rounded to binary64 (its high word) and
 /// scaled by 2ˢ (exact for a normal result, one more rounding into the
 /// subnormals); within 1 ulp, as the module documentation shows.
 #[inline(always)]
-fn stable<const FUSED: bool>(s: &Split) -> f64 {
-    let (v, e) = scaled_dt_reproducible::<FUSED>(s);
+fn stable(s: &Split) -> f64 {
+    let (v, e) = scaled_dt::<true>(s);
     scale(v.hi, e)
 }
 
 /// The stable kernel over a batch.
 #[inline(always)]
-fn stable_batch<const FUSED: bool>(p: ParamSlice<'_>, out: &mut [f64]) {
+fn stable_batch(p: ParamSlice<'_>, out: &mut [f64]) {
     let n = p.len();
     let (p, out) = (p.truncated(n), &mut out[..n]);
     for (i, o) in out.iter_mut().enumerate() {
         let (split, limited) = split_lane(&p, i);
-        let dt = stable::<FUSED>(&split);
+        let dt = stable(&split);
         *o = if limited { dt } else { f64::INFINITY };
     }
 }
@@ -87,16 +90,18 @@ fn naive_batch(p: ParamSlice<'_>, out: &mut [f64]) {
 struct Stable;
 
 impl BatchKernel for Stable {
+    /// The same arithmetic in every build (it always fuses, see the module
+    /// documentation); the builds differ in speed only.
     #[inline(always)]
     fn run<const FUSED: bool>(p: ParamSlice<'_>, out: &mut [f64]) {
-        stable_batch::<FUSED>(p, out);
+        stable_batch(p, out);
     }
 }
 
 impl PointKernel for Stable {
     #[inline(always)]
     fn run<const FUSED: bool>(s: &Split) -> f64 {
-        stable::<FUSED>(s)
+        stable(s)
     }
 }
 
@@ -153,12 +158,12 @@ mod tests {
         Workspace,
     };
 
-    /// One point from the scalar split, without FMA.
+    /// One point from the scalar split, in the baseline build.
     fn stable_point(params: &Params) -> f64 {
         if params.has_no_limit() {
             f64::INFINITY
         } else {
-            stable::<false>(&split_params(params))
+            stable(&split_params(params))
         }
     }
 
@@ -186,7 +191,7 @@ mod tests {
         let mut batch = vec![0.0; points.len()];
         dt_batch_f64(columns.all(), &mut batch);
         let mut portable = vec![0.0; points.len()];
-        stable_batch::<false>(columns.all(), &mut portable);
+        stable_batch(columns.all(), &mut portable);
         for (i, p) in points.iter().enumerate() {
             let scalar = stable_point(p);
             assert_eq!(batch[i].to_bits(), scalar.to_bits(), "{p:?}");

@@ -82,49 +82,26 @@ pub const FAST_PATH_ERROR: f64 = f64::from_bits((1023 - 96) << 52); // 2^-96
 const FLOOR: i64 = -256;
 
 /// Δt·2⁻ˢ as a normalised double-double within 24u² < 2⁻¹⁰¹ of the exact
-/// value (see the module documentation), and s. With `FUSED`, the
-/// products use the FMA variants of the double-double algorithms, so the
-/// low word may differ from the unfused build's (within the same bound).
+/// value (see the module documentation), and s. Also the arithmetic of the
+/// `f64` kernel, which rounds it once.
 #[inline(always)]
 pub(crate) fn scaled_dt<const FUSED: bool>(p: &Split) -> (DoubleDouble, i64) {
-    evaluate::<FUSED, false>(p)
-}
-
-/// [`scaled_dt`] with the same result, bit for bit, with and without FMA:
-/// the unfused algorithms throughout, an FMA (with `FUSED`) only ever
-/// computing an exact product error, as Dekker's product does without it.
-/// The error bound is the same. The `f64` kernel rounds this one.
-#[inline(always)]
-pub(crate) fn scaled_dt_reproducible<const FUSED: bool>(p: &Split) -> (DoubleDouble, i64) {
-    evaluate::<FUSED, true>(p)
-}
-
-/// The evaluation of the module documentation; `REPRODUCIBLE` selects the
-/// unfused algorithms even when `FUSED` allows an FMA.
-#[inline(always)]
-fn evaluate<const FUSED: bool, const REPRODUCIBLE: bool>(p: &Split) -> (DoubleDouble, i64) {
-    let times_f64 = |x: DoubleDouble, y: f64| {
-        if REPRODUCIBLE {
-            x.times_f64_unfused::<FUSED>(y)
-        } else {
-            x.times_f64::<FUSED>(y)
-        }
-    };
     let (hi, lo) = two_prod::<FUSED>(p.a, p.b);
     let ab = DoubleDouble { hi, lo };
-    let pb = times_f64(times_f64(times_f64(ab, p.c), p.eta), p.h);
-    let pc = [p.rho, p.h, p.h, p.h, p.sigma]
-        .into_iter()
-        .fold(ab, times_f64);
+    let pb = ab
+        .times_f64::<FUSED>(p.c)
+        .times_f64::<FUSED>(p.eta)
+        .times_f64::<FUSED>(p.h);
+    let pc = ab
+        .times_f64::<FUSED>(p.rho)
+        .times_f64::<FUSED>(p.h)
+        .times_f64::<FUSED>(p.h)
+        .times_f64::<FUSED>(p.h)
+        .times_f64::<FUSED>(p.sigma);
     let s = p.e_half_b.max(p.e_c >> 1);
     let x = times_pow2(pb, (p.e_half_b - s).max(FLOOR));
     let y = times_pow2(pc, (p.e_c - 2 * s).max(FLOOR));
-    let x2 = if REPRODUCIBLE {
-        x.times_unfused::<FUSED>(x)
-    } else {
-        x.times::<FUSED>(x)
-    };
-    let n = x.plus(x2.plus(y).square_root::<FUSED>());
+    let n = x.plus(x.times::<FUSED>(x).plus(y).square_root::<FUSED>());
     (divided_by_f64::<FUSED>(n, p.sigma), s)
 }
 
@@ -275,16 +252,6 @@ mod tests {
         for p in Sampler::new(5).take(20_000) {
             let (v, s) = scaled_dt::<false>(&split_params(&p));
             let (fused, _) = scaled_dt::<true>(&split_params(&p));
-            // The reproducible form is the unfused one, with or without FMA.
-            for (r, _) in [
-                scaled_dt_reproducible::<false>(&split_params(&p)),
-                scaled_dt_reproducible::<true>(&split_params(&p)),
-            ] {
-                assert_eq!(
-                    (r.hi.to_bits(), r.lo.to_bits()),
-                    (v.hi.to_bits(), v.lo.to_bits())
-                );
-            }
             let want = exact.dt(&p).expect("σν > 0");
             let want = Float::with_val(1100, want.as_float()) >> s as i32;
             for got in [v, fused] {

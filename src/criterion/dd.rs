@@ -83,15 +83,7 @@ impl DoubleDouble {
             let (hi, lo) = fast_two_sum(ch, cl3);
             return DoubleDouble { hi, lo };
         }
-        self.times_f64_unfused::<false>(y)
-    }
-
-    /// JMP Algorithm 7 whatever the CPU: the same result with and without
-    /// FMA, which only ever computes the exact error of the product (as
-    /// Dekker's product does without it). Relative error ≤ 1.5u² + 4u³.
-    #[inline(always)]
-    pub(crate) fn times_f64_unfused<const FMA: bool>(self, y: f64) -> DoubleDouble {
-        let (ch, cl1) = two_prod::<FMA>(self.hi, y);
+        let (ch, cl1) = two_prod::<FUSED>(self.hi, y);
         let cl2 = self.lo * y;
         let (th, tl1) = fast_two_sum(ch, cl2);
         let tl2 = tl1 + cl1;
@@ -113,14 +105,7 @@ impl DoubleDouble {
             let (hi, lo) = fast_two_sum(ch, cl3);
             return DoubleDouble { hi, lo };
         }
-        self.times_unfused::<false>(y)
-    }
-
-    /// JMP Algorithm 10 whatever the CPU (see [`Self::times_f64_unfused`]).
-    /// Relative error ≤ 7u².
-    #[inline(always)]
-    pub(crate) fn times_unfused<const FMA: bool>(self, y: DoubleDouble) -> DoubleDouble {
-        let (ch, cl1) = two_prod::<FMA>(self.hi, y.hi);
+        let (ch, cl1) = two_prod::<FUSED>(self.hi, y.hi);
         let tl = self.hi * y.lo;
         let tl2 = self.lo * y.hi;
         let cl2 = tl + tl2;
