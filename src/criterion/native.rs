@@ -1,13 +1,18 @@
 //! Hardware floating point: the naive reference points (`f32`, `f64-naive`)
-//! and the stable binary64 default (`f64`).
+//! and the generic exponent-tracking binary64 behind the default `f64`.
 //!
 //! [`Naive`] is generic over `num_traits::Float` and evaluates the note's
 //! formula directly. [`Scaled`] has the generic algorithm track exponents,
 //! so nothing overflows or underflows before the final exact rescaling, and
 //! forms the products behind b and c from 64-bit integer mantissas: each of
 //! b and c then carries two roundings (the conversion of the product and
-//! the division by σν) instead of one per factor, which is what keeps the
-//! result within 2 ulp.
+//! the division by σν) instead of one per factor. It gives the `f64`
+//! arithmetic its b, c and Z; its own Δt, with those roundings and the
+//! chain x² + y, √, + on top (up to about 4–5u before the final rounding),
+//! is within about 2 ulp (`dtcheck bench` finds up to 2.2 ulp at rare
+//! points). The Δt of `f64` itself comes from the batch kernel of
+//! [`super::batch`], which rounds a double-double once and is proved
+//! within 1 ulp.
 
 use super::arith::{scale_f64, Arith};
 use num_traits::{Float, NumCast};
@@ -17,7 +22,8 @@ use num_traits::{Float, NumCast};
 #[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
 pub struct Naive<F>(pub F);
 
-/// Binary64 with exponents tracked as integers: the stable default.
+/// Binary64 with exponents tracked as integers: b, c and Z of the stable
+/// default `f64` (whose Δt comes from the batch kernel).
 #[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
 pub struct Scaled<F>(pub F);
 

@@ -8,7 +8,7 @@ use super::figure::{
 };
 use super::ticks::power_of_ten;
 use crate::criterion::{
-    round_to_f64, ulp_error_f64, Mpfr, Naive, Params, Precision, Scaled, Workspace,
+    round_to_f64, ulp_error_f64, Arithmetic, Evaluator, Mpfr, Naive, Params, Precision, Workspace,
 };
 
 /// One point of the sweep.
@@ -41,8 +41,10 @@ pub fn binary64_sweep(base: &Params, low: f64, high: f64, points: usize) -> Vec<
     let precision = Precision::new(REFERENCE_BITS).expect("2048 bits is in range");
     let mut exact_ws = Workspace::<Mpfr>::new(precision);
     let mut naive_ws = Workspace::<Naive<f64>>::new(());
-    let mut stable_ws = Workspace::<Scaled<f64>>::new(());
-    let Some(base_dt) = stable_ws.dt(base).map(|x| x.0) else {
+    // `f64` as `dtcheck eval` computes it (the batch kernel's arithmetic).
+    let mut stable = Evaluator::new(Arithmetic::F64);
+    let mut stable_dt = |p: &Params| stable.dt(p).map(|x| x.to_f64());
+    let Some(base_dt) = stable_dt(base) else {
         return Vec::new();
     };
     let mut out = Vec::with_capacity(points);
@@ -66,7 +68,7 @@ pub fn binary64_sweep(base: &Params, low: f64, high: f64, points: usize) -> Vec<
         out.push(SweepPoint {
             x,
             naive_ulp: err(naive_ws.dt(&p).map(|v| v.0)),
-            stable_ulp: err(stable_ws.dt(&p).map(|v| v.0)),
+            stable_ulp: err(stable_dt(&p)),
         });
     }
     out
