@@ -4,9 +4,10 @@
 //! The bounds are relative errors of the computed Δt against the exact
 //! (1.9) for the binary64 inputs, each with its justification:
 //!
-//! - `f64`: at most 2 ulp (the stable kernel's documented and tested
-//!   bound; `dtcheck bench` measures 1.97 at worst), and 1 ulp ≤ 2⁻⁵²·|Δt|
-//!   for a normal result, so 2⁻⁵¹ ≈ 4.4e-16.
+//! - `f64`: 2 ulp, and 1 ulp ≤ 2⁻⁵²·|Δt| for a normal result, so
+//!   2⁻⁵¹ ≈ 4.4e-16. The kernel is proved within 1 ulp (½ ulp + 3·10⁻¹⁵
+//!   ulp for a normal result, see `criterion::batch`); the selection keeps
+//!   the earlier, looser 2 ulp, which still holds.
 //! - `correct`: the correctly rounded binary64, at most ½ ulp: 2⁻⁵³ ≈ 1.1e-16.
 //! - `dd`: double-double, 2⁻⁹⁶ ≈ 1.3e-29, the bound the correctly rounded
 //!   path itself relies on (from the per-operation bounds of
@@ -21,10 +22,11 @@
 //! double-double's low word underflows first), so a scene with a Δt below
 //! 2⁻⁹⁶⁰ or above 2¹⁰⁰⁰ goes to MPFR whatever its tolerance.
 //!
-//! The order of cost is fixed — f64 (about 25 ns), correct (about 75 ns:
-//! its double-double fast path fuses the exact products and almost never
-//! falls back), dd (about 100 ns, the unfused generic path), MPFR (from
-//! about 450 ns), as measured in a release build on a 2-core machine —
+//! The order of cost is fixed — f64 (about 10 ns in a batch, 50–60 ns
+//! per point), correct (about 15 ns in a batch, 50–80 ns per point: the
+//! same double-double plus the rounding test, and it almost never falls
+//! back), dd (about 100 ns, the unfused generic path), MPFR (from about
+//! 450 ns), as measured in a release build on a 2-core machine —
 //! rather than taken from the run-time timings, so that the choice does
 //! not depend on the machine's load; the timings are reported beside it.
 
