@@ -41,8 +41,10 @@ pub(crate) fn fast_two_sum(a: f64, b: f64) -> (f64, f64) {
 /// fused multiply-add gives the error term; otherwise Dekker's splitting,
 /// which is far faster than libm's software `fma` and exact as long as no
 /// intermediate overflows, which holds for the moderate mantissas the
-/// generic algorithm feeds it. `FUSED` may only be set in code compiled
-/// with the `fma` target feature (see `correct`).
+/// generic algorithm feeds it. `FUSED` belongs in code compiled with the
+/// `fma` target feature (see `correct`); elsewhere it is just as exact but
+/// calls libm's software `fma`, which only the baseline build of the `f64`
+/// kernel does, deliberately, so that every build gives the same result.
 #[inline(always)]
 pub(crate) fn two_prod<const FUSED: bool>(a: f64, b: f64) -> (f64, f64) {
     let p = a * b;
