@@ -81,9 +81,11 @@ pub const FAST_PATH_ERROR: f64 = f64::from_bits((1023 - 96) << 52); // 2^-96
 /// The lowest power of two the smaller of X and Y is scaled by.
 const FLOOR: i64 = -256;
 
-/// Δt·2⁻ˢ as a double-double, and s.
+/// Δt·2⁻ˢ as a normalised double-double within 24u² < 2⁻¹⁰¹ of the exact
+/// value (see the module documentation), and s. Also the arithmetic of the
+/// `f64` kernel, which rounds it once.
 #[inline(always)]
-fn scaled_dt<const FUSED: bool>(p: &Split) -> (DoubleDouble, i64) {
+pub(crate) fn scaled_dt<const FUSED: bool>(p: &Split) -> (DoubleDouble, i64) {
     let (hi, lo) = two_prod::<FUSED>(p.a, p.b);
     let ab = DoubleDouble { hi, lo };
     let pb = ab
