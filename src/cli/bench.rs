@@ -209,10 +209,17 @@ fn time_chunks(n: usize, mut kernel: impl FnMut(Range<usize>)) -> (f64, usize) {
     (per_eval[per_eval.len() / 2], done)
 }
 
+/// An output buffer whose pages are already mapped: `vec![0.0; n]` would
+/// get lazily zeroed pages from the allocator, and the first write to each
+/// would charge a page fault (several ns a point) to the kernel timed.
+fn prefaulted(n: usize) -> Vec<f64> {
+    vec![f64::NAN; n]
+}
+
 /// Times a batch kernel over the sample in columns, chunk by chunk like
 /// the per-point kernels, after one untimed warm-up chunk.
 fn batch_kernel(columns: &ParamColumns, kernel: fn(ParamSlice<'_>, &mut [f64])) -> (f64, Vec<f64>) {
-    let mut out = vec![0.0; columns.len()];
+    let mut out = prefaulted(columns.len());
     let warm = CHUNK.min(columns.len());
     kernel(columns.range(0..warm), &mut out[..warm]);
     let (ns, done) = time_chunks(columns.len(), |chunk| {
@@ -309,7 +316,7 @@ fn measure(
         }
         Arithmetic::Correct => {
             let mut ws = CorrectWorkspace::new();
-            let mut out = vec![0.0; sample.len()];
+            let mut out = prefaulted(sample.len());
             let (ns, done) = time_chunks(sample.len(), |chunk| {
                 ws.dt_batch(black_box(columns.range(chunk.clone())), &mut out[chunk]);
             });
