@@ -50,9 +50,9 @@ impl Coeff {
 
     /// A rational in canonical form.
     fn from_big(q: Rational) -> Coeff {
-        match (q.numer().to_i64(), q.denom().to_i64()) {
-            (Some(n), Some(d)) if n != i64::MIN => Coeff::Small(n, d),
-            _ => Coeff::Big(Box::new(q)),
+        match small_parts(&q) {
+            Some((n, d)) => Coeff::Small(n, d),
+            None => Coeff::Big(Box::new(q)),
         }
     }
 
@@ -183,11 +183,21 @@ impl From<Rational> for Coeff {
 }
 
 impl From<&Rational> for Coeff {
+    /// Copies the GMP value only when it does not fit `Small`.
     fn from(q: &Rational) -> Self {
-        match (q.numer().to_i64(), q.denom().to_i64()) {
-            (Some(n), Some(d)) if n != i64::MIN => Coeff::Small(n, d),
-            _ => Coeff::Big(Box::new(q.clone())),
+        match small_parts(q) {
+            Some((n, d)) => Coeff::Small(n, d),
+            None => Coeff::Big(Box::new(q.clone())),
         }
+    }
+}
+
+/// Numerator and denominator of a (reduced) GMP rational when they fit
+/// `Small`.
+fn small_parts(q: &Rational) -> Option<(i64, i64)> {
+    match (q.numer().to_i64(), q.denom().to_i64()) {
+        (Some(n), Some(d)) if n != i64::MIN => Some((n, d)),
+        _ => None,
     }
 }
 

@@ -63,6 +63,11 @@ fn term_text(setup: &Setup<'_>, c: &RatFun, x: &str, point: Point, k: i32) -> St
     }
 }
 
+/// The error order `error N` asks for, if any.
+fn required_error(l: &LimitDecl) -> Option<i32> {
+    l.error.as_ref().map(|e| e.value as i32)
+}
+
 fn failure(l: &LimitDecl, approach: String, reason: String) -> LimitReport {
     LimitReport {
         name: l.name.value.clone(),
@@ -73,7 +78,7 @@ fn failure(l: &LimitDecl, approach: String, reason: String) -> LimitReport {
         statement: String::new(),
         expansion: Vec::new(),
         error_order: None,
-        error_required: l.error.as_ref().map(|e| e.value as i32),
+        error_required: required_error(l),
         error_measure: String::new(),
         convergence: Vec::new(),
         reason: Some(reason),
@@ -113,7 +118,7 @@ pub fn check_limit(setup: &mut Setup<'_>, l: &LimitDecl, options: &Options) -> L
         return failure(l, approach, "the expressions could not be lowered".into());
     };
     let order = l.order.as_ref().map_or(3, |o| o.value.clamp(1, 12)) as i32;
-    let required = l.error.as_ref().map(|e| e.value as i32);
+    let required = required_error(l);
     // Enough relative terms to see the required error order, whatever the
     // valuation of the expected expression.
     let terms = (order + 3).max(required.map_or(0, |r| r + 3));

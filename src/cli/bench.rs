@@ -209,6 +209,17 @@ fn time_chunks(n: usize, mut kernel: impl FnMut(Range<usize>)) -> (f64, usize) {
     (per_eval[per_eval.len() / 2], done)
 }
 
+/// Median ns per call of `evaluate` on each point of the sample, one point
+/// at a time (the cost `dtcheck eval` pays), beside a batch kernel's.
+fn per_point_ns(sample: &[Params], mut evaluate: impl FnMut(&Params)) -> f64 {
+    time_chunks(sample.len(), |chunk| {
+        for p in &sample[chunk] {
+            evaluate(black_box(p));
+        }
+    })
+    .0
+}
+
 /// An output buffer whose pages are already mapped: `vec![0.0; n]` would
 /// get lazily zeroed pages from the allocator, and the first write to each
 /// would charge a page fault (several ns a point) to the kernel timed.
@@ -274,10 +285,8 @@ fn measure(
             // computes it), and the generic `Scaled<f64>` that gives `f64`
             // its b, c and Z.
             let mut point = Evaluator::new(Arithmetic::F64);
-            let (point_ns, _) = time_chunks(sample.len(), |chunk| {
-                for p in &sample[chunk] {
-                    black_box(point.dt(black_box(p)));
-                }
+            let point_ns = per_point_ns(sample, |p| {
+                black_box(point.dt(p));
             });
             let (scalar_ns, _, scalar) = generic_kernel::<Scaled<f64>>((), sample);
             let worst = scalar
@@ -323,10 +332,8 @@ fn measure(
             out.truncate(done);
             let stats = ws.stats();
             let mut point = CorrectWorkspace::new();
-            let (point_ns, _) = time_chunks(sample.len(), |chunk| {
-                for p in &sample[chunk] {
-                    black_box(point.dt(black_box(p)));
-                }
+            let point_ns = per_point_ns(sample, |p| {
+                black_box(point.dt(p));
             });
             let note = format!(
                 "batch kernel CorrectWorkspace::dt_batch, decided by double-double {}, MPFR interval {}, exact midpoint test {}; per point: {point_ns:.1} ns",

@@ -87,14 +87,11 @@ fn split_zero_or_subnormal(x: f64) -> (f64, i64) {
 /// multiplication rounds (into the subnormal range if need be).
 #[inline(always)]
 pub fn scale_f64(x: f64, e: i64) -> f64 {
-    let two_pow = |k: i64| f64::from_bits(((k + 1023) as u64) << 52);
     if (-1022..=1023).contains(&e) {
         // The common case: one exact power of two, one rounding.
-        return x * two_pow(e);
+        return x * pow2(e);
     }
-    let first = e.clamp(-969, 1023);
-    let second = (e - first).clamp(-1022, 1023);
-    x * two_pow(first) * two_pow(second)
+    scale(x, e)
 }
 
 /// 2^k for −1022 ≤ k ≤ 1023, as bits.
