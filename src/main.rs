@@ -56,34 +56,40 @@ fn main() -> ExitCode {
             return ExitCode::from(e.exit_code() as u8);
         }
     };
+    // Each command returns whether everything it checks holds (the commands
+    // that check nothing return `()`, which counts as yes).
     let result = match cli.command {
-        Command::Verify(args) => return cli::verify::run(&args),
-        Command::Mutate(args) => return cli::mutate::run(&args),
-        Command::Report(args) => match cli::report::run(args) {
-            Ok(true) => Ok(()),
-            Ok(false) => {
-                eprintln!("dtcheck: the report was written, but not everything is certified");
-                return ExitCode::from(1);
+        Command::Verify(args) => cli::verify::run(&args),
+        Command::Mutate(args) => cli::mutate::run(&args),
+        Command::Report(args) => cli::report::run(args).inspect(|&certified| {
+            if !certified {
+                cli::say!("dtcheck: the report was written, but not everything is certified");
             }
-            Err(e) => Err(e),
-        },
-        Command::Eval(args) => cli::eval::run(args),
-        Command::Bench(args) => cli::bench::run(args),
-        Command::Limits(args) => cli::limits::run(args),
-        Command::Scene(args) => cli::scene::run(args),
+        }),
+        Command::Eval(args) => cli::eval::run(args).map(|()| true),
+        Command::Bench(args) => cli::bench::run(args).map(|()| true),
+        Command::Limits(args) => cli::limits::run(args).map(|()| true),
+        Command::Scene(args) => cli::scene::run(args).map(|()| true),
     };
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::from(1),
+        // The reader of standard output went away (`dtcheck … | head`): as
+        // ripgrep does, end quietly.
         Err(error) if error.is_broken_pipe() => ExitCode::SUCCESS,
+        Err(cli::CliError::Rendered(diagnostics)) => {
+            cli::write_stderr(format_args!("{}", diagnostics.trim_end()));
+            ExitCode::from(2)
+        }
         Err(error) => {
-            eprintln!("error: {error}");
+            cli::say!("error: {error}");
             let mut cause = std::error::Error::source(&error);
             while let Some(e) = cause {
-                eprintln!("  caused by: {e}");
+                cli::say!("  caused by: {e}");
                 cause = e.source();
             }
             if let Some(hint) = error.hint() {
-                eprintln!("  hint: {hint}");
+                cli::say!("  hint: {hint}");
             }
             ExitCode::from(error.exit_code() as u8)
         }

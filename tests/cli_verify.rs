@@ -242,7 +242,8 @@ fn a_missing_file_exits_2_with_a_clear_message() {
     assert_eq!(o.status.code(), Some(2));
     let err = stderr(&o);
     assert!(
-        err.starts_with("error: cannot read no-such-file.deriv:"),
+        err.starts_with("error: cannot read no-such-file.deriv\n")
+            && err.contains("caused by: No such file"),
         "{err}"
     );
     assert!(stdout(&o).is_empty());

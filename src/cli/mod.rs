@@ -11,8 +11,37 @@ pub mod scene;
 pub mod verify;
 
 use indicatif::{ProgressBar, ProgressStyle};
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
+
+/// Print a line on standard error, like `eprintln!`, but never panic: when
+/// stderr is closed or on a full disk there is nowhere left to say so, and
+/// the command's outcome (its exit code) must not change because of it.
+macro_rules! say {
+    ($($arg:tt)*) => {
+        $crate::cli::write_stderr(format_args!($($arg)*))
+    };
+}
+pub(crate) use say;
+
+/// The body of [`say!`].
+pub(crate) fn write_stderr(args: std::fmt::Arguments) {
+    let _ = writeln!(std::io::stderr().lock(), "{args}");
+}
+
+/// Write `text` to standard output and flush it, so that a full disk is
+/// noticed here. A closed pipe comes back as an error for which
+/// [`CliError::is_broken_pipe`] holds, which `main` turns into a quiet exit.
+pub(crate) fn write_stdout(text: &[u8]) -> Result<(), CliError> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(text)
+        .and_then(|()| out.flush())
+        .map_err(|source| CliError::Io {
+            action: "write",
+            path: PathBuf::from("<stdout>"),
+            source,
+        })
+}
 
 /// How results are printed.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
@@ -69,6 +98,28 @@ pub enum CliError {
         #[source]
         source: csv::Error,
     },
+    /// An input file named on the command line cannot be read.
+    #[error("cannot read {path}")]
+    Input {
+        /// The file.
+        path: PathBuf,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// Bad input at a place in a file (`file:line:column`, or the file).
+    #[error("{location}: {message}")]
+    Located {
+        /// Where: `file:line:column`, or the file's name.
+        location: String,
+        /// What is wrong.
+        message: String,
+        /// How to fix it, when known.
+        hint: Option<String>,
+    },
+    /// Diagnostics already rendered (codes, spans, hints), printed as they are.
+    #[error("{0}")]
+    Rendered(String),
     /// Reading or writing a file failed.
     #[error("cannot {action} {path}")]
     Io {
@@ -101,7 +152,7 @@ impl CliError {
     /// A suggestion to print after the error, if any.
     pub fn hint(&self) -> Option<&str> {
         match self {
-            CliError::Usage { hint, .. } => hint.as_deref(),
+            CliError::Usage { hint, .. } | CliError::Located { hint, .. } => hint.as_deref(),
             _ => None,
         }
     }
@@ -112,6 +163,20 @@ impl CliError {
             hint,
         }
     }
+}
+
+/// `value` as pretty-printed JSON with a final newline.
+pub(crate) fn json_text(value: &impl serde::Serialize) -> Result<String, CliError> {
+    serde_json::to_string_pretty(value)
+        .map(|mut text| {
+            text.push('\n');
+            text
+        })
+        .map_err(|e| CliError::Io {
+            action: "encode as JSON",
+            path: PathBuf::from("<the result>"),
+            source: std::io::Error::other(e),
+        })
 }
 
 /// A progress bar on a terminal, or a hidden one when stderr is piped, so

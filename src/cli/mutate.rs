@@ -4,11 +4,10 @@
 //! over the mutants that could be caught) reaches 98%, 1 otherwise, 2 for
 //! bad input.
 
-use super::verify::{EXIT_BAD_INPUT, EXIT_NOT_CERTIFIED};
+use super::{write_stdout, CliError};
 use clap::{Args, ValueEnum};
 use dtcheck::mutate::{mutate, text, MutateOptions};
 use std::path::PathBuf;
-use std::process::ExitCode;
 
 /// Output format.
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
@@ -32,30 +31,19 @@ pub struct MutateArgs {
     pub max_mutants: u64,
 }
 
-/// Run `dtcheck mutate`.
-pub fn run(args: &MutateArgs) -> ExitCode {
-    let derivation = match super::verify::load(&args.file) {
-        Ok(d) => d,
-        Err(code) => return code,
-    };
+/// Run `dtcheck mutate`; returns whether the derivation is certified and
+/// the score reaches its threshold.
+pub fn run(args: &MutateArgs) -> Result<bool, CliError> {
+    let (_, derivation) = super::verify::load(&args.file)?;
     let options = MutateOptions {
         max_mutants: args.max_mutants as usize,
         ..MutateOptions::default()
     };
     let report = mutate(&derivation, &options);
-    match args.format {
-        Format::Text => print!("{}", text::render(&report)),
-        Format::Json => match serde_json::to_string_pretty(&report) {
-            Ok(s) => println!("{s}"),
-            Err(e) => {
-                eprintln!("error: cannot encode the report: {e}");
-                return ExitCode::from(EXIT_BAD_INPUT);
-            }
-        },
-    }
-    if report.passed() {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(EXIT_NOT_CERTIFIED)
-    }
+    let text = match args.format {
+        Format::Text => text::render(&report),
+        Format::Json => super::json_text(&report)?,
+    };
+    write_stdout(text.as_bytes())?;
+    Ok(report.passed())
 }

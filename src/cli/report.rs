@@ -8,12 +8,11 @@
 //! report as it was and says why.
 
 use super::bench::measure_all;
-use super::verify::read_source;
+use super::verify::load;
 use super::{progress, CliError};
 use dtcheck::check::{check, Options};
 use dtcheck::criterion::Precision;
 use dtcheck::mutate::{mutate, MutateOptions};
-use dtcheck::render::render_diagnostics;
 use dtcheck::report::{render, FigureRef, Page, Settings, Templates, Timing, TradeRow};
 use dtcheck::scene::{
     evaluate, parse_scene, render_errors, EvalOptions, Scene, SceneReport, EXAMPLES,
@@ -65,7 +64,7 @@ pub fn run(args: ReportArgs) -> Result<bool, CliError> {
     let output = build(&args)?;
     write_atomically(&args.out, &output.files)?;
     if std::io::stderr().is_terminal() || std::env::var_os("CI").is_none() {
-        eprintln!(
+        super::say!(
             "dtcheck: wrote {} ({} files)",
             args.out.join("index.html").display(),
             output.files.len()
@@ -141,20 +140,8 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
     let started = Instant::now();
     let mut timings = Vec::new();
     let templates = read_templates(&args.templates)?;
-    let (name, source) = read_source(&args.derivation).map_err(|message| CliError::BadInput {
-        path: args
-            .derivation
-            .as_ref()
-            .map_or_else(|| "<built-in note>".into(), |p| p.display().to_string()),
-        message,
-    })?;
-    let derivation = dtcheck::syntax::parse(&source).map_err(|diags| CliError::BadInput {
-        path: name.clone(),
-        message: format!(
-            "the derivation does not parse:\n{}",
-            render_diagnostics(&name, &source, &diags, false)
-        ),
-    })?;
+    // The same reading as `verify`: a derivation it refuses is refused here.
+    let (name, derivation) = load(&args.derivation)?;
     let scenes = read_scenes(&args.scenes)?;
     let bar = progress(4, "report");
     let options = Options {

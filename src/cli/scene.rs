@@ -38,7 +38,7 @@ pub fn run(args: SceneArgs) -> Result<(), CliError> {
             Ok(scene) => scenes.push(scene),
             Err(errors) => {
                 let name = path.display().to_string();
-                eprint!("{}", render_errors(&name, &source, &errors));
+                super::write_stderr(format_args!("{}", render_errors(&name, &source, &errors)));
                 failed.push(name);
             }
         }

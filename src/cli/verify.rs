@@ -1,22 +1,16 @@
 //! `dtcheck verify`: certify a derivation and print the report.
 
-use super::Format;
+use super::{write_stdout, CliError, Format};
 use clap::Args;
 use dtcheck::check::{check, Options};
 use dtcheck::render::{render_diagnostics, render_report};
 use std::io::IsTerminal;
 use std::path::PathBuf;
-use std::process::ExitCode;
 
 /// The note's derivation, built into the binary so `verify` works anywhere.
 pub const BUILTIN_NOTE: &str = include_str!("../../derivation/surface-tension.deriv");
 /// The name the built-in note is reported under.
 pub const BUILTIN_NAME: &str = "derivation/surface-tension.deriv";
-
-/// Exit code for bad input or usage.
-pub const EXIT_BAD_INPUT: u8 = 2;
-/// Exit code when some step is refuted or unproved.
-pub const EXIT_NOT_CERTIFIED: u8 = 1;
 
 /// Arguments of `dtcheck verify`.
 #[derive(Args, Debug)]
@@ -37,13 +31,16 @@ pub struct VerifyArgs {
     pub seed: u64,
 }
 
-/// Read a derivation named on the command line, or the built-in note.
-pub fn read_source(file: &Option<PathBuf>) -> Result<(String, String), String> {
+/// Read a derivation named on the command line, or the built-in note:
+/// its display name and its text.
+pub fn read_source(file: &Option<PathBuf>) -> Result<(String, String), CliError> {
     match file {
         None => Ok((BUILTIN_NAME.to_string(), BUILTIN_NOTE.to_string())),
         Some(path) => {
-            let bytes = std::fs::read(path)
-                .map_err(|e| format!("error: cannot read {}: {e}", path.display()))?;
+            let bytes = std::fs::read(path).map_err(|source| CliError::Input {
+                path: path.clone(),
+                source,
+            })?;
             let name = path.display().to_string();
             String::from_utf8(bytes)
                 .map(|text| (name.clone(), text))
@@ -53,7 +50,7 @@ pub fn read_source(file: &Option<PathBuf>) -> Result<(String, String), String> {
 }
 
 /// The error for a file that is not UTF-8 text, at the first bad byte.
-fn not_utf8(name: &str, bytes: &[u8], valid_up_to: usize) -> String {
+pub(crate) fn not_utf8(name: &str, bytes: &[u8], valid_up_to: usize) -> CliError {
     let before = &bytes[..valid_up_to];
     let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
     let line_start = before
@@ -62,41 +59,43 @@ fn not_utf8(name: &str, bytes: &[u8], valid_up_to: usize) -> String {
         .map_or(0, |i| i + 1);
     // Columns count characters, and everything before the bad byte is valid.
     let column = std::str::from_utf8(&before[line_start..]).map_or(1, |t| t.chars().count() + 1);
-    format!(
-        "error: {name}:{line}:{column}: the file is not UTF-8 text (byte 0x{:02x} at offset \
-         {valid_up_to})\n  hint: a derivation is a plain text file; save it as UTF-8",
-        bytes[valid_up_to]
-    )
+    CliError::Located {
+        location: format!("{name}:{line}:{column}"),
+        message: format!(
+            "the file is not UTF-8 text (byte 0x{:02x} at offset {valid_up_to})",
+            bytes[valid_up_to]
+        ),
+        hint: Some("save the file as UTF-8 plain text".to_string()),
+    }
 }
 
-/// Read and parse a derivation; on failure, print why (diagnostics with
-/// file:line:column) and give the exit code for bad input.
-pub fn load(file: &Option<PathBuf>) -> Result<dtcheck::syntax::ast::Derivation, ExitCode> {
-    let (name, source) = read_source(file).map_err(|e| {
-        eprintln!("{e}");
-        ExitCode::from(EXIT_BAD_INPUT)
-    })?;
+/// Read and parse a derivation that has at least one step; on failure, the
+/// error says why (diagnostics with file:line:column) and is bad input.
+pub fn load(
+    file: &Option<PathBuf>,
+) -> Result<(String, dtcheck::syntax::ast::Derivation), CliError> {
+    let (name, source) = read_source(file)?;
     let derivation = dtcheck::syntax::parse(&source).map_err(|diags| {
         let color = std::io::stderr().is_terminal();
-        eprint!("{}", render_diagnostics(&name, &source, &diags, color));
-        ExitCode::from(EXIT_BAD_INPUT)
+        CliError::Rendered(render_diagnostics(&name, &source, &diags, color))
     })?;
     if derivation.steps.is_empty() {
-        eprintln!(
-            "error: {name} declares no steps, so there is nothing to certify\n  \
-             hint: a step reads `step ID \"title\" RELATION from PREMISES by RULE` (see derivation/README.md)"
-        );
-        return Err(ExitCode::from(EXIT_BAD_INPUT));
+        return Err(CliError::Located {
+            location: name,
+            message: "the derivation declares no steps, so there is nothing to certify".to_string(),
+            hint: Some(
+                "a step reads `step ID \"title\" RELATION from PREMISES by RULE` (see \
+                 derivation/README.md)"
+                    .to_string(),
+            ),
+        });
     }
-    Ok(derivation)
+    Ok((name, derivation))
 }
 
-/// Run `dtcheck verify`.
-pub fn run(args: &VerifyArgs) -> ExitCode {
-    let derivation = match load(&args.file) {
-        Ok(d) => d,
-        Err(code) => return code,
-    };
+/// Run `dtcheck verify`; returns whether every step and limit is certified.
+pub fn run(args: &VerifyArgs) -> Result<bool, CliError> {
+    let (_, derivation) = load(&args.file)?;
     let options = Options {
         precision: args.precision,
         points: args.points as usize,
@@ -104,22 +103,10 @@ pub fn run(args: &VerifyArgs) -> ExitCode {
         ..Options::default()
     };
     let report = check(&derivation, &options);
-    match args.format {
-        Format::Text => print!(
-            "{}",
-            render_report(&report, std::io::stdout().is_terminal())
-        ),
-        Format::Json => match serde_json::to_string_pretty(&report) {
-            Ok(s) => println!("{s}"),
-            Err(e) => {
-                eprintln!("error: cannot encode the report: {e}");
-                return ExitCode::from(EXIT_BAD_INPUT);
-            }
-        },
-    }
-    if report.all_certified() {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(EXIT_NOT_CERTIFIED)
-    }
+    let text = match args.format {
+        Format::Text => render_report(&report, std::io::stdout().is_terminal()),
+        Format::Json => super::json_text(&report)?,
+    };
+    write_stdout(text.as_bytes())?;
+    Ok(report.all_certified())
 }
