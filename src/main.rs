@@ -3,6 +3,7 @@
 //! (or an I/O failure), 2 bad input or usage.
 
 use clap::{Parser, Subcommand};
+use dtcheck::render::printable;
 use std::process::ExitCode;
 
 mod cli;
@@ -82,14 +83,16 @@ fn main() -> ExitCode {
             ExitCode::from(2)
         }
         Err(error) => {
-            cli::say!("error: {error}");
+            // Messages quote file names and file contents: print them safely.
+            let safe = |text: String| printable(&text).into_owned();
+            cli::say!("error: {}", safe(error.to_string()));
             let mut cause = std::error::Error::source(&error);
             while let Some(e) = cause {
-                cli::say!("  caused by: {e}");
+                cli::say!("  caused by: {}", safe(e.to_string()));
                 cause = e.source();
             }
             if let Some(hint) = error.hint() {
-                cli::say!("  hint: {hint}");
+                cli::say!("  hint: {}", safe(hint.to_string()));
             }
             ExitCode::from(error.exit_code() as u8)
         }

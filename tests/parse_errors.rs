@@ -49,11 +49,12 @@ golden! {
     misspelt_keywords,
     implicit_multiplication,
     unknown_character,
+    control_character,
     rule_arity,
 }
 
 #[test]
 fn every_fixture_has_a_test() {
     let names = common::file_stems("tests/fixtures/parse", ".deriv");
-    assert_eq!(names.len(), 16, "{names:?}");
+    assert_eq!(names.len(), 17, "{names:?}");
 }

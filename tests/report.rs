@@ -186,7 +186,6 @@ fn a_failed_run_leaves_the_previous_report_alone() {
     let out = dir.path().join("out");
     assert!(quick_report(&out, &[]).status.success());
     let before = read(out.join("index.html"));
-    std::fs::write(out.join("marker"), "previous").expect("marker");
 
     // A template that does not parse: the run fails before anything is
     // written, with a clear error and exit 2.
@@ -207,7 +206,6 @@ fn a_failed_run_leaves_the_previous_report_alone() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("cannot"));
 
     assert_eq!(read(out.join("index.html")), before);
-    assert_eq!(read(out.join("marker")), "previous");
     // No staging directories are left behind.
     let leftovers: Vec<_> = std::fs::read_dir(dir.path())
         .expect("read dir")

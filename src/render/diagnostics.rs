@@ -4,6 +4,7 @@
 //! Rendering is kept apart from [`Diagnostic`] so that the parser and the
 //! checker produce plain data and never format output themselves.
 
+use super::printable;
 use crate::syntax::diagnostic::{Diagnostic, Severity};
 use crate::syntax::span::{line_column, Span};
 use codespan_reporting::diagnostic::{Diagnostic as Report, Label};
@@ -23,6 +24,11 @@ pub fn render_diagnostics(
     diags: &[Diagnostic],
     color: bool,
 ) -> String {
+    // What a file holds reaches the terminal only through `printable`; it
+    // keeps byte offsets, so the spans stay right.
+    let (file_name, source) = (&*printable(file_name), &*printable(source));
+    let safe: Vec<Diagnostic> = diags.iter().map(printable_diagnostic).collect();
+    let diags = &safe[..];
     let file = SimpleFile::new(file_name, source);
     let config = Config::default();
     let mut out = String::new();
@@ -51,6 +57,20 @@ pub fn render_diagnostics(
         }
     }
     out
+}
+
+/// `diag` with its texts (which may quote the file) made printable.
+fn printable_diagnostic(diag: &Diagnostic) -> Diagnostic {
+    let mut safe = diag.clone();
+    safe.message = printable(&diag.message).into_owned();
+    safe.label = printable(&diag.label).into_owned();
+    for (_, label) in &mut safe.related {
+        *label = printable(label).into_owned();
+    }
+    for hint in &mut safe.hints {
+        *hint = printable(hint).into_owned();
+    }
+    safe
 }
 
 /// Source lines longer than this are not quoted (a generated file may have

@@ -6,7 +6,9 @@
 
 mod diagnostics;
 pub mod mathml;
+mod printable;
 mod terminal;
 
 pub use diagnostics::{render_diagnostic_line, render_diagnostics};
+pub use printable::printable;
 pub use terminal::{render_report, verdict_counts};

@@ -94,6 +94,14 @@ pub(crate) struct Token {
 
 /// Split `source` into tokens, ending with one [`TokenKind::Eof`]; errors are
 /// returned alongside, each bad spot being an [`TokenKind::Invalid`] token.
+/// At most this many control characters are reported, one diagnostic each.
+const MAX_CONTROL_REPORTS: usize = 5;
+
+/// A control character other than tab, line feed and carriage return.
+pub(crate) fn is_forbidden_control(c: char) -> bool {
+    c.is_control() && !matches!(c, '\t' | '\n' | '\r')
+}
+
 pub(crate) fn lex(source: &str) -> (Vec<Token>, Vec<Diagnostic>) {
     let mut lexer = Lexer {
         src: source,
@@ -145,6 +153,7 @@ impl Lexer<'_> {
     }
 
     fn run(&mut self) {
+        self.report_control_characters();
         while let Some(c) = self.peek() {
             let start = self.pos;
             match c {
@@ -224,6 +233,31 @@ impl Lexer<'_> {
             _ => d.with_hint("operators are + - * / ^ ( ) , : = < <= > >= ->"),
         };
         self.report(d);
+    }
+
+    /// Control characters (terminal escape sequences among them) are refused
+    /// anywhere in the file, comments included: text from a derivation is
+    /// echoed to terminals, where they would act instead of being shown.
+    fn report_control_characters(&mut self) {
+        let bad: Vec<(usize, char)> = self
+            .src
+            .char_indices()
+            .filter(|&(_, c)| is_forbidden_control(c))
+            .collect();
+        for &(at, c) in bad.iter().take(MAX_CONTROL_REPORTS) {
+            self.report(
+                Diagnostic::error(
+                    "control-character",
+                    Span::new(at, at + c.len_utf8()),
+                    format!("control character U+{:04X} in the file", c as u32),
+                )
+                .with_label("not plain text")
+                .with_hint(
+                    "a derivation is plain text: remove the character (tabs and line breaks \
+                     are the only control characters allowed)",
+                ),
+            );
+        }
     }
 
     fn string(&mut self) {

@@ -2,14 +2,16 @@
 //! speed/accuracy sample, draw the figures, and write `index.html`,
 //! `report.json` and `figures/` into one directory.
 //!
-//! The directory is replaced atomically: everything is written into a fresh
-//! sibling directory first, and only when all of it is written is the old
-//! report swapped out. A run that fails at any point leaves the previous
-//! report as it was and says why.
+//! Where the report may be written, and how it replaces the previous one
+//! atomically, is `directory`'s business. A run that fails at any point
+//! leaves the previous report as it was and says why.
+
+mod directory;
 
 use super::bench::measure_all;
 use super::verify::load;
 use super::{progress, CliError};
+use directory::{Destination, OutputFile};
 use dtcheck::check::{check, Options};
 use dtcheck::criterion::Precision;
 use dtcheck::mutate::{mutate, MutateOptions};
@@ -18,7 +20,7 @@ use dtcheck::scene::{
     evaluate, parse_scene, render_errors, EvalOptions, Scene, SceneReport, EXAMPLES,
 };
 use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
 /// Arguments of `dtcheck report`.
@@ -50,9 +52,6 @@ pub struct ReportArgs {
     pub seed: u64,
 }
 
-/// A file to write: its path relative to the output directory, and bytes.
-type OutputFile = (PathBuf, Vec<u8>);
-
 /// What the run produced, before anything is written.
 struct Output {
     files: Vec<OutputFile>,
@@ -61,8 +60,10 @@ struct Output {
 
 /// Runs `dtcheck report`. Returns whether everything was certified.
 pub fn run(args: ReportArgs) -> Result<bool, CliError> {
+    // Refuse an unsuitable --out before spending a second on the report.
+    let destination = Destination::check(&args.out, args.templates.as_deref())?;
     let output = build(&args)?;
-    write_atomically(&args.out, &output.files)?;
+    destination.replace(&output.files)?;
     if std::io::stderr().is_terminal() || std::env::var_os("CI").is_none() {
         super::say!(
             "dtcheck: wrote {} ({} files)",
@@ -89,11 +90,7 @@ fn read_templates(dir: &Option<PathBuf>) -> Result<Templates, CliError> {
     };
     let read = |name: &str| {
         let path = dir.join(name);
-        std::fs::read_to_string(&path).map_err(|source| CliError::Io {
-            action: "read the template",
-            path,
-            source,
-        })
+        std::fs::read_to_string(&path).map_err(|source| CliError::Input { path, source })
     };
     Ok(Templates {
         index: read("index.html")?,
@@ -386,56 +383,4 @@ fn figures(
         });
     }
     Ok((refs, files))
-}
-
-/// Write `files` (paths relative to `out`) so that `out` is either the old
-/// report or the complete new one, never a mixture.
-fn write_atomically(out: &Path, files: &[(PathBuf, Vec<u8>)]) -> Result<(), CliError> {
-    let parent = match out.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let stem = out
-        .file_name()
-        .map_or_else(|| "report".into(), |n| n.to_string_lossy().into_owned());
-    let io = |action: &'static str, path: &Path| {
-        let path = path.to_path_buf();
-        move |source| CliError::Io {
-            action,
-            path,
-            source,
-        }
-    };
-    std::fs::create_dir_all(&parent).map_err(io("create the directory", &parent))?;
-    let staging = parent.join(format!(".{stem}.new-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&staging);
-    std::fs::create_dir(&staging).map_err(io("create the directory", &staging))?;
-    let written = (|| {
-        for (rel, bytes) in files {
-            let path = staging.join(rel);
-            if let Some(dir) = path.parent() {
-                std::fs::create_dir_all(dir).map_err(io("create the directory", dir))?;
-            }
-            std::fs::write(&path, bytes).map_err(io("write", &path))?;
-        }
-        let old = parent.join(format!(".{stem}.old-{}", std::process::id()));
-        if out.exists() {
-            std::fs::rename(out, &old).map_err(io("move aside", out))?;
-        }
-        if let Err(source) = std::fs::rename(&staging, out) {
-            // Put the previous report back before giving up.
-            let _ = std::fs::rename(&old, out);
-            return Err(CliError::Io {
-                action: "replace",
-                path: out.to_path_buf(),
-                source,
-            });
-        }
-        let _ = std::fs::remove_dir_all(&old);
-        Ok(())
-    })();
-    if written.is_err() {
-        let _ = std::fs::remove_dir_all(&staging);
-    }
-    written
 }
