@@ -156,6 +156,29 @@ fn a_previous_report_and_an_empty_directory_are_replaced() {
 }
 
 #[test]
+fn a_report_from_before_the_marker_is_recognised_and_replaced() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let out = dir.path().join("out");
+    assert!(report(&out, &[]).status.success());
+    std::fs::remove_file(out.join(".dtcheck-report")).expect("an older report");
+    let o = report(&out, &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_complete_report(&out);
+    assert!(debris(dir.path()).is_empty(), "{:?}", debris(dir.path()));
+    // Not when it holds anything else, or its page is not dtcheck's.
+    std::fs::remove_file(out.join(".dtcheck-report")).expect("an older report");
+    std::fs::write(out.join("todo.txt"), "mine").expect("write");
+    assert_eq!(report(&out, &[]).status.code(), Some(2));
+    std::fs::remove_file(out.join("todo.txt")).expect("remove");
+    std::fs::write(out.join("index.html"), "<html>my page</html>").expect("write");
+    assert_eq!(report(&out, &[]).status.code(), Some(2));
+    assert_eq!(
+        std::fs::read_to_string(out.join("index.html")).expect("kept"),
+        "<html>my page</html>"
+    );
+}
+
+#[test]
 fn a_previous_report_with_a_file_added_by_the_user_is_refused() {
     let dir = tempfile::tempdir().expect("a temporary directory");
     let out = dir.path().join("out");

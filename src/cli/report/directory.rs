@@ -164,6 +164,9 @@ impl Destination {
                 if is_empty(&self.path).map_err(io_error("read", &self.shown))? {
                     return Ok(Contents::Empty);
                 }
+                if adopt_unmarked_report(&self.path).map_err(io_error("read", &self.shown))? {
+                    return Ok(Contents::Report);
+                }
                 return Err(refuse(
                     &self.shown,
                     format!(
@@ -310,6 +313,55 @@ fn read_marker(dir: &Path) -> io::Result<Option<Vec<PathBuf>>> {
         .filter(|p| p.components().all(|c| matches!(c, Component::Normal(_))))
         .collect();
     Ok(Some(listed))
+}
+
+/// Reports written before the marker existed hold `index.html` made by
+/// dtcheck, `report.json` and `figures/*.svg|png`, and nothing else. Such a
+/// directory is given the marker it lacks (listing exactly what it holds),
+/// so that it is replaced like any other report; returns whether it was one.
+fn adopt_unmarked_report(dir: &Path) -> io::Result<bool> {
+    let page = match fs::read_to_string(dir.join("index.html")) {
+        Ok(page) => page,
+        Err(e)
+            if matches!(
+                e.kind(),
+                io::ErrorKind::NotFound | io::ErrorKind::InvalidData
+            ) =>
+        {
+            return Ok(false)
+        }
+        Err(e) => return Err(e),
+    };
+    if !page.contains("<meta name=\"generator\" content=\"dtcheck ") {
+        return Ok(false);
+    }
+    let mut files = Vec::new();
+    for entry in fs::read_dir(dir)? {
+        let entry = entry?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let kind = entry.file_type()?;
+        match name.as_str() {
+            "index.html" | "report.json" if kind.is_file() => files.push(PathBuf::from(name)),
+            "figures" if kind.is_dir() => {
+                for figure in fs::read_dir(entry.path())? {
+                    let figure = figure?;
+                    let path = Path::new("figures").join(figure.file_name());
+                    let is_figure = matches!(
+                        path.extension().and_then(|e| e.to_str()),
+                        Some("svg" | "png")
+                    );
+                    if !(figure.file_type()?.is_file() && is_figure) {
+                        return Ok(false);
+                    }
+                    files.push(path);
+                }
+            }
+            _ => return Ok(false),
+        }
+    }
+    let listed: Vec<OutputFile> = files.into_iter().map(|p| (p, Vec::new())).collect();
+    fs::write(dir.join(MARKER), marker_text(&listed))?;
+    Ok(true)
 }
 
 fn marker_text(files: &[OutputFile]) -> String {
