@@ -74,3 +74,73 @@ fn without_error_only_the_leading_behaviour_is_asked_for() {
     assert_eq!(l.error_required, None);
     assert_eq!(l.error_order, Some(2));
 }
+
+/// A one-step derivation `y = SIDE` with the limits given, all in `e`.
+fn with_limits(side: &str, limits_text: &str) -> Report {
+    limits(&format!(
+        "title \"limits\"\nsymbol e \"e\" sign positive dim s\nsymbol y \"y\" sign positive dim s\n\
+         step 1 \"side\" y = {side} given\n{limits_text}"
+    ))
+}
+
+#[test]
+fn a_divergent_limit_is_certified_as_a_ratio_and_says_so() {
+    // 1/e + 1 and 1/e - 1000 differ by 1001 everywhere, but their ratio
+    // tends to 1: that, and nothing more, is what is certified.
+    let r = with_limits("1/e + 1", "limit \"ratio\" rhs of 1 as e -> 0: 1/e - 1000");
+    let l = limit(&r, "ratio");
+    assert!(l.certified, "{:?}", l.reason);
+    assert!(l.statement.contains("· (1 + O(e))"), "{}", l.statement);
+    assert_eq!(l.error_measure, "|side/expected − 1|");
+    // The numbers shown are the certified measure, shrinking.
+    let last = l.convergence.last().expect("a convergence table");
+    assert!(
+        last.error.parse::<f64>().expect("a number") < 1e-2,
+        "{last:?}"
+    );
+}
+
+#[test]
+fn a_finite_limit_must_be_approached_not_only_matched_in_order() {
+    // e + 1 tends to 1, not to 2 (nor to 1 + 2e at first order).
+    let r = with_limits(
+        "e + 1",
+        "limit \"wrong value\" rhs of 1 as e -> 0: 2\n\
+         limit \"right value\" rhs of 1 as e -> 0: 1\n\
+         limit \"wrong slope\" rhs of 1 as e -> 0: 1 + 2*e error 2",
+    );
+    assert!(!limit(&r, "wrong value").certified);
+    let reason = limit(&r, "wrong value").reason.clone().unwrap_or_default();
+    assert!(reason.contains("does not tend to 0"), "{reason}");
+    let right = limit(&r, "right value");
+    assert!(right.certified, "{:?}", right.reason);
+    assert!(
+        right.statement.ends_with("= 1 + O(e)"),
+        "{}",
+        right.statement
+    );
+    assert!(!limit(&r, "wrong slope").certified);
+}
+
+#[test]
+fn limits_and_assumptions_are_checked_for_dimensions() {
+    let source = "title \"dims\"\nsymbol e \"e\" sign positive dim s\n\
+                  symbol y \"y\" sign positive dim s\n\
+                  assume \"mixed fact\" e + e^2 > 0\n\
+                  step 1 \"side\" y = e + e^2/e given\n\
+                  limit \"mixed\" rhs of 1 as e -> 0: e + e^2\n";
+    let r = limits(source);
+    let subjects: Vec<&str> = r
+        .findings
+        .iter()
+        .filter(|f| f.kind == dtcheck::check::FindingKind::Dimension)
+        .map(|f| f.subject.as_str())
+        .collect();
+    assert_eq!(
+        subjects,
+        ["assumption \"mixed fact\"", "limit \"mixed\""],
+        "{:?}",
+        r.findings
+    );
+    assert!(!r.all_certified());
+}

@@ -3,8 +3,11 @@
 //! A `limit` declaration names a side of a step, a variable, a point (0 or
 //! ∞) and the expected behaviour. Both the side and the expected expression
 //! are expanded in `t` (`t = x` at 0, `t = 1/x` at ∞) with exact coefficients
-//! ([`crate::algebra::series`]); the limit is certified when the difference
-//! starts at a higher order than the expected expression's leading term. The
+//! ([`crate::algebra::series`]). A finite expected value must be approached
+//! (side − expected → 0, faster than the expected expression's own leading
+//! term); a divergent one, and any limit at ∞, must be matched in ratio
+//! (side/expected → 1); `error N` asks the error to be O(t^N) in that
+//! measure. The printed statement says which was certified. The
 //! first terms of the side's expansion are reported, and MPFR numbers at
 //! decreasing (or increasing) values of the variable show the error shrinking
 //! at the certified rate.
@@ -144,32 +147,33 @@ pub fn check_limit(setup: &mut Setup<'_>, l: &LimitDecl, options: &Options) -> L
         return failure(l, approach, "the expected expression vanishes".into());
     };
     let v_diff = diff.valuation().unwrap_or(diff.end);
-    let error_order = match point {
-        Point::Zero => v_diff,
-        Point::Infinity => v_diff - v_expected,
+    // What a limit means: an expected expression that tends to a finite
+    // value (valuation ≥ 0 at 0) must be approached, side − expected → 0 as
+    // fast as expected's own leading term; a divergent one (and any limit at
+    // ∞) must be matched in ratio, side/expected → 1. The error order is
+    // counted in the same measure.
+    let relative = point == Point::Infinity || v_expected < 0;
+    let error_order = if relative {
+        v_diff - v_expected
+    } else {
+        v_diff
     };
     let leading = v_diff > v_expected;
     let certified = leading && required.is_none_or(|r| error_order >= r);
-    let big_o = power_text(&x, point, v_diff);
-    let statement = match point {
-        Point::Zero => format!(
-            "{} of {} = {} + O({})",
-            side_word(l.side.value),
-            l.step.value,
+    let of = format!("{} of {}", side_word(l.side.value), l.step.value);
+    let statement = if relative {
+        format!(
+            "{of} = ({}) · (1 + O({}))",
             l.expected,
-            if big_o.is_empty() {
-                "1".into()
-            } else {
-                big_o.clone()
-            }
-        ),
-        Point::Infinity => format!(
-            "{} of {} = ({}) · (1 + O({}))",
-            side_word(l.side.value),
-            l.step.value,
+            power_text(&x, point, error_order)
+        )
+    } else {
+        let big_o = power_text(&x, point, v_diff);
+        format!(
+            "{of} = {} + O({})",
             l.expected,
-            power_text(&x, point, v_diff - v_expected)
-        ),
+            if big_o.is_empty() { "1" } else { &big_o }
+        )
     };
     let expansion: Vec<SeriesTerm> = sf
         .terms
@@ -183,7 +187,30 @@ pub fn check_limit(setup: &mut Setup<'_>, l: &LimitDecl, options: &Options) -> L
             term: term_text(setup, c, &x, point, *k),
         })
         .collect();
-    let convergence = convergence(setup, l, side, &x, point, options);
+    let convergence = convergence(setup, l, side, &x, point, relative, options);
+    let reason = match (leading, certified) {
+        (false, _) if relative => Some(format!(
+            "the side and the expected expression differ at leading order: their ratio does \
+             not tend to 1 as {approach}"
+        )),
+        (false, _) => Some(format!(
+            "the side minus the expected expression does not tend to 0 faster than the \
+             expected expression's leading term as {approach}: their difference is of order {}",
+            if v_diff == 0 {
+                "1".to_string()
+            } else {
+                power_text(&x, point, v_diff)
+            }
+        )),
+        (true, false) => Some(format!(
+            "the leading behaviour agrees, but the error is only O({}) where `error {}` asks \
+             for O({}): a correction term of the expected expression is wrong",
+            power_text(&x, point, error_order),
+            required.unwrap_or_default(),
+            power_text(&x, point, required.unwrap_or_default()),
+        )),
+        (true, true) => None,
+    };
     LimitReport {
         name: l.name.value.clone(),
         of: format!("{} of {}", side_word(l.side.value), l.step.value),
@@ -192,30 +219,21 @@ pub fn check_limit(setup: &mut Setup<'_>, l: &LimitDecl, options: &Options) -> L
         certified,
         statement: if leading {
             statement
+        } else if relative {
+            format!("{of} / ({}) does not tend to 1", l.expected)
         } else {
-            format!("the expansions differ already at order {v_diff}")
+            format!("{of} − ({}) does not tend to 0 fast enough", l.expected)
         },
         expansion,
         error_order: Some(error_order),
         error_required: required,
-        error_measure: match point {
-            Point::Zero => "|side − expected|".into(),
-            Point::Infinity => "|side/expected − 1|".into(),
+        error_measure: if relative {
+            "|side/expected − 1|".into()
+        } else {
+            "|side − expected|".into()
         },
         convergence,
-        reason: match (leading, certified) {
-            (false, _) => {
-                Some("the side and the expected expression differ at leading order".into())
-            }
-            (true, false) => Some(format!(
-                "the leading behaviour agrees, but the error is only O({}) where `error {}` \
-                 asks for O({}): a correction term of the expected expression is wrong",
-                power_text(&x, point, error_order),
-                required.unwrap_or_default(),
-                power_text(&x, point, required.unwrap_or_default()),
-            )),
-            (true, true) => None,
-        },
+        reason,
     }
 }
 
@@ -227,6 +245,7 @@ fn convergence(
     side: &crate::syntax::ast::Expr,
     x: &str,
     point: Point,
+    relative: bool,
     options: &Options,
 ) -> Vec<ConvergenceRow> {
     let prec = options.precision;
@@ -262,10 +281,15 @@ fn convergence(
         let (Some(s), Some(e)) = (evaluator.value(0, &values), evaluator.value(1, &values)) else {
             continue;
         };
-        let error = match point {
-            Point::Zero => Float::with_val(prec, &s - &e).abs(),
-            Point::Infinity => (Float::with_val(prec, &s / &e) - 1u32).abs(),
+        let error = if relative {
+            (Float::with_val(prec, &s / &e) - 1u32).abs()
+        } else {
+            Float::with_val(prec, &s - &e).abs()
         };
+        // Where the expected expression vanishes the ratio is not defined.
+        if !error.is_finite() {
+            continue;
+        }
         let observed = previous.as_ref().and_then(|(pa, pe)| {
             if error.is_zero() || pe.is_zero() {
                 return None;

@@ -17,7 +17,7 @@ pub mod step;
 
 use crate::algebra::context::Consulted;
 use crate::algebra::dimension::{dimension_of, is_zero_literal, same, Dimension, Mismatch};
-use crate::syntax::ast::{Derivation, Justification, RuleKind, Step};
+use crate::syntax::ast::{Derivation, Expr, Justification, RuleKind, Step};
 use crate::syntax::span::Span;
 pub use report::*;
 use setup::{display_name, domain_words, Setup};
@@ -254,6 +254,7 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
             numeric,
         });
     }
+    findings.extend(declaration_dimensions(&setup, derivation));
     findings.extend(unstated);
     findings.extend(findings::one_way_steps(&steps));
     findings.extend(findings::unused_given(derivation));
@@ -279,6 +280,50 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
     }
 }
 
+/// Dimension findings for the `assume` facts and the limits, which are
+/// checked like steps: a fact or an expected behaviour that mixes
+/// dimensions states nothing physical.
+fn declaration_dimensions(setup: &Setup<'_>, derivation: &Derivation) -> Vec<Finding> {
+    let mut findings = Vec::new();
+    for a in &derivation.assumptions {
+        let r = &a.relation;
+        let report = relation_dimension(setup, &r.lhs, &r.rhs, None, "the two sides");
+        if let Some(message) = report.mismatch {
+            findings.push(Finding {
+                kind: FindingKind::Dimension,
+                subject: format!("assumption \"{}\"", a.name.value),
+                message,
+                steps: Vec::new(),
+            });
+        }
+    }
+    for l in &derivation.limits {
+        let Some(step) = setup.steps.get(l.step.value.as_str()) else {
+            continue;
+        };
+        let side = match l.side.value {
+            crate::syntax::ast::Side::Lhs => &step.relation.lhs,
+            crate::syntax::ast::Side::Rhs => &step.relation.rhs,
+        };
+        let report = relation_dimension(
+            setup,
+            side,
+            &l.expected,
+            None,
+            "the side and its expected behaviour",
+        );
+        if let Some(message) = report.mismatch {
+            findings.push(Finding {
+                kind: FindingKind::Dimension,
+                subject: format!("limit \"{}\"", l.name.value),
+                message,
+                steps: vec![l.step.value.clone()],
+            });
+        }
+    }
+    findings
+}
+
 fn mismatch_text(source_of: impl Fn(Span) -> String, m: &Mismatch) -> String {
     format!(
         "{}: `{}` has dimension {} but `{}` has dimension {}",
@@ -293,25 +338,49 @@ fn mismatch_text(source_of: impl Fn(Span) -> String, m: &Mismatch) -> String {
 /// The dimensional check of a step: both sides, every sum inside them, and
 /// for `add`/`subtract` the added term.
 fn dimension_report(setup: &Setup<'_>, s: &Step) -> DimensionReport {
-    let r = &s.relation;
+    let added = match &s.justification {
+        Justification::Derived { rule, .. } => match &rule.kind {
+            RuleKind::Add(x) | RuleKind::Subtract(x) => Some(x),
+            _ => None,
+        },
+        Justification::Given { .. } => None,
+    };
+    relation_dimension(
+        setup,
+        &s.relation.lhs,
+        &s.relation.rhs,
+        added,
+        "the two sides",
+    )
+}
+
+/// The dimensional check of two expressions that must agree (the sides of
+/// a relation, or a limit's side and its expected behaviour), every sum
+/// inside them, and a term added to both.
+fn relation_dimension(
+    setup: &Setup<'_>,
+    lhs: &Expr,
+    rhs: &Expr,
+    added: Option<&Expr>,
+    what: &'static str,
+) -> DimensionReport {
     // A mismatch names sub-expressions by span: print the one found there.
     let text_of = |span: Span| {
-        [&r.lhs, &r.rhs]
+        [lhs, rhs]
             .into_iter()
+            .chain(added)
             .find_map(|e| find_expr(e, span))
             .unwrap_or_else(|| format!("bytes {}..{}", span.start, span.end))
     };
-    let sides = dimension_of(&r.lhs, &setup.dims).and_then(|l| {
-        let rd = dimension_of(&r.rhs, &setup.dims)?;
-        if !is_zero_literal(&r.lhs) && !is_zero_literal(&r.rhs) {
-            same("the two sides", r.lhs.span, l, r.rhs.span, rd)?;
+    let sides = dimension_of(lhs, &setup.dims).and_then(|l| {
+        let rd = dimension_of(rhs, &setup.dims)?;
+        if !is_zero_literal(lhs) && !is_zero_literal(rhs) {
+            same(what, lhs.span, l, rhs.span, rd)?;
         }
-        let l = if is_zero_literal(&r.lhs) { rd } else { l };
-        if let Justification::Derived { rule, .. } = &s.justification {
-            if let RuleKind::Add(x) | RuleKind::Subtract(x) = &rule.kind {
-                let xd = dimension_of(x, &setup.dims)?;
-                same("the added term and the sides", x.span, xd, r.lhs.span, l)?;
-            }
+        let l = if is_zero_literal(lhs) { rd } else { l };
+        if let Some(x) = added {
+            let xd = dimension_of(x, &setup.dims)?;
+            same("the added term and the sides", x.span, xd, lhs.span, l)?;
         }
         Ok(l)
     });
