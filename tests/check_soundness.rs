@@ -54,3 +54,65 @@ fn a_file_without_steps_is_bad_input() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("declares no steps"));
 }
+
+mod counterexamples {
+    use dtcheck::check::{check, Options, Verdict};
+    use dtcheck::syntax::parse;
+
+    fn step_report(source: &str, id: &str) -> dtcheck::check::StepReport {
+        let derivation = parse(source).expect("parses");
+        let options = Options {
+            numeric: false,
+            findings: false,
+            limits: false,
+            ..Options::default()
+        };
+        check(&derivation, &options)
+            .steps
+            .into_iter()
+            .find(|s| s.id == id)
+            .expect("the step")
+    }
+
+    #[test]
+    fn a_premise_undefined_everywhere_gives_no_counterexample() {
+        // 1/(x − x) is undefined at every point: no point satisfies the
+        // premise, so none can be printed as one where "every premise holds".
+        let s = step_report(
+            "title \"t\"\nsymbol x \"x\" sign positive dim 1\nsymbol y \"y\" sign positive dim 1\n\
+             step 1 \"p\" y = 1/(x - x) given\nstep 2 \"c\" y = 3 from 1 by rearrange\n",
+            "2",
+        );
+        assert_ne!(s.verdict, Verdict::Refuted);
+        assert!(s.counterexample.is_none(), "{:?}", s.counterexample);
+    }
+
+    #[test]
+    fn a_premise_defined_only_off_a_cancelled_divisor_is_not_used_there() {
+        // y = (x − 1)/(x − 1) cancels to y = 1, but not at x = 1.
+        let s = step_report(
+            "title \"t\"\nsymbol x \"x\" sign positive integer dim 1\nsymbol y \"y\" sign positive dim 1\n\
+             step 1 \"p\" y = (x - 1)/(x - 1) given\nstep 2 \"c\" y = 2 from 1 by rearrange\n",
+            "2",
+        );
+        let c = s.counterexample.expect("refuted at a point where x ≠ 1");
+        assert!(c.values.iter().any(|(n, v)| n == "x" && v != "1"), "{c:?}");
+    }
+
+    #[test]
+    fn pi_in_an_equation_premise_does_not_stop_the_search() {
+        let s = step_report(
+            "title \"t\"\nsymbol T \"T\" sign positive dim s\nsymbol L \"L\" sign positive dim s\n\
+             symbol rho \"rho\" sign positive dim 1\n\
+             symbol pi \"pi\" sign positive dim 1 constant pi\n\
+             step a \"p\" T = 2*pi*L*sqrt(rho) given\n\
+             step b \"c\" T/pi = 3*L*sqrt(rho) from a by divide by pi\n",
+            "b",
+        );
+        assert_eq!(s.verdict, Verdict::Refuted, "{:?}", s.reason);
+        let c = s.counterexample.expect("a counterexample");
+        let names: Vec<&str> = c.values.iter().map(|(n, _)| n.as_str()).collect();
+        // Every symbol of the step, ρ (only under the root) included.
+        assert_eq!(names, ["L", "T", "pi", "rho"], "{c:?}");
+    }
+}

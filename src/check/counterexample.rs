@@ -12,9 +12,10 @@ use super::report::Counterexample;
 use super::setup::{Kind, Normal, Setup};
 use crate::algebra::context::VarKind;
 use crate::algebra::interval::{Interval, PointEvaluator};
+use crate::algebra::lower::Condition;
 use crate::algebra::poly::Var;
 use crate::algebra::sign::SignSet;
-use crate::syntax::ast::{Constant, Step};
+use crate::syntax::ast::{Constant, Justification, Step};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rug::{Integer, Rational};
@@ -100,16 +101,17 @@ fn pi_enclosure() -> Interval {
     }
 }
 
-/// For each equation premise, a variable to solve it for.
-fn solve_plan(setup: &Setup<'_>, premises: &[Normal]) -> Option<Vec<(usize, Var)>> {
+/// For each equation among `relations`, a variable to solve it for (a
+/// symbol it is linear in, not a constant, each used once).
+fn solve_plan(setup: &Setup<'_>, relations: &[Normal]) -> Option<Vec<(usize, Var)>> {
     let mut plan: Vec<(usize, Var)> = Vec::new();
-    // Definitions (premises after the first) first: they give values to the
+    // Definitions (relations after the first) first: they give values to the
     // substituted symbols that the first premise then uses.
-    let order: Vec<usize> = (1..premises.len())
-        .chain(0..premises.len().min(1))
+    let order: Vec<usize> = (1..relations.len())
+        .chain(0..relations.len().min(1))
         .collect();
     for i in order {
-        let n = &premises[i];
+        let n = &relations[i];
         if n.kind != Kind::Eq {
             continue;
         }
@@ -138,36 +140,62 @@ fn solve_plan(setup: &Setup<'_>, premises: &[Normal]) -> Option<Vec<(usize, Var)
     Some(plan)
 }
 
-/// Whether variable `v` occurs in any of the relations.
-fn mentioned(premises: &[Normal], conclusion: &Normal, v: Var) -> bool {
-    premises
-        .iter()
-        .chain(std::iter::once(conclusion))
-        .any(|n| n.d.num.contains(v) || n.d.den.contains(v))
+/// The value of `v` that solves `relation` (linear in `v`) at `point`: an
+/// exact rational, or an enclosure when the point holds enclosures (π). The
+/// solution is the exact real root; an enclosure of it is rigorous.
+fn solve_for(
+    setup: &Setup<'_>,
+    relation: &Normal,
+    v: Var,
+    point: &HashMap<Var, Interval>,
+) -> Option<Interval> {
+    let cs = relation.d.num.coefficients_in(v);
+    let mut ev = PointEvaluator::new(&setup.cx, point);
+    let c0 = ev.poly(&cs[0])?;
+    let c1 = ev.poly(&cs[1])?;
+    // v = −c0/c1, with c1 certified nonzero.
+    let inv = c1.inv()?;
+    let products = [
+        Rational::from(&c0.lo * &inv.lo),
+        Rational::from(&c0.lo * &inv.hi),
+        Rational::from(&c0.hi * &inv.lo),
+        Rational::from(&c0.hi * &inv.hi),
+    ];
+    let lo = products.iter().min()?.clone();
+    let hi = products.iter().max()?.clone();
+    Some(Interval { lo: -hi, hi: -lo })
 }
 
-/// A point where every premise holds and `conclusion` fails, if one is found.
-pub fn search(
-    setup: &mut Setup<'_>,
-    premises: &[Normal],
-    conclusion: &Normal,
-    step: &Step,
-) -> Option<Counterexample> {
-    if !setup.search_counterexamples {
-        return None;
-    }
-    let plan = solve_plan(setup, premises)?;
-    let sides = (
-        setup.lowerer().lower(&step.relation.lhs).ok(),
-        setup.lowerer().lower(&step.relation.rhs).ok(),
-    );
-    let mut rng = ChaCha8Rng::seed_from_u64(seed(&step.id.value));
+/// Whether every value of `x` lies in `signs`.
+fn decided_within(x: &Interval, signs: SignSet) -> bool {
+    x.sign()
+        .is_some_and(|s| SignSet::of_rational(&Rational::from(s)).within(signs))
+}
+
+/// A point of the symbols' domains where every relation of `relations`
+/// holds, and every `assume` fact and every condition in `conditions`
+/// (divisors nonzero, radicands nonnegative), and `accept` says yes.
+///
+/// Values are drawn from `seed`; equations are satisfied exactly by
+/// solving each for a variable it is linear in (in an order in which the
+/// coefficients are known). Every other truth is decided with exact
+/// rational intervals, π included through a rational enclosure, so the
+/// point found is a proof, not a floating-point impression.
+pub(super) fn find_point(
+    setup: &Setup<'_>,
+    relations: &[Normal],
+    conditions: &[Condition],
+    seed: u64,
+    mut accept: impl FnMut(&mut PointEvaluator<'_>) -> bool,
+) -> Option<HashMap<Var, Interval>> {
+    let plan = solve_plan(setup, relations)?;
+    let solved: Vec<Var> = plan.iter().map(|(_, v)| *v).collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
     // Declaration order, so the same seed gives the same point on every run.
     let mut symbols: Vec<Var> = setup.vars.values().copied().collect();
     symbols.sort_unstable();
     'attempt: for _ in 0..ATTEMPTS {
         let mut point: HashMap<Var, Interval> = HashMap::new();
-        let solved: Vec<Var> = plan.iter().map(|(_, v)| *v).collect();
         for &v in &symbols {
             if solved.contains(&v) {
                 continue;
@@ -183,74 +211,169 @@ pub fn search(
             };
             point.insert(v, value);
         }
-        for &(i, v) in &plan {
-            let cs = premises[i].d.num.coefficients_in(v);
-            let mut ev = PointEvaluator::new(&setup.cx, &point);
-            let (Some(c0), Some(c1)) = (ev.poly(&cs[0]), ev.poly(&cs[1])) else {
-                continue 'attempt;
-            };
-            if c0.lo != c0.hi || c1.lo != c1.hi || c1.lo == 0 {
+        // Solve in passes: an equation waits until its coefficients'
+        // symbols have values.
+        let mut pending: Vec<(usize, Var)> = plan.clone();
+        while !pending.is_empty() {
+            let before = pending.len();
+            let mut still = Vec::new();
+            for (i, v) in pending {
+                match solve_for(setup, &relations[i], v, &point) {
+                    Some(value) => {
+                        let decl = setup.decls[&v];
+                        let exact = value.lo == value.hi;
+                        if !decided_within(&value, setup.cx.symbol_sign(v))
+                            || (decl.domain.value.integer && !(exact && *value.lo.denom() == 1))
+                        {
+                            continue 'attempt;
+                        }
+                        point.insert(v, value);
+                    }
+                    None => still.push((i, v)),
+                }
+            }
+            if still.len() == before {
                 continue 'attempt;
             }
-            let value = -Rational::from(&c0.lo / &c1.lo);
-            let decl = setup.decls[&v];
-            if !SignSet::of_rational(&value).within(setup.cx.symbol_sign(v))
-                || (decl.domain.value.integer && *value.denom() != 1)
-            {
-                continue 'attempt;
-            }
-            point.insert(v, Interval::point(value));
+            pending = still;
         }
         let mut ev = PointEvaluator::new(&setup.cx, &point);
-        // The point must satisfy the `assume` facts as well as the premises.
-        for p in premises.iter().chain(setup.assumed.iter().map(|(_, n)| n)) {
-            match ev.ratfun(&p.d).and_then(|x| x.sign()) {
-                Some(s) if SignSet::of_rational(&Rational::from(s)).within(p.kind.true_signs()) => {
-                }
+        // Solved equations hold by construction; the rest must be decided.
+        let checked = relations
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| !plan.iter().any(|(j, _)| j == i))
+            .map(|(_, n)| n)
+            .chain(setup.assumed.iter().map(|(_, n)| n));
+        for n in checked {
+            match ev.ratfun(&n.d) {
+                Some(x) if decided_within(&x, n.kind.true_signs()) => {}
                 _ => continue 'attempt,
             }
         }
-        let Some(s) = ev.ratfun(&conclusion.d).and_then(|x| x.sign()) else {
-            continue;
-        };
-        if SignSet::of_rational(&Rational::from(s)).within(conclusion.kind.true_signs()) {
-            continue;
+        // A relation is only meaningful where it is defined: every divisor
+        // nonzero and every radicand nonnegative, including those a normal
+        // form cancelled.
+        for c in conditions {
+            match ev.ratfun(&c.value) {
+                Some(x) if decided_within(&x, c.requirement.signs()) => {}
+                _ => continue 'attempt,
+            }
         }
-        let side = |ev: &mut PointEvaluator<'_>, r: &Option<_>| {
-            r.as_ref().and_then(|r| ev.ratfun(r)).map_or_else(
-                || "undefined".to_string(),
-                |x| format!("{:.9e}", x.midpoint_f64()),
-            )
-        };
-        let lhs = side(&mut ev, &sides.0);
-        let rhs = side(&mut ev, &sides.1);
-        let mut values: Vec<(String, String)> = point
-            .iter()
-            .filter(|(v, _)| mentioned(premises, conclusion, **v))
-            .map(|(v, x)| {
-                let text = if x.lo == x.hi {
-                    rational_text(&x.lo)
-                } else {
-                    format!("≈{:.15}", x.midpoint_f64())
-                };
-                (setup.display(*v), text)
-            })
-            .collect();
-        values.sort();
-        return Some(Counterexample {
-            values,
-            lhs,
-            rhs,
-            explanation: if premises.is_empty() {
-                "the relation fails at this point (decided with exact rational intervals)".into()
-            } else {
-                "every premise holds at this point and the step fails (decided with exact \
-                 rational intervals)"
-                    .into()
-            },
-        });
+        // Solved values are defined only where their equation's divisors
+        // are nonzero: evaluate each solved relation once more.
+        for (i, _) in &plan {
+            if ev.ratfun(&relations[*i].d).is_none() {
+                continue 'attempt;
+            }
+        }
+        if accept(&mut ev) {
+            return Some(point);
+        }
     }
     None
+}
+
+/// The side conditions of the premises of `step` (divisors, radicands), or
+/// `None` if a premise cannot be lowered: then nothing can be claimed of
+/// "every premise" at any point.
+fn premise_conditions(setup: &mut Setup<'_>, step: &Step) -> Option<Vec<Condition>> {
+    let Justification::Derived { premises, .. } = &step.justification else {
+        return Some(Vec::new());
+    };
+    let mut conditions = Vec::new();
+    for id in premises {
+        let premise = *setup.steps.get(id.value.as_str())?;
+        let (_, cs) = setup.normal_cached(&premise.relation).ok()?;
+        conditions.extend(cs);
+    }
+    Some(conditions)
+}
+
+/// The point's values of the symbols named, as text: exact where the value
+/// is exact, else an enclosure's midpoint marked `≈`; sorted by name.
+pub(super) fn point_values(
+    setup: &Setup<'_>,
+    point: &HashMap<Var, Interval>,
+    names: &[String],
+) -> Vec<(String, String)> {
+    let mut values: Vec<(String, String)> = names
+        .iter()
+        .filter_map(|name| {
+            let v = setup.vars.get(name)?;
+            let x = point.get(v)?;
+            let text = if x.lo == x.hi {
+                rational_text(&x.lo)
+            } else {
+                format!("≈{:.15}", x.midpoint_f64())
+            };
+            Some((setup.display(*v), text))
+        })
+        .collect();
+    values.sort();
+    values
+}
+
+/// The symbols a step and its premises mention, as written (a symbol a
+/// normal form cancels, or one only under a root, is still a symbol of
+/// the step).
+fn step_symbols(setup: &Setup<'_>, step: &Step) -> Vec<String> {
+    let mut names = Vec::new();
+    step.relation.collect_symbols(&mut names);
+    if let Justification::Derived { premises, .. } = &step.justification {
+        for id in premises {
+            if let Some(premise) = setup.steps.get(id.value.as_str()) {
+                premise.relation.collect_symbols(&mut names);
+            }
+        }
+    }
+    names
+}
+
+/// A point where every premise holds and `conclusion` fails, if one is found.
+pub fn search(
+    setup: &mut Setup<'_>,
+    premises: &[Normal],
+    conclusion: &Normal,
+    step: &Step,
+) -> Option<Counterexample> {
+    if !setup.search_counterexamples {
+        return None;
+    }
+    let mut conditions = premise_conditions(setup, step)?;
+    let (_, step_conditions) = setup.normal_cached(&step.relation).ok()?;
+    conditions.extend(step_conditions);
+    let sides = (
+        setup.lowerer().lower(&step.relation.lhs).ok(),
+        setup.lowerer().lower(&step.relation.rhs).ok(),
+    );
+    let point = find_point(setup, premises, &conditions, seed(&step.id.value), |ev| {
+        ev.ratfun(&conclusion.d).is_some_and(|x| {
+            x.sign().is_some() && !decided_within(&x, conclusion.kind.true_signs())
+        })
+    })?;
+    let mut ev = PointEvaluator::new(&setup.cx, &point);
+    let side = |ev: &mut PointEvaluator<'_>, r: &Option<_>| {
+        r.as_ref().and_then(|r| ev.ratfun(r)).map_or_else(
+            || "undefined".to_string(),
+            |x| format!("{:.9e}", x.midpoint_f64()),
+        )
+    };
+    let lhs = side(&mut ev, &sides.0);
+    let rhs = side(&mut ev, &sides.1);
+    let values = point_values(setup, &point, &step_symbols(setup, step));
+    Some(Counterexample {
+        values,
+        lhs,
+        rhs,
+        explanation: if premises.is_empty() {
+            "the relation fails at this point (decided with exact rational intervals)".into()
+        } else {
+            "every premise holds at this point and the step fails (decided with exact \
+             rational intervals)"
+                .into()
+        },
+    })
 }
 
 #[cfg(test)]

@@ -163,6 +163,40 @@ pub struct Expr {
     pub span: Span,
 }
 
+impl Expr {
+    /// Adds the names of the symbols `self` mentions to `names`, each once,
+    /// in the order they first occur.
+    pub fn collect_symbols(&self, names: &mut Vec<String>) {
+        match &self.kind {
+            ExprKind::Symbol(s) => {
+                if !names.contains(s) {
+                    names.push(s.clone());
+                }
+            }
+            ExprKind::Number(_) => {}
+            ExprKind::Neg(a) | ExprKind::Pow(a, _) | ExprKind::Call(_, a) => {
+                a.collect_symbols(names)
+            }
+            ExprKind::Add(a, b)
+            | ExprKind::Sub(a, b)
+            | ExprKind::Mul(a, b)
+            | ExprKind::Div(a, b) => {
+                a.collect_symbols(names);
+                b.collect_symbols(names);
+            }
+        }
+    }
+}
+
+impl Relation {
+    /// The names of the symbols the relation mentions (see
+    /// [`Expr::collect_symbols`]).
+    pub fn collect_symbols(&self, names: &mut Vec<String>) {
+        self.lhs.collect_symbols(names);
+        self.rhs.collect_symbols(names);
+    }
+}
+
 /// The kinds of expression node.
 #[derive(Clone, Debug)]
 pub enum ExprKind {
