@@ -38,6 +38,21 @@ enum Command {
     )]
     Mutate(cli::mutate::MutateArgs),
     /// Evaluate the time-step bound (1.9) for one parameter set or a CSV file.
+    #[command(
+        after_help = "Exit status: 0 every row written, 1 an I/O failure (reading the input or \
+        writing the output), 2 bad input or usage (a bad row without --skip-invalid, an output \
+        that is the input), 3 with --skip-invalid: rows were skipped (each listed on stderr with \
+        its line, then \"skipped N of M rows\") and all the others written.\n\n\
+        CSV input: one row per line (LF or CRLF; a byte-order mark is dropped; empty lines are \
+        not rows). A field may be quoted, with \"\" for a quote inside, but cannot span lines; \
+        any other quote is an error at its line and column.\n\n\
+        Output: standard output, a FIFO or a device (--output /dev/stdout, a named pipe) is \
+        streamed row by row, so an error stops it part-way. --output FILE is all-or-nothing: \
+        the rows go to .FILE.dtcheck-tmp-PID beside FILE, which is renamed over FILE (keeping \
+        its mode) only when every row is written, and is removed on an error, SIGINT, SIGTERM \
+        or SIGHUP (after a SIGKILL, by the next run writing FILE). A symlink is followed and \
+        kept; a directory, or the input itself through any link, is refused."
+    )]
     Eval(cli::eval::EvalArgs),
     /// Time every arithmetic and measure its error against MPFR.
     Bench(cli::bench::BenchArgs),
@@ -77,6 +92,11 @@ fn main() -> ExitCode {
         // The reader of standard output went away (`dtcheck … | head`): as
         // ripgrep does, end quietly.
         Err(error) if error.is_broken_pipe() => ExitCode::SUCCESS,
+        // Not a failure: the skipped rows were listed and the others written.
+        Err(skipped @ cli::CliError::RowsSkipped { .. }) => {
+            cli::say!("{skipped}");
+            ExitCode::from(skipped.exit_code() as u8)
+        }
         Err(cli::CliError::Rendered(diagnostics)) => {
             cli::write_stderr(format_args!("{}", diagnostics.trim_end()));
             ExitCode::from(2)

@@ -179,10 +179,10 @@ fn bad_row_stops_and_writes_nothing() {
     assert!(!output.exists());
     // Not even a temporary file is left behind.
     assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1);
-    // And nothing on stdout either.
+    // On stdout, which is streamed, the rows before the bad one came out.
     let out = dtcheck(&["eval", "--input", &input]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(out.stdout.is_empty());
+    assert_eq!(stdout(&out).lines().count(), 4);
 }
 
 #[test]
@@ -201,7 +201,8 @@ fn skip_invalid_writes_the_good_rows() {
         output.to_str().unwrap(),
         "--skip-invalid",
     ]);
-    assert!(out.status.success(), "{}", stderr(&out));
+    // A distinct status says that rows were skipped.
+    assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
     let message = stderr(&out);
     assert!(
         message.contains("skipped row 4") && message.contains("`sigma`"),
@@ -211,6 +212,7 @@ fn skip_invalid_writes_the_good_rows() {
         message.contains("skipped row 5") && message.contains("`H`"),
         "{message}"
     );
+    assert!(message.contains("skipped 2 of 5 rows"), "{message}");
     let written = fs::read_to_string(&output).unwrap();
     assert_eq!(written.lines().count(), 4);
 }

@@ -6,6 +6,7 @@ pub mod bench;
 pub mod eval;
 pub mod limits;
 pub mod mutate;
+pub(crate) mod output;
 pub mod report;
 pub mod scene;
 pub mod verify;
@@ -89,15 +90,6 @@ pub enum CliError {
         /// What is wrong.
         message: String,
     },
-    /// A CSV reading or writing failure.
-    #[error("CSV error in {path}")]
-    Csv {
-        /// The file involved.
-        path: String,
-        /// The underlying error.
-        #[source]
-        source: csv::Error,
-    },
     /// An input file named on the command line cannot be read.
     #[error("cannot read {path}")]
     Input {
@@ -120,6 +112,15 @@ pub enum CliError {
     /// Diagnostics already rendered (codes, spans, hints), printed as they are.
     #[error("{0}")]
     Rendered(String),
+    /// `--skip-invalid` skipped rows (each listed as it was skipped); the
+    /// others were written. Not a failure, but a distinct exit status (3).
+    #[error("skipped {skipped} of {rows} rows")]
+    RowsSkipped {
+        /// The rows skipped.
+        skipped: u64,
+        /// The data rows of the input.
+        rows: u64,
+    },
     /// Reading or writing a file failed.
     #[error("cannot {action} {path}")]
     Io {
@@ -134,11 +135,12 @@ pub enum CliError {
 }
 
 impl CliError {
-    /// 2 for bad input or usage, 1 for anything else (I/O failures).
+    /// 2 for bad input or usage, 3 for skipped rows, 1 for anything else
+    /// (I/O failures).
     pub fn exit_code(&self) -> i32 {
         match self {
+            CliError::RowsSkipped { .. } => 3,
             CliError::Io { .. } => 1,
-            CliError::Csv { source, .. } if source.is_io_error() => 1,
             _ => 2,
         }
     }

@@ -1,17 +1,22 @@
 //! The batch mode of `dtcheck eval`: every row of a CSV file.
 //!
-//! The batch streams: rows are read, evaluated and written one at a
-//! time, so memory does not grow with the file. Output goes to a temporary
-//! file next to the destination (or in the temporary directory for stdout)
-//! that is renamed or copied only once every row has succeeded, so a bad
-//! row leaves nothing behind.
+//! The batch streams: rows are read, evaluated and written one at a time,
+//! so memory does not grow with the file. Where they go is decided by
+//! [`crate::cli::output`]: standard output, a FIFO or a device receive each
+//! row as it is evaluated (a bad row then stops the stream part-way), a
+//! file is replaced only once every row has been written (all-or-nothing).
+//! How the input is read, and so how its rows are counted, is `records`.
+//!
+//! Every data row is either written or skipped: rows out + rows skipped =
+//! rows in, the non-empty lines after the header.
 
-use super::staged::Staged;
+use super::records::{Failure, Malformed, Next, Records};
+use crate::cli::output::{Output, Plan};
 use crate::cli::{progress, say, CliError};
 use dtcheck::criterion::{Arithmetic, Evaluator, ParamError, ParamName, Params, RawParams, Value};
-use std::fs::{self, File};
-use std::io::{self, BufWriter};
-use std::path::{Path, PathBuf};
+use std::fs::File;
+use std::io;
+use std::path::Path;
 
 /// Where each parameter sits among the input columns.
 fn locate_columns(headers: &csv::StringRecord, path: &str) -> Result<[usize; 8], CliError> {
@@ -85,127 +90,120 @@ pub(super) fn run_batch(
     skip_invalid: bool,
 ) -> Result<(), CliError> {
     let input_name = input.display().to_string();
-    let csv_error = |path: &str| {
-        let path = path.to_string();
-        move |source| CliError::Csv { path, source }
-    };
-    let file = File::open(input).map_err(|source| CliError::Io {
+    let read_error = |source| CliError::Io {
         action: "read",
         path: input.to_path_buf(),
         source,
-    })?;
-    let size = file.metadata().map(|m| m.len()).unwrap_or(0);
-    let mut reader = csv::ReaderBuilder::new()
-        .flexible(false)
-        .from_reader(io::BufReader::new(file));
-    let headers = reader.headers().map_err(csv_error(&input_name))?.clone();
+    };
+    let file = File::open(input).map_err(read_error)?;
+    let input_meta = file.metadata().map_err(read_error)?;
+    let plan = Plan::new(output, &[(input, &input_meta)])?;
+    let located = |bad: Malformed| CliError::Located {
+        location: format!("{input_name}:{}:{}", bad.line, bad.column),
+        message: bad.message,
+        hint: None,
+    };
+
+    let mut records = Records::new(file);
+    let mut record = csv::StringRecord::new();
+    let mut headers = match records.next(&mut record, &mut || Ok(())) {
+        Ok(Next::Record { .. }) => record.clone(),
+        Ok(Next::Malformed(bad)) => return Err(located(bad)),
+        Ok(Next::End) => {
+            return Err(CliError::BadInput {
+                path: input_name,
+                message: "is empty; its first line must be a header naming the columns \
+                          A,B,C,H,sigma,nu,eta,rho"
+                    .to_string(),
+            })
+        }
+        Err(Failure::Read(source) | Failure::BeforeWait(source)) => return Err(read_error(source)),
+    };
     let columns = locate_columns(&headers, &input_name)?;
 
-    let (stage_dir, stem) = match output {
-        Some(out) => (
-            out.parent()
-                .filter(|p| !p.as_os_str().is_empty())
-                .map(Path::to_path_buf)
-                .unwrap_or_else(|| PathBuf::from(".")),
-            out.file_name()
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_else(|| "dtcheck-output".to_string()),
-        ),
-        None => (std::env::temp_dir(), "dtcheck-stdout".to_string()),
+    let output = plan.open()?;
+    let output_name = output.name().to_path_buf();
+    let streamed = output.is_streamed();
+    let write_error = |source| CliError::Io {
+        action: "write",
+        path: output_name.clone(),
+        source,
     };
-    let (staged, staged_file) = Staged::create(&stage_dir, &stem)?;
-    let staged_name = staged.path.display().to_string();
-    let mut writer = csv::Writer::from_writer(BufWriter::new(staged_file));
-    let mut out_headers = headers.clone();
-    out_headers.push_field("dt");
-    writer
-        .write_record(&out_headers)
-        .map_err(csv_error(&staged_name))?;
+    let csv_write_error = |e: csv::Error| match e.into_kind() {
+        csv::ErrorKind::Io(source) => write_error(source),
+        other => write_error(io::Error::other(format!("{other:?}"))),
+    };
+    let mut writer = csv::WriterBuilder::new()
+        .buffer_capacity(1 << 16)
+        .from_writer(output);
+    headers.push_field("dt");
+    writer.write_record(&headers).map_err(csv_write_error)?;
 
-    let bar = progress(size, "evaluating");
+    let bar = progress(input_meta.len(), "evaluating");
     let mut evaluator = Evaluator::new(arith);
-    let mut record = csv::StringRecord::new();
-    let mut row: u64 = 0;
+    let mut rows: u64 = 0;
     let mut skipped: u64 = 0;
-    while reader
-        .read_record(&mut record)
-        .map_err(csv_error(&input_name))?
-    {
-        row += 1;
-        let line = record.position().map(|p| p.line()).unwrap_or(0);
+    loop {
+        // A streamed output shows every row evaluated so far before the
+        // batch waits for more input.
+        let mut flush = || if streamed { writer.flush() } else { Ok(()) };
+        let next = match records.next(&mut record, &mut flush) {
+            Ok(next) => next,
+            Err(Failure::Read(source)) => return Err(read_error(source)),
+            Err(Failure::BeforeWait(source)) => return Err(write_error(source)),
+        };
+        let line = match next {
+            Next::End => break,
+            Next::Record { line } => line,
+            Next::Malformed(bad) => {
+                rows += 1;
+                if !skip_invalid {
+                    bar.finish_and_clear();
+                    return Err(located(bad));
+                }
+                skipped += 1;
+                say!(
+                    "skipped row {rows} (line {}, column {}): {}",
+                    bad.line,
+                    bad.column,
+                    bad.message
+                );
+                continue;
+            }
+        };
+        rows += 1;
         match row_params(&record, &columns) {
             Ok(params) => {
                 let dt = dt_text(evaluator.dt(&params));
                 record.push_field(&dt);
-                writer
-                    .write_record(&record)
-                    .map_err(csv_error(&staged_name))?;
+                writer.write_record(&record).map_err(csv_write_error)?;
             }
             Err((column, message)) if skip_invalid => {
                 skipped += 1;
-                say!("skipped row {row} (line {line}), column `{column}`: {message}");
+                say!("skipped row {rows} (line {line}), column `{column}`: {message}");
             }
             Err((column, message)) => {
                 bar.finish_and_clear();
                 return Err(CliError::BadRow {
                     path: input_name,
-                    row,
+                    row: rows,
                     line,
                     column,
                     message,
                 });
             }
         }
-        if row.is_multiple_of(4096) {
-            bar.set_position(record.position().map(|p| p.byte()).unwrap_or(0));
+        if rows.is_multiple_of(4096) {
+            bar.set_position(records.bytes_read());
         }
     }
     bar.finish_and_clear();
-    let file = writer
+    let output: Output = writer
         .into_inner()
-        .map_err(|e| CliError::Io {
-            action: "write",
-            path: staged.path.clone(),
-            source: io::Error::other(e.to_string()),
-        })?
-        .into_inner()
-        .map_err(|e| CliError::Io {
-            action: "write",
-            path: staged.path.clone(),
-            source: e.into_error(),
-        })?;
-    file.sync_all().map_err(|source| CliError::Io {
-        action: "write",
-        path: staged.path.clone(),
-        source,
-    })?;
-    drop(file);
-    match output {
-        Some(out) => {
-            fs::rename(&staged.path, out).map_err(|source| CliError::Io {
-                action: "rename the result to",
-                path: out.to_path_buf(),
-                source,
-            })?;
-            staged.commit();
-        }
-        None => {
-            let mut staged_reader = File::open(&staged.path).map_err(|source| CliError::Io {
-                action: "read",
-                path: staged.path.clone(),
-                source,
-            })?;
-            io::copy(&mut staged_reader, &mut io::stdout().lock()).map_err(|source| {
-                CliError::Io {
-                    action: "write",
-                    path: PathBuf::from("<stdout>"),
-                    source,
-                }
-            })?;
-        }
-    }
+        .map_err(|e| write_error(e.into_error()))?;
+    output.finish()?;
     if skipped > 0 {
-        say!("skipped {skipped} of {row} rows");
+        return Err(CliError::RowsSkipped { skipped, rows });
     }
     Ok(())
 }

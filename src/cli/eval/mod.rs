@@ -1,9 +1,9 @@
 //! `dtcheck eval`: the bound for one parameter set given as `NAME=VALUE`
-//! words (this file), or for every row of a CSV file (`batch`); `staged`
-//! holds the temporary output file the batch writes into.
+//! words (this file), or for every row of a CSV file (`batch`, which reads
+//! it with `records`).
 
 mod batch;
-mod staged;
+mod records;
 
 use super::{stdout_is_terminal, CliError, Format};
 use dtcheck::criterion::{Arithmetic, Bound, Evaluator, ParamName, Params, RawParams, Regime};
@@ -25,10 +25,14 @@ pub struct EvalArgs {
     /// Evaluate every row of this CSV file (header names the columns).
     #[arg(long, conflicts_with = "params")]
     pub input: Option<PathBuf>,
-    /// Where to write the CSV result (default: standard output).
+    /// Where to write the CSV result (default: standard output, streamed row
+    /// by row). A file is replaced only once every row is written; a FIFO or
+    /// a device is written through; a symlink is followed; the input is refused.
     #[arg(long, requires = "input")]
     pub output: Option<PathBuf>,
-    /// Write the good rows and list the bad ones on stderr instead of stopping.
+    /// Write the good rows and list the bad ones (bad values, malformed
+    /// quoting, short, long, blank and non-UTF-8 rows) on stderr instead of
+    /// stopping; exit status 3 if any row was skipped.
     #[arg(long, requires = "input")]
     pub skip_invalid: bool,
 }
