@@ -476,16 +476,46 @@ fn start_a_run_that_waits_for_input(dir: &Path) -> (Child, fs::File, String) {
     (child, writer, temporary)
 }
 
+/// Whether this process ignores `signal` (its children then do too, and
+/// dtcheck keeps an ignored signal ignored), from /proc/self/status.
+fn ignored_here(signal: u32) -> bool {
+    let status = fs::read_to_string("/proc/self/status").unwrap_or_default();
+    status
+        .lines()
+        .find_map(|line| line.strip_prefix("SigIgn:"))
+        .and_then(|mask| u64::from_str_radix(mask.trim(), 16).ok())
+        .is_some_and(|mask| mask & (1 << (signal - 1)) != 0)
+}
+
+/// Waits for `child` to end, killing it (and failing) after 20 s.
+fn wait_bounded(child: &mut Child) -> std::process::ExitStatus {
+    let start = Instant::now();
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            return status;
+        }
+        if start.elapsed() > Duration::from_secs(20) {
+            let _ = child.kill();
+            panic!("the run did not end");
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
 #[test]
 fn an_interrupted_run_removes_its_temporary_file_and_keeps_the_old_output() {
     use std::os::unix::process::ExitStatusExt;
     for (signal, number) in [("-TERM", 15), ("-INT", 2), ("-HUP", 1)] {
+        if ignored_here(number as u32) {
+            eprintln!("{signal} not tried: this test runs with it ignored");
+            continue;
+        }
         let dir = tempfile::tempdir().unwrap();
         fs::write(dir.path().join("out.csv"), "previous\n").unwrap();
         let (mut child, writer, temporary) = start_a_run_that_waits_for_input(dir.path());
         assert!(temporary.contains("dtcheck-tmp"), "{temporary}");
         kill(&child, signal);
-        let status = child.wait().unwrap();
+        let status = wait_bounded(&mut child);
         drop(writer);
         assert_eq!(status.signal(), Some(number), "{signal}: {status:?}");
         assert_eq!(names(dir.path()), ["in.fifo", "out.csv"], "{signal}");
@@ -502,7 +532,7 @@ fn a_killed_runs_temporary_file_is_reclaimed_by_the_next_run() {
     let dir = tempfile::tempdir().unwrap();
     let (mut child, writer, temporary) = start_a_run_that_waits_for_input(dir.path());
     kill(&child, "-KILL");
-    let status = child.wait().unwrap();
+    let status = wait_bounded(&mut child);
     drop(writer);
     assert_eq!(status.signal(), Some(9));
     // SIGKILL cannot be caught: the file stays until the next run.
