@@ -116,3 +116,121 @@ mod counterexamples {
         assert_eq!(names, ["L", "T", "pi", "rho"], "{c:?}");
     }
 }
+
+mod inputs {
+    use dtcheck::check::{check, FindingKind, InputsStatus, Options, Report};
+    use dtcheck::syntax::parse;
+
+    fn report(source: &str) -> Report {
+        let options = Options {
+            numeric: false,
+            findings: false,
+            limits: false,
+            ..Options::default()
+        };
+        check(&parse(source).expect("parses"), &options)
+    }
+
+    const HEAD: &str = "title \"t\"\nsymbol lambda \"rate\" sign positive dim s^-1\n\
+                        symbol tau \"time\" sign positive dim s\nsymbol h \"step\" sign positive dim s\n";
+
+    #[test]
+    fn givens_that_contradict_the_declared_signs_are_a_finding_not_a_certificate() {
+        // λ > 0 and λ = −1/τ with τ > 0 cannot both hold; the derived
+        // h ≤ −2τ is then "certified" from nothing.
+        let r = report(&format!(
+            "{HEAD}step 1.3 \"rate\" lambda = -1/tau given\n\
+             step 2 \"bound\" h*lambda <= 2 given\n\
+             step 3 \"h\" h <= 2/lambda from 2 by divide by lambda\n"
+        ));
+        assert_eq!(r.inputs.status, InputsStatus::Inconsistent);
+        assert!(
+            r.inputs.explanation.contains("1.3"),
+            "{}",
+            r.inputs.explanation
+        );
+        assert!(
+            r.inputs.explanation.contains("lambda > 0"),
+            "{}",
+            r.inputs.explanation
+        );
+        assert!(r.findings.iter().any(|f| f.kind == FindingKind::Inputs));
+        assert!(!r.all_certified());
+    }
+
+    #[test]
+    fn an_assumption_that_contradicts_a_sign_is_found() {
+        let r = report(&format!(
+            "{HEAD}assume \"negative time\" tau < 0\nstep 1 \"s\" h = 2*tau given\n\
+             step 2 \"t\" h/2 = tau from 1 by divide by 2\n"
+        ));
+        assert_eq!(
+            r.inputs.status,
+            InputsStatus::Inconsistent,
+            "{:?}",
+            r.inputs
+        );
+        assert!(r.inputs.explanation.contains("negative time"));
+        assert!(!r.all_certified());
+    }
+
+    #[test]
+    fn a_given_undefined_everywhere_is_inconsistent() {
+        let r = report(&format!(
+            "{HEAD}step 1 \"s\" h = 1/(tau - tau) given\nstep 2 \"t\" 2*h = 2/(tau - tau) from 1 by multiply by 2\n"
+        ));
+        assert_eq!(
+            r.inputs.status,
+            InputsStatus::Inconsistent,
+            "{:?}",
+            r.inputs
+        );
+        assert!(r.inputs.explanation.contains("undefined"));
+    }
+
+    #[test]
+    fn consistent_inputs_come_with_a_witness_that_satisfies_them() {
+        let r = report(&format!(
+            "{HEAD}step 1 \"rate\" lambda = 1/tau given\nstep 2 \"bound\" h*lambda <= 2 given\n\
+             step 3 \"h\" h <= 2/lambda from 2 by divide by lambda\n"
+        ));
+        assert_eq!(r.inputs.status, InputsStatus::Consistent);
+        let value = |name: &str| -> f64 {
+            let text = &r
+                .inputs
+                .witness
+                .iter()
+                .find(|(n, _)| n == name)
+                .expect(name)
+                .1;
+            match text.split_once('/') {
+                Some((p, q)) => p.parse::<f64>().expect("p") / q.parse::<f64>().expect("q"),
+                None => text.parse().expect("a number"),
+            }
+        };
+        let (lambda, tau, h) = (value("lambda"), value("tau"), value("h"));
+        assert!(lambda > 0.0 && tau > 0.0 && h > 0.0);
+        assert!((lambda * tau - 1.0).abs() < 1e-12 && h * lambda <= 2.0);
+        assert!(r.all_certified());
+    }
+
+    #[test]
+    fn inputs_neither_satisfied_nor_refuted_are_said_to_be_not_shown_consistent() {
+        // x² = 2 holds only at an irrational x: no rational point is found,
+        // and no sign argument refutes it. That is said, not passed over.
+        let r = report(
+            "title \"t\"\nsymbol x \"x\" sign positive dim 1\nsymbol y \"y\" sign positive dim 1\n\
+             step 1 \"s\" x^2 = 2 given\nstep 2 \"t\" 2*x^2 = 4 from 1 by multiply by 2\n",
+        );
+        assert_eq!(r.inputs.status, InputsStatus::NotShown, "{:?}", r.inputs);
+        assert!(r.findings.iter().any(|f| f.kind == FindingKind::Inputs));
+        assert!(!r.all_certified());
+    }
+
+    #[test]
+    fn the_notes_inputs_are_consistent() {
+        let r = report(include_str!("../derivation/surface-tension.deriv"));
+        assert_eq!(r.inputs.status, InputsStatus::Consistent, "{:?}", r.inputs);
+        assert_eq!(r.inputs.inputs, ["1.1", "1.2", "1.3", "1.6"]);
+    }
+}

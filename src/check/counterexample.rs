@@ -101,9 +101,10 @@ fn pi_enclosure() -> Interval {
     }
 }
 
-/// For each equation among `relations`, a variable to solve it for (a
-/// symbol it is linear in, not a constant, each used once).
-fn solve_plan(setup: &Setup<'_>, relations: &[Normal]) -> Option<Vec<(usize, Var)>> {
+/// For the equations among `relations`, a variable to solve each for (a
+/// symbol it is linear in, not a constant, each used once), where there
+/// is one.
+fn solve_plan(setup: &Setup<'_>, relations: &[Normal]) -> Vec<(usize, Var)> {
     let mut plan: Vec<(usize, Var)> = Vec::new();
     // Definitions (relations after the first) first: they give values to the
     // substituted symbols that the first premise then uses.
@@ -135,9 +136,14 @@ fn solve_plan(setup: &Setup<'_>, relations: &[Normal]) -> Option<Vec<(usize, Var
                 setup.cx.symbol_sign(*v) != SignSet::ALL,
             )
         });
-        plan.push((i, *candidates.first()?));
+        // An equation with no symbol to solve for (an identity such as
+        // x = x, or one non-linear in every symbol) is left to be checked
+        // exactly at each point drawn.
+        if let Some(&v) = candidates.first() {
+            plan.push((i, v));
+        }
     }
-    Some(plan)
+    plan
 }
 
 /// The value of `v` that solves `relation` (linear in `v`) at `point`: an
@@ -188,7 +194,7 @@ pub(super) fn find_point(
     seed: u64,
     mut accept: impl FnMut(&mut PointEvaluator<'_>) -> bool,
 ) -> Option<HashMap<Var, Interval>> {
-    let plan = solve_plan(setup, relations)?;
+    let plan = solve_plan(setup, relations);
     let solved: Vec<Var> = plan.iter().map(|(_, v)| *v).collect();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     // Declaration order, so the same seed gives the same point on every run.

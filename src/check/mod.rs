@@ -7,6 +7,7 @@
 //! and the declared limits ([`limits`]). Nothing here knows the note: the
 //! same code certifies any derivation written in the format.
 
+mod consistency;
 pub mod counterexample;
 pub mod findings;
 pub mod limits;
@@ -131,7 +132,7 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
     };
     let (send, receive) = mpsc::channel::<Setup<'_>>();
     let receive = Mutex::new(receive);
-    let (limits, mut results) = std::thread::scope(|scope| {
+    let (limits, mut results, (inputs, inputs_finding)) = std::thread::scope(|scope| {
         let handles: Vec<_> = (0..helpers)
             .map(|h| {
                 let (receive, outcomes_cell, run) = (&receive, &outcomes_cell, &run);
@@ -171,6 +172,8 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
             // A helper that has gone has nothing left to receive.
             let _ = send.send(setup.clone());
         }
+        // Cheap once the verdicts have lowered every relation.
+        let inputs = consistency::check_inputs(&mut setup);
         let mut own = setup.clone();
         let mut results = run(&mut own, outcomes);
         let mut limits = Vec::new();
@@ -179,7 +182,7 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
             limits.extend(l);
             results.extend(done);
         }
-        (limits, results)
+        (limits, results, inputs)
     });
     results.sort_by_key(|(i, _)| *i);
     let (outcomes, _) = outcomes_cell.into_inner().unwrap_or_default();
@@ -254,6 +257,7 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
             numeric,
         });
     }
+    findings.extend(inputs_finding);
     findings.extend(declaration_dimensions(&setup, derivation));
     findings.extend(unstated);
     findings.extend(findings::one_way_steps(&steps));
@@ -277,6 +281,7 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
         steps,
         findings,
         limits,
+        inputs,
     }
 }
 

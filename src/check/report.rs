@@ -159,6 +159,35 @@ pub enum FindingKind {
     Unused,
     /// The exact and numeric layers disagree: a bug in the checker.
     Internal,
+    /// The given steps and `assume` facts were not shown to hold together
+    /// (inconsistent, or no witness found): the derived steps may be vacuous.
+    Inputs,
+}
+
+/// Whether the inputs of a derivation can hold together.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InputsStatus {
+    /// A point of the declared domains satisfies every input.
+    Consistent,
+    /// Certified: no admissible point satisfies them all.
+    Inconsistent,
+    /// Neither a witness nor a contradiction was found.
+    NotShown,
+}
+
+/// The consistency of the inputs: the given steps and `assume` facts.
+#[derive(Clone, Debug, Serialize)]
+pub struct InputsReport {
+    /// The verdict.
+    pub status: InputsStatus,
+    /// The inputs considered: step ids and assumption names.
+    pub inputs: Vec<String>,
+    /// For a consistent set, a point where every input holds (exact values,
+    /// `≈` for enclosures), symbol by symbol.
+    pub witness: Vec<(String, String)>,
+    /// How it was decided, or why it could not be.
+    pub explanation: String,
 }
 
 /// Something a careful reader should know about the derivation.
@@ -256,6 +285,8 @@ pub struct Report {
     pub findings: Vec<Finding>,
     /// Limits.
     pub limits: Vec<LimitReport>,
+    /// Whether the inputs can hold together.
+    pub inputs: InputsReport,
 }
 
 impl Report {
@@ -273,6 +304,6 @@ impl Report {
             && self
                 .findings
                 .iter()
-                .all(|f| f.kind != FindingKind::Dimension)
+                .all(|f| !matches!(f.kind, FindingKind::Dimension | FindingKind::Inputs))
     }
 }

@@ -5,7 +5,7 @@
 //! Colour is optional and only ever added around words, so the plain output
 //! is the same text.
 
-use crate::check::{FindingKind, Report, StepReport, Verdict};
+use crate::check::{FindingKind, InputsReport, InputsStatus, Report, StepReport, Verdict};
 use std::fmt::Write;
 
 struct Style {
@@ -137,6 +137,29 @@ fn step_block(out: &mut String, st: &Style, s: &StepReport) {
     );
 }
 
+/// One line on whether the inputs hold together, with the witness point.
+fn inputs_block(out: &mut String, st: &Style, inputs: &InputsReport) {
+    let head = match inputs.status {
+        InputsStatus::Consistent => st.paint("32", "inputs consistent"),
+        InputsStatus::Inconsistent => st.paint("31;1", "INPUTS INCONSISTENT"),
+        InputsStatus::NotShown => st.paint("33;1", "inputs not shown consistent"),
+    };
+    if inputs.witness.is_empty() {
+        let _ = writeln!(out, "\n{head}: {}", inputs.explanation);
+        return;
+    }
+    let point: Vec<String> = inputs
+        .witness
+        .iter()
+        .map(|(name, value)| format!("{name} = {value}"))
+        .collect();
+    let _ = writeln!(
+        out,
+        "\n{head}: every given step and assumption holds at {}",
+        point.join(", ")
+    );
+}
+
 /// The whole report as text.
 pub fn render_report(report: &Report, color: bool) -> String {
     let st = Style { color };
@@ -153,6 +176,7 @@ pub fn render_report(report: &Report, color: bool) -> String {
     for s in &report.steps {
         step_block(&mut out, &st, s);
     }
+    inputs_block(&mut out, &st, &report.inputs);
     if !report.findings.is_empty() {
         let _ = writeln!(out, "\n{}", st.paint("1", "Findings"));
         for f in &report.findings {
@@ -162,6 +186,7 @@ pub fn render_report(report: &Report, color: bool) -> String {
                 FindingKind::OneWay => "one-way step",
                 FindingKind::Unused => "unused",
                 FindingKind::Internal => "INTERNAL ERROR",
+                FindingKind::Inputs => "inputs",
             };
             let _ = writeln!(
                 out,
@@ -214,7 +239,12 @@ pub fn render_report(report: &Report, color: bool) -> String {
             }
         }
     }
-    let closing = if report.all_certified() {
+    let closing = if report.inputs.status == InputsStatus::Inconsistent {
+        st.paint(
+            "31;1",
+            "the inputs are inconsistent: whatever is derived from them is vacuous",
+        )
+    } else if report.all_certified() {
         st.paint("32;1", "every derived step is certified")
     } else if report.limits.iter().any(|l| !l.certified)
         && report
