@@ -7,6 +7,8 @@
 //! non-negative, which lets interval arithmetic implement each operation
 //! with a fixed choice of endpoints.
 
+use super::typed::Mantissa;
+
 /// A number type the bound can be evaluated in.
 pub trait Arith: Clone {
     /// What is needed to create a value (a precision for MPFR, nothing for
@@ -22,6 +24,14 @@ pub trait Arith: Clone {
     fn zero(precision: Self::Precision) -> Self;
     /// Sets `self` to the binary64 number `x` (rounded if the type is narrower).
     fn set_f64(&mut self, x: f64);
+    /// Sets `self` to the mantissa m ∈ [1, 2) of a typed input, read at the
+    /// type's own precision: rounded to nearest (an interval encloses it).
+    /// The default rounds m to binary64 first, which is all a type of
+    /// binary64 precision or less can do.
+    #[inline(always)]
+    fn set_mantissa(&mut self, m: &Mantissa) {
+        self.set_f64(m.to_f64());
+    }
     /// Copies `other` into `self` without allocating.
     fn set(&mut self, other: &Self);
     /// `self ← self · x`.

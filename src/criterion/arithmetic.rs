@@ -9,6 +9,8 @@ use super::dd::DoubleDouble;
 use super::mpfr::{Interval, Mpfr, Precision, PrecisionError};
 use super::native::{Naive, Scaled};
 use super::params::Params;
+use super::point::Point;
+use super::range::{EvalError, RangeError};
 use rug::Float;
 use std::fmt;
 use std::str::FromStr;
@@ -142,6 +144,40 @@ impl Value {
 }
 
 impl Value {
+    /// Whether the value is NaN (an interval: either end).
+    pub fn is_nan(&self) -> bool {
+        match self {
+            Value::F32(x) => x.is_nan(),
+            Value::F64(x) => x.is_nan(),
+            Value::DoubleDouble(x) => x.hi.is_nan(),
+            Value::Mpfr(x) => x.as_float().is_nan(),
+            Value::Interval(x) => x.floats().0.is_nan() || x.floats().1.is_nan(),
+        }
+    }
+
+    /// Whether the value is finite (an interval: its upper end).
+    pub fn is_finite(&self) -> bool {
+        match self {
+            Value::F32(x) => x.is_finite(),
+            Value::F64(x) => x.is_finite(),
+            Value::DoubleDouble(x) => x.hi.is_finite(),
+            Value::Mpfr(x) => x.as_float().is_finite(),
+            Value::Interval(x) => x.floats().1.is_finite(),
+        }
+    }
+
+    /// Whether the value is zero (an interval: its upper end, so that
+    /// the whole enclosure is zero).
+    pub fn is_zero(&self) -> bool {
+        match self {
+            Value::F32(x) => *x == 0.0,
+            Value::F64(x) => *x == 0.0,
+            Value::DoubleDouble(x) => x.hi == 0.0,
+            Value::Mpfr(x) => x.as_float().is_zero(),
+            Value::Interval(x) => x.floats().1.is_zero(),
+        }
+    }
+
     /// The value as an MPFR number of the given precision (the midpoint of
     /// an interval), exact whenever the precision suffices.
     pub fn to_mpfr(&self, precision: Precision) -> Mpfr {
@@ -169,9 +205,8 @@ impl fmt::Display for Value {
                 if x.lo == 0.0 || !x.hi.is_finite() {
                     f.write_str(&shortest_f64(x.hi))
                 } else {
-                    // 34 digits identify a 107-bit significand.
                     let sum = Float::with_val(2200, x.hi) + x.lo;
-                    let s = sum.to_string_radix(10, Some(34));
+                    let s = sum.to_string_radix(10, Some(dd_right_digits(x.hi)));
                     f.write_str(&s)
                 }
             }
@@ -179,6 +214,24 @@ impl fmt::Display for Value {
             Value::Interval(x) => fmt::Display::fmt(x, f),
         }
     }
+}
+
+/// The significant decimal digits of a double-double Δt with high word
+/// `hi` that are right: rounded to that many digits, it is within one unit
+/// of the last digit of the exact bound.
+///
+/// Two things limit them. The evaluation is within 2⁻⁹⁶ relative of the
+/// exact bound (the bound `correct` and the scene's choice rely on). And
+/// the value is a sum of two binary64 numbers, both multiples of 2⁻¹⁰⁷⁴:
+/// with hi ∈ [2ᵉ, 2ᵉ⁺¹), rounding the low word into the subnormals (from
+/// e < −969 on) costs up to 2⁻¹⁰⁷⁵ absolute, 2^−(e+1075) relative. With ε
+/// the sum of the two, rounding to d digits errs by at most half a unit of
+/// the last digit plus ε, which stays within a unit as long as
+/// ε ≤ ½·10⁻ᵈ: d = ⌊log₁₀(½/ε)⌋, 28 for a normal result, 22 at 2⁻¹⁰⁰⁰.
+pub fn dd_right_digits(hi: f64) -> usize {
+    let e = super::arith::split_f64(hi.abs()).1;
+    let epsilon = 2f64.powi(-96) + 2f64.powi(-((e + 1075).clamp(0, 1000) as i32));
+    ((0.5 / epsilon).log10().floor() as usize).max(1)
 }
 
 /// Evaluates the bound repeatedly in one arithmetic, reusing its storage.
@@ -238,6 +291,49 @@ impl Evaluator {
             Kind::Mpfr(ws) => ws.bound(params).map(Value::Mpfr),
             Kind::Interval(ws) => ws.bound(params).map(Value::Interval),
         }
+    }
+
+    /// Δt with b, c and Z at `point`, refusing a Δt this arithmetic
+    /// cannot represent ([`RangeError`]). A typed point is read as the
+    /// arithmetic reads inputs ([`Point::from_typed`]).
+    pub fn bound_at(&mut self, point: &Point) -> Result<Bound<Value>, EvalError> {
+        let bound = match point {
+            Point::Binary64(p) => self.bound(p),
+            Point::Typed(t) => match &mut self.kind {
+                Kind::DoubleDouble(ws) => ws.bound_typed(t).map(Value::DoubleDouble),
+                Kind::Mpfr(ws) => ws.bound_typed(t).map(Value::Mpfr),
+                Kind::Interval(ws) => ws.bound_typed(t).map(Value::Interval),
+                _ => {
+                    let point = Point::from_typed(self.arithmetic, (**t).clone())?;
+                    return self.bound_at(&point);
+                }
+            },
+        };
+        if let Bound::Limited(limit) = &bound {
+            RangeError::check(self.arithmetic, &limit.dt)?;
+        }
+        Ok(bound)
+    }
+
+    /// Δt only at `point` (`None` when there is no limit), refusing a Δt
+    /// this arithmetic cannot represent.
+    pub fn dt_at(&mut self, point: &Point) -> Result<Option<Value>, EvalError> {
+        let dt = match point {
+            Point::Binary64(p) => self.dt(p),
+            Point::Typed(t) => match &mut self.kind {
+                Kind::DoubleDouble(ws) => ws.dt_typed(t).map(Value::DoubleDouble),
+                Kind::Mpfr(ws) => ws.dt_typed(t).map(Value::Mpfr),
+                Kind::Interval(ws) => ws.dt_typed(t).map(Value::Interval),
+                _ => {
+                    let point = Point::from_typed(self.arithmetic, (**t).clone())?;
+                    return self.dt_at(&point);
+                }
+            },
+        };
+        if let Some(dt) = &dt {
+            RangeError::check(self.arithmetic, dt)?;
+        }
+        Ok(dt)
     }
 
     /// Δt only, or `None` when there is no limit.

@@ -13,9 +13,31 @@
 //! underflow or overflow is the final, correctly placed one of Δt itself.
 //! Without exponent tracking the same code is the note's formula as written,
 //! evaluated left to right: ½·(ABCηH/(σν)) + √((½·ABCηH/(σν))² + ABρH³/(σν)).
+//!
+//! The inputs are binary64 [`Params`], or [`TypedParams`] whose exact
+//! mantissas each arithmetic reads at its own precision
+//! ([`Arith::set_mantissa`]) with the exponents as integers, so a typed
+//! `1e-400` is as good an input as any other.
 
 use super::arith::{split_f64, Arith};
-use super::params::Params;
+use super::params::{ParamName, Params};
+use super::typed::TypedParams;
+
+/// The inputs of one evaluation.
+#[derive(Clone, Copy)]
+enum Inputs<'a> {
+    Binary64(&'a Params),
+    Typed(&'a TypedParams),
+}
+
+impl Inputs<'_> {
+    fn has_no_limit(self) -> bool {
+        match self {
+            Inputs::Binary64(p) => p.has_no_limit(),
+            Inputs::Typed(p) => p.has_no_limit(),
+        }
+    }
+}
 
 /// The outcome of evaluating (1.9).
 #[derive(Clone, Debug, PartialEq)]
@@ -105,6 +127,8 @@ pub struct Workspace<T> {
     c: T,
     /// After `evaluate_scaled`: Δt · 2⁻ˢ.
     dt: T,
+    /// One typed input at a time.
+    input: T,
 }
 
 impl<T: Arith> Workspace<T> {
@@ -114,12 +138,30 @@ impl<T: Arith> Workspace<T> {
             half_b: T::zero(precision),
             c: T::zero(precision),
             dt: T::zero(precision),
+            input: T::zero(precision),
         }
     }
 
     /// Evaluates Δt only (the batch kernel), or `None` when σν = 0.
     #[inline(always)]
     pub fn dt(&mut self, params: &Params) -> Option<T> {
+        self.dt_of(Inputs::Binary64(params))
+    }
+
+    /// Δt at typed inputs, read at the arithmetic's own precision, or
+    /// `None` when σν = 0.
+    pub fn dt_typed(&mut self, params: &TypedParams) -> Option<T> {
+        self.dt_of(Inputs::Typed(params))
+    }
+
+    /// Δt, b, c and Z at typed inputs, read at the arithmetic's own
+    /// precision.
+    pub fn bound_typed(&mut self, params: &TypedParams) -> Bound<T> {
+        self.bound_of(Inputs::Typed(params))
+    }
+
+    #[inline(always)]
+    fn dt_of(&mut self, params: Inputs<'_>) -> Option<T> {
         let s = self.evaluate_scaled(params)?;
         let mut dt = self.dt.clone();
         dt.mul_pow2(s);
@@ -130,7 +172,7 @@ impl<T: Arith> Workspace<T> {
     /// (and leaves `out` unchanged).
     #[inline(always)]
     pub fn dt_into(&mut self, params: &Params, out: &mut T) -> bool {
-        match self.evaluate_scaled(params) {
+        match self.evaluate_scaled(Inputs::Binary64(params)) {
             Some(s) => {
                 out.set(&self.dt);
                 out.mul_pow2(s);
@@ -142,6 +184,10 @@ impl<T: Arith> Workspace<T> {
 
     /// Evaluates Δt together with b, c and Z.
     pub fn bound(&mut self, params: &Params) -> Bound<T> {
+        self.bound_of(Inputs::Binary64(params))
+    }
+
+    fn bound_of(&mut self, params: Inputs<'_>) -> Bound<T> {
         let Some(s) = self.evaluate_scaled(params) else {
             return Bound::NoLimit;
         };
@@ -173,7 +219,85 @@ impl<T: Arith> Workspace<T> {
     /// Leaves the mantissas of b/2 and c in the workspace and returns their
     /// exponents (0 for arithmetics that do not track them).
     #[inline(always)]
-    fn mantissas(&mut self, p: &Params) -> (i64, i64) {
+    fn mantissas(&mut self, p: Inputs<'_>) -> (i64, i64) {
+        match p {
+            Inputs::Binary64(p) => self.binary64_mantissas(p),
+            Inputs::Typed(p) => self.typed_mantissas(p),
+        }
+    }
+
+    /// [`Workspace::mantissas`] for typed inputs: the same products, of the
+    /// mantissas as the arithmetic reads them, in the same order.
+    fn typed_mantissas(&mut self, p: &TypedParams) -> (i64, i64) {
+        let Workspace {
+            half_b, c, input, ..
+        } = self;
+        // Sets `x` to a positive input's mantissa (its binary64 without
+        // exponent tracking) and returns the exponent.
+        let read = |x: &mut T, name: ParamName| -> i64 {
+            let input = p.input(name);
+            match (&input.split, T::TRACKS_EXPONENTS) {
+                (Some(split), true) => {
+                    x.set_mantissa(&split.mantissa);
+                    split.exponent
+                }
+                _ => {
+                    x.set_f64(input.decimal.to_f64());
+                    0
+                }
+            }
+        };
+        let times = |x: &mut T, input: &mut T, name| {
+            let e = read(input, name);
+            x.mul(input);
+            e
+        };
+        let over = |x: &mut T, input: &mut T, name| {
+            let e = read(input, name);
+            x.div(input);
+            e
+        };
+        // ν ∈ {1, 2} here: mantissa 1, exponent 0 or 1.
+        let (nu, enu) = if T::TRACKS_EXPONENTS {
+            (1.0, i64::from(p.nu() == 2))
+        } else {
+            (f64::from(p.nu()), 0)
+        };
+        let eta_zero = p.get(ParamName::Eta).is_zero();
+
+        let ea = read(c, ParamName::A);
+        let eb = times(c, input, ParamName::B);
+        if eta_zero {
+            half_b.set_f64(0.0);
+        } else {
+            half_b.set(c);
+        }
+        let erho = times(c, input, ParamName::Rho);
+        let mut eh = 0;
+        for _ in 0..3 {
+            eh = times(c, input, ParamName::H);
+        }
+        let esigma = over(c, input, ParamName::Sigma);
+        if nu != 1.0 {
+            c.div_f64(nu);
+        }
+        let e_shared = ea + eb - esigma - enu;
+        let e_c = e_shared + erho + 3 * eh;
+        if eta_zero {
+            return (e_c.div_euclid(2) - 1000, e_c);
+        }
+        let ec = times(half_b, input, ParamName::C);
+        let eeta = times(half_b, input, ParamName::Eta);
+        times(half_b, input, ParamName::H);
+        over(half_b, input, ParamName::Sigma);
+        if nu != 1.0 {
+            half_b.div_f64(nu);
+        }
+        (e_shared + ec + eeta + eh - 1, e_c)
+    }
+
+    #[inline(always)]
+    fn binary64_mantissas(&mut self, p: &Params) -> (i64, i64) {
         let split = |x: f64| {
             if T::TRACKS_EXPONENTS {
                 split_f64(x)
@@ -220,7 +344,7 @@ impl<T: Arith> Workspace<T> {
     /// The heart of the matter: leaves Δt·2⁻ˢ, (b/2)·2⁻ˢ and c·2⁻²ˢ in the
     /// workspace and returns s, or `None` when σν = 0.
     #[inline(always)]
-    pub(crate) fn evaluate_scaled(&mut self, p: &Params) -> Option<i64> {
+    fn evaluate_scaled(&mut self, p: Inputs<'_>) -> Option<i64> {
         if p.has_no_limit() {
             return None;
         }

@@ -10,6 +10,7 @@
 //! them for the error analysis in `correct`.
 
 use super::arith::{scale_f64, Arith};
+use super::typed::Mantissa;
 
 /// A double-double number `hi + lo` with `|lo| ≤ ulp(hi)/2`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -171,6 +172,11 @@ impl Arith for DoubleDouble {
     #[inline(always)]
     fn set_f64(&mut self, x: f64) {
         *self = DoubleDouble::from_f64(x);
+    }
+    #[inline(always)]
+    fn set_mantissa(&mut self, m: &Mantissa) {
+        // Within 2⁻¹⁰⁶ relative of the exact mantissa.
+        *self = m.dd();
     }
     #[inline(always)]
     fn set(&mut self, other: &Self) {

@@ -7,6 +7,7 @@
 //! created once evaluates any number of points without allocating.
 
 use super::arith::Arith;
+use super::typed::Mantissa;
 use rug::float::Round;
 use rug::ops::{AddAssignRound, AssignRound, DivAssignRound, MulAssignRound};
 use rug::{Assign, Float};
@@ -142,6 +143,9 @@ impl Arith for Mpfr {
     fn set_f64(&mut self, x: f64) {
         self.0.assign(x);
     }
+    fn set_mantissa(&mut self, m: &Mantissa) {
+        self.0.assign(m.exact());
+    }
     fn set(&mut self, other: &Self) {
         self.0.assign(&other.0);
     }
@@ -247,6 +251,11 @@ impl Arith for Interval {
     fn set_f64(&mut self, x: f64) {
         self.lo.assign_round(x, Round::Down);
         self.hi.assign_round(x, Round::Up);
+    }
+    fn set_mantissa(&mut self, m: &Mantissa) {
+        // Outward: the interval encloses the typed decimal.
+        self.lo.assign_round(m.exact(), Round::Down);
+        self.hi.assign_round(m.exact(), Round::Up);
     }
     fn set(&mut self, other: &Self) {
         self.lo.assign(&other.lo);
