@@ -57,7 +57,7 @@ fn json_output_has_the_time_scales() {
 }
 
 #[test]
-fn no_limit_prints_inf() {
+fn no_limit_prints_none() {
     let mut args = vec!["eval"];
     args.extend(
         WATER
@@ -66,7 +66,7 @@ fn no_limit_prints_inf() {
     );
     let out = dtcheck(&args);
     assert!(out.status.success());
-    assert_eq!(stdout(&out).trim(), "inf");
+    assert_eq!(stdout(&out).trim(), "none");
 }
 
 #[test]
@@ -141,7 +141,7 @@ fn batch_round_trip_passes_extra_columns_through() {
         let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
         assert_eq!(rows.len(), 3);
         assert_eq!(&rows[1][9], "inviscid, quoted");
-        assert_eq!(&rows[2][10], "inf");
+        assert_eq!(&rows[2][10], "none");
         match arith {
             "f64" | "correct" => {
                 let dt: f64 = rows[0][10].parse().unwrap();

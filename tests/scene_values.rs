@@ -69,16 +69,20 @@ fn nearly_inviscid(tolerance: &str) -> SceneReport {
     ))
 }
 
-/// The exact Δt for the binary64 inputs of [`nearly_inviscid`] (Decimal of a
-/// float is exact), python3 `decimal` at 60 digits:
+/// The exact Δt at the values of [`nearly_inviscid`] as written (the
+/// decimals, which `dd` and MPFR read exactly), python3 `decimal` at 60
+/// digits:
 ///
 /// ```text
 /// python3 -c "from decimal import Decimal as D, getcontext; getcontext().prec=60
-/// A=D(0.5);B=D(0.5);C=D(4);H=D(2e-5);s=D(0.07286);nu=D(2);eta=D(1e-9);rho=D(998.2)
+/// A=D('0.5');B=D('0.5');C=D(4);H=D('20e-6');s=D('0.07286');nu=D(2);eta=D('1e-9');rho=D('998.2')
 /// b=A*B*C*eta*H/(s*nu); c=A*B*rho*H**3/(s*nu); print(b/2+(b*b/4+c).sqrt())"
-/// 0.00000370138454597041078487001136666383406992131587202426898768969
+/// 0.00000370138454597041009940118096237178883855309649377375261716443
 /// ```
-const NEARLY_INVISCID_DT: &str = "3.70138454597041078487001136666383406992131587202426898768969e-6";
+///
+/// (At their binary64 roundings it is 3.70138454597041078487…e-6: the two
+/// differ from the 17th digit on.)
+const NEARLY_INVISCID_DT: &str = "3.70138454597041009940118096237178883855309649377375261716443e-6";
 
 #[test]
 fn the_viscous_term_is_negligible_at_1e_6_but_not_at_1e_12() {

@@ -112,13 +112,7 @@ fn read_scenes(files: &[PathBuf]) -> Result<Vec<Scene>, CliError> {
         files
             .iter()
             .map(|path| {
-                std::fs::read_to_string(path)
-                    .map(|text| (path.display().to_string(), text))
-                    .map_err(|source| CliError::Io {
-                        action: "read the scene",
-                        path: path.clone(),
-                        source,
-                    })
+                super::scene::read_scene(path).map(|text| (path.display().to_string(), text))
             })
             .collect::<Result<_, _>>()?
     };

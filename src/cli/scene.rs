@@ -24,16 +24,26 @@ pub struct SceneArgs {
     pub no_timing: bool,
 }
 
+/// The text of a scene file; one that is not UTF-8 is bad input, with the
+/// line and column of its first bad byte.
+pub(crate) fn read_scene(path: &std::path::Path) -> Result<String, CliError> {
+    let bytes = std::fs::read(path).map_err(|source| CliError::Io {
+        action: "read",
+        path: path.to_path_buf(),
+        source,
+    })?;
+    String::from_utf8(bytes).map_err(|e| {
+        let name = path.display().to_string();
+        super::verify::not_utf8(&name, e.as_bytes(), e.utf8_error().valid_up_to())
+    })
+}
+
 /// Runs `dtcheck scene`.
 pub fn run(args: SceneArgs) -> Result<(), CliError> {
     let mut scenes = Vec::new();
     let mut failed = Vec::new();
     for path in &args.files {
-        let source = std::fs::read_to_string(path).map_err(|source| CliError::Io {
-            action: "read",
-            path: path.clone(),
-            source,
-        })?;
+        let source = read_scene(path)?;
         match parse_scene(&source) {
             Ok(scene) => scenes.push(scene),
             Err(errors) => {

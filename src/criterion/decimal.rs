@@ -264,7 +264,11 @@ mod tests {
     #[test]
     fn the_syntax_is_that_of_binary64() {
         for bad in ["", "1e", "e5", "1_000", "0x10", "1.2.3", "--1", "1 2"] {
-            assert_eq!(Decimal::parse(bad), Err(DecimalProblem::NotANumber), "{bad}");
+            assert_eq!(
+                Decimal::parse(bad),
+                Err(DecimalProblem::NotANumber),
+                "{bad}"
+            );
             assert_eq!(read_binary64(bad), Err(DecimalProblem::NotANumber), "{bad}");
         }
         for special in ["inf", "-Infinity", "NaN"] {
@@ -276,7 +280,10 @@ mod tests {
     #[test]
     fn exact_reading_is_bounded() {
         assert_eq!(Decimal::parse("1e-10001"), Err(DecimalProblem::TooLong));
-        assert_eq!(Decimal::parse("1e99999999999999999999"), Err(DecimalProblem::TooLong));
+        assert_eq!(
+            Decimal::parse("1e99999999999999999999"),
+            Err(DecimalProblem::TooLong)
+        );
         assert!(Decimal::parse("1e-10000").is_ok());
         let long = "1".repeat(MAX_DIGITS + 1);
         assert_eq!(Decimal::parse(&long), Err(DecimalProblem::TooLong));

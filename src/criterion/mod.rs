@@ -44,18 +44,20 @@ mod typed;
 
 pub use accuracy::{encloses, relative_error, round_to_f64, ulp_error, ulp_error_f64};
 pub use arith::{scale_f64, split_f64, Arith};
-pub use arithmetic::{dd_right_digits, shortest_f64, Arithmetic, ArithmeticError, Evaluator, Value};
+pub use arithmetic::{
+    dd_right_digits, shortest_f64, Arithmetic, ArithmeticError, Evaluator, Value,
+};
 pub use batch::{dt_batch_f64, dt_batch_naive_f64};
 pub use bound::{bound, Bound, Limit, Regime, Workspace};
 pub use columns::{ParamColumns, ParamSlice};
 pub use correct::{correct_dt, CorrectWorkspace, ZivStats};
 pub use correct_fast::FAST_PATH_ERROR;
 pub use dd::{DoubleDouble, DD_OP_BOUNDS};
-pub use mpfr::{Interval, Mpfr, Precision, PrecisionError, MAX_PRECISION, MIN_PRECISION};
-pub use native::{Naive, Scaled};
 pub use decimal::{
     read_binary64, Binary64Reading, Decimal, DecimalProblem, MAX_DECIMAL_EXPONENT, MAX_DIGITS,
 };
+pub use mpfr::{Interval, Mpfr, Precision, PrecisionError, MAX_PRECISION, MIN_PRECISION};
+pub use native::{Naive, Scaled};
 pub use params::{ParamError, ParamName, Params, RawParams};
 pub use point::{Format, InputError, InputProblem, Point};
 pub use range::{EvalError, RangeError, RangeKind};

@@ -51,7 +51,9 @@ impl Format {
 
     fn wider(self) -> &'static str {
         match self {
-            Format::Binary64 => "use --arith mpfr:BITS (or dd, interval:BITS), which reads the decimal exactly",
+            Format::Binary64 => {
+                "use --arith mpfr:BITS (or dd, interval:BITS), which reads the decimal exactly"
+            }
             Format::Binary32 => "use --arith f64, or mpfr:BITS, which reads the decimal exactly",
         }
     }
@@ -226,7 +228,8 @@ impl Point {
                     None
                 } else {
                     // Rare: read exactly, so 2.0000000000000001 is not 2.
-                    let decimal = Decimal::parse(text).map_err(|p| error(InputProblem::Syntax(p)))?;
+                    let decimal =
+                        Decimal::parse(text).map_err(|p| error(InputProblem::Syntax(p)))?;
                     check_exact(name, &decimal).err().map(|e| e.problem())
                 }
             } else if reading.negative && !reading.is_zero {
@@ -268,6 +271,14 @@ impl Point {
         Ok(Point::Binary64(
             Params::new(raw).expect("typed parameters were validated"),
         ))
+    }
+
+    /// True when η = 0: b and Z are then exactly zero.
+    pub fn is_inviscid(&self) -> bool {
+        match self {
+            Point::Binary64(p) => p.eta() == 0.0,
+            Point::Typed(t) => t.get(ParamName::Eta).is_zero(),
+        }
     }
 
     /// True when σν = 0: there is no limit at all.
@@ -321,10 +332,15 @@ mod tests {
             for a in ["f32", "f64", "f64-naive", "correct"] {
                 let texts = with(name, text);
                 let fast = Point::read(arith(a), texts);
-                let slow = TypedParams::new(texts.map(|t| Decimal::parse(t).unwrap_or_else(|_| Decimal::binary64(f64::NAN))))
+                let slow =
+                    TypedParams::new(texts.map(|t| {
+                        Decimal::parse(t).unwrap_or_else(|_| Decimal::binary64(f64::NAN))
+                    }))
                     .and_then(|t| Point::from_typed(arith(a), t));
                 if text == "x" {
-                    assert!(matches!(fast, Err(ref e) if e.problem() == InputProblem::Syntax(DecimalProblem::NotANumber)));
+                    assert!(
+                        matches!(fast, Err(ref e) if e.problem() == InputProblem::Syntax(DecimalProblem::NotANumber))
+                    );
                     continue;
                 }
                 assert_eq!(fast, slow, "{a}: {name} = {text}");
@@ -336,7 +352,11 @@ mod tests {
     fn binary_arithmetics_refuse_what_they_would_misread() {
         let e = Point::read(arith("f64"), with(ParamName::Sigma, "1e-400")).unwrap_err();
         assert_eq!(e.problem(), InputProblem::BelowRange(Format::Binary64));
-        assert!(e.to_string().contains("1e-400 is below the smallest positive binary64 value"), "{e}");
+        assert!(
+            e.to_string()
+                .contains("1e-400 is below the smallest positive binary64 value"),
+            "{e}"
+        );
         assert!(e.to_string().contains("mpfr:BITS"), "{e}");
         let e = Point::read(arith("correct"), with(ParamName::Rho, "1e309")).unwrap_err();
         assert_eq!(e.problem(), InputProblem::AboveRange(Format::Binary64));

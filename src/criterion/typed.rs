@@ -8,8 +8,8 @@
 //! tension; whether an arithmetic can read it is [`super::point`]'s
 //! business.
 
-use super::decimal::Decimal;
 use super::dd::DoubleDouble;
+use super::decimal::Decimal;
 use super::params::ParamName;
 use super::point::{InputError, InputProblem};
 use rug::{Float, Rational};
@@ -74,7 +74,7 @@ impl Split {
             exact <<= 1u32;
         }
         let hi = nearest_f64(&exact);
-        let lo = nearest_f64(&Rational::from(&exact - Rational::from_f64(hi).expect("finite")));
+        let lo = nearest_f64(&(&exact - Rational::from_f64(hi).expect("finite")));
         Split {
             mantissa: Mantissa {
                 exact,
@@ -185,19 +185,32 @@ mod tests {
 
     #[test]
     fn splits_are_exact_and_normalised() {
-        for (text, e) in [("1", 0), ("1.5", 0), ("2", 1), ("0.1", -4), ("1e-400", -1329), ("3e300", 998)] {
+        for (text, e) in [
+            ("1", 0),
+            ("1.5", 0),
+            ("2", 1),
+            ("0.1", -4),
+            ("1e-400", -1329),
+            ("3e300", 998),
+        ] {
             let s = split(text);
             assert_eq!(s.exponent, e, "{text}");
             let m = s.mantissa.exact();
             assert!(*m >= 1 && *m < 2, "{text}");
             let back = shifted(m, -s.exponent);
-            assert_eq!(&back, Decimal::parse(text).unwrap().exact().unwrap(), "{text}");
+            assert_eq!(
+                &back,
+                Decimal::parse(text).unwrap().exact().unwrap(),
+                "{text}"
+            );
             // The double-double is within 2⁻¹⁰⁶ of the mantissa.
             let dd = s.mantissa.dd();
-            let err = Rational::from(
-                m - Rational::from_f64(dd.hi).unwrap() - Rational::from_f64(dd.lo).unwrap(),
+            let err: Rational =
+                m - Rational::from_f64(dd.hi).unwrap() - Rational::from_f64(dd.lo).unwrap();
+            assert!(
+                err.abs() * Rational::from(rug::Integer::from(1) << 106u32) <= 2,
+                "{text}"
             );
-            assert!(err.abs() * Rational::from(rug::Integer::from(1) << 106u32) <= 2, "{text}");
         }
     }
 

@@ -4,7 +4,7 @@
 //! it never decides (see [`super::precision`]), so a loaded machine cannot
 //! change a scene's answer.
 
-use crate::criterion::{Arithmetic, Evaluator, Params};
+use crate::criterion::{Arithmetic, Evaluator, Point};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -15,7 +15,7 @@ const ROUNDS: usize = 15;
 
 /// Median nanoseconds per evaluation of Δt in `arithmetic` over `points`
 /// (repeated as needed); `None` for no points.
-pub fn ns_per_eval(arithmetic: Arithmetic, points: &[Params]) -> Option<f64> {
+pub fn ns_per_eval(arithmetic: Arithmetic, points: &[Point]) -> Option<f64> {
     if points.is_empty() {
         return None;
     }
@@ -24,16 +24,16 @@ pub fn ns_per_eval(arithmetic: Arithmetic, points: &[Params]) -> Option<f64> {
     // A long range is sampled evenly, so the cost stays a few thousand
     // evaluations whatever the count.
     let stride = points.len().div_ceil(per_round).max(1);
-    let sample: Vec<&Params> = points.iter().step_by(stride).collect();
+    let sample: Vec<&Point> = points.iter().step_by(stride).collect();
     // One warm-up pass: allocation of MPFR limbs, caches.
     for p in &sample {
-        black_box(evaluator.dt(p));
+        let _ = black_box(evaluator.dt_at(p));
     }
     let mut rounds: Vec<f64> = (0..ROUNDS)
         .map(|_| {
             let start = Instant::now();
             for p in sample.iter().cycle().take(per_round) {
-                black_box(evaluator.dt(black_box(p)));
+                let _ = black_box(evaluator.dt_at(black_box(p)));
             }
             start.elapsed().as_nanos() as f64 / per_round as f64
         })

@@ -4,6 +4,7 @@
 //! file:line:column lives in [`super::diagnostic`].
 
 use super::units::{Dimension, UnitError};
+use crate::criterion::DecimalProblem;
 use std::ops::Range;
 
 /// One error in a scene file.
@@ -55,13 +56,21 @@ pub enum SceneErrorKind {
         /// The dimension the symbol has.
         expected: Dimension,
     },
+    /// A number too long, or too far from 1, to be read exactly.
+    #[error("`{key}` {problem}")]
+    Unreadable {
+        /// The key.
+        key: &'static str,
+        /// What is wrong.
+        problem: DecimalProblem,
+    },
     /// NaN or an infinity.
     #[error("`{key}` = {value} is not a finite number")]
     NotFinite {
         /// The key.
         key: &'static str,
         /// The value, in SI.
-        value: f64,
+        value: String,
     },
     /// Negative where zero is allowed (σ, η).
     #[error("`{key}` = {value} must not be negative")]
@@ -69,7 +78,7 @@ pub enum SceneErrorKind {
         /// The key.
         key: &'static str,
         /// The value, in SI.
-        value: f64,
+        value: String,
     },
     /// Zero or negative where the value must be positive.
     #[error("`{key}` = {value} must be greater than zero")]
@@ -77,7 +86,29 @@ pub enum SceneErrorKind {
         /// The key.
         key: &'static str,
         /// The value, in SI.
-        value: f64,
+        value: String,
+    },
+    /// A positive value that binary64 would read as 0.
+    #[error(
+        "`{key}` = {value} is below the smallest positive binary64 value (about 4.9e-324) \
+         and would be read as 0"
+    )]
+    BelowBinary64 {
+        /// The key.
+        key: &'static str,
+        /// The value as written, in SI.
+        value: String,
+    },
+    /// A finite value that binary64 would read as infinity.
+    #[error(
+        "`{key}` = {value} is above the largest binary64 value (about 1.8e308) and would be \
+         read as infinity"
+    )]
+    AboveBinary64 {
+        /// The key.
+        key: &'static str,
+        /// The value as written, in SI.
+        value: String,
     },
     /// No fluid named, and one of σ, ρ, η not given.
     #[error("missing value: `{0}` (no `fluid` is named, so sigma, rho and eta must all be given)")]
@@ -99,9 +130,9 @@ pub enum SceneErrorKind {
     /// A range whose count is 1 but whose ends differ.
     #[error("a range with `count` = 1 must have `from` = `to`")]
     SinglePointRange,
-    /// A tolerance outside (0, 1).
+    /// A tolerance outside (0, 1) (as written, in SI).
     #[error("`tolerance` = {0} must lie strictly between 0 and 1")]
-    BadTolerance(f64),
+    BadTolerance(String),
 }
 
 /// Levenshtein distance, for "did you mean" hints.
@@ -215,7 +246,19 @@ impl SceneError {
                     format!("give `{key}` in {unit} (or a prefixed form), e.g. {e}")
                 }
             }
+            K::Unreadable { .. } => "write the value with fewer digits".to_string(),
             K::NotFinite { .. } => "write a finite number".to_string(),
+            K::BelowBinary64 {
+                key: "tolerance", ..
+            } => "the tolerance must be a positive binary64 number; the smallest, about \
+                  4.9e-324, asks for mpfr:1078"
+                .to_string(),
+            K::BelowBinary64 { .. } | K::AboveBinary64 { .. } => {
+                "a scene is evaluated in binary64 too (and compared with the published \
+                 criteria there), so its values must lie within the binary64 range; for \
+                 values beyond it use dtcheck eval --arith mpfr:BITS"
+                    .to_string()
+            }
             K::Negative { key, .. } => {
                 format!("`{key}` is a physical magnitude: it is zero or positive")
             }

@@ -21,6 +21,7 @@
 
 use super::error::{nearest, SceneError, SceneErrorKind};
 use super::units::{parse_quantity, Dimension};
+use crate::criterion::{Decimal, TypedParams};
 use crate::physics::{fluid, Fluid, Scheme, FLUIDS};
 use serde::de::{self, Deserializer, MapAccess, Visitor};
 use serde::{Deserialize, Serialize};
@@ -63,6 +64,26 @@ pub struct Scene {
     pub spacing: Spacing,
     /// The relative accuracy required of Δt.
     pub tolerance: f64,
+    /// The values as written, which the arithmetics with more precision
+    /// than binary64 read exactly.
+    #[serde(skip)]
+    pub(crate) typed: TypedScene,
+}
+
+/// The values of a scene as written (SI decimals; a table value as the
+/// decimal the table writes).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct TypedScene {
+    pub(crate) a: Decimal,
+    pub(crate) b: Decimal,
+    pub(crate) c: Decimal,
+    pub(crate) sigma: Decimal,
+    pub(crate) rho: Decimal,
+    pub(crate) eta: Decimal,
+    /// The spacing, or the first of a range.
+    pub(crate) from: Decimal,
+    /// The last spacing of a range.
+    pub(crate) to: Option<Decimal>,
 }
 
 /// The fluid of a scene.
@@ -162,6 +183,50 @@ impl Spacing {
     }
 }
 
+/// `typed` when it is what the binary64 `x` stands for, else `x` exactly
+/// (a caller changed the public field).
+fn agreeing(typed: &Decimal, x: f64) -> Decimal {
+    if typed.to_f64().to_bits() == x.to_bits() {
+        typed.clone()
+    } else {
+        Decimal::binary64(x)
+    }
+}
+
+impl Scene {
+    /// The parameters at every spacing as written: the values of the file
+    /// exactly, the ends of a range as written and the points between
+    /// them as computed (in binary64).
+    pub fn typed_points(&self) -> Vec<TypedParams> {
+        let t = &self.typed;
+        let hs = self.spacing.values();
+        let last = hs.len().saturating_sub(1);
+        let nu = Decimal::parse(&self.scheme.nu().to_string()).expect("a small integer");
+        hs.iter()
+            .enumerate()
+            .map(|(i, &h)| {
+                let written = match (&t.to, i) {
+                    (_, 0) => Some(&t.from),
+                    (Some(to), i) if i == last => Some(to),
+                    _ => None,
+                };
+                let h = written.map_or_else(|| Decimal::binary64(h), |d| agreeing(d, h));
+                TypedParams::new([
+                    agreeing(&t.a, self.scheme.a),
+                    agreeing(&t.b, self.scheme.b),
+                    agreeing(&t.c, self.scheme.c),
+                    h,
+                    agreeing(&t.sigma, self.fluid.sigma),
+                    nu.clone(),
+                    agreeing(&t.eta, self.fluid.eta),
+                    agreeing(&t.rho, self.fluid.rho),
+                ])
+                .expect("a validated scene gives valid parameters")
+            })
+            .collect()
+    }
+}
+
 fn serialize_scheme<S: serde::Serializer>(scheme: &Scheme, s: S) -> Result<S::Ok, S::Error> {
     #[derive(Serialize)]
     struct View {
@@ -181,10 +246,13 @@ fn serialize_scheme<S: serde::Serializer>(scheme: &Scheme, s: S) -> Result<S::Ok
     .serialize(s)
 }
 
-/// A number, or a string holding a number and a unit.
+/// A number, or a string holding a number and a unit. A TOML float is
+/// read again from the source text, which is what was typed (`1e-1000`
+/// is not 0).
 #[derive(Clone, Debug, PartialEq)]
 enum RawQuantity {
-    Number(f64),
+    Float(f64),
+    Integer(i128),
     Text(String),
 }
 
@@ -202,13 +270,13 @@ impl<'de> Visitor<'de> for QuantityVisitor {
         f.write_str("a number or a string with a number and a unit, e.g. \"20 um\"")
     }
     fn visit_f64<E: de::Error>(self, v: f64) -> Result<RawQuantity, E> {
-        Ok(RawQuantity::Number(v))
+        Ok(RawQuantity::Float(v))
     }
     fn visit_i64<E: de::Error>(self, v: i64) -> Result<RawQuantity, E> {
-        Ok(RawQuantity::Number(v as f64))
+        Ok(RawQuantity::Integer(i128::from(v)))
     }
     fn visit_u64<E: de::Error>(self, v: u64) -> Result<RawQuantity, E> {
-        Ok(RawQuantity::Number(v as f64))
+        Ok(RawQuantity::Integer(i128::from(v)))
     }
     fn visit_str<E: de::Error>(self, v: &str) -> Result<RawQuantity, E> {
         Ok(RawQuantity::Text(v.to_string()))
@@ -285,21 +353,50 @@ struct Rule {
     zero_allowed: bool,
 }
 
+/// A value for messages: the binary64 when it stands for the decimal (as
+/// before), the SI decimal itself when rounding changed its kind.
+fn shown(d: &Decimal) -> String {
+    let x = d.to_f64();
+    if (x != 0.0 && x.is_finite()) || d.is_zero() || !d.is_finite() {
+        x.to_string()
+    } else {
+        d.text().to_string()
+    }
+}
+
+/// The decimal a TOML float was written as: its source text without the
+/// underscores TOML allows (`inf`, `nan` and their signs read as Rust
+/// reads them), or the float itself when the text is not a number.
+fn float_decimal(value: f64, source: &str, span: &Range<usize>) -> Decimal {
+    let written: String = source
+        .get(span.clone())
+        .unwrap_or("")
+        .chars()
+        .filter(|&c| c != '_')
+        .collect();
+    match Decimal::parse(&written) {
+        Ok(d) if d.to_f64().to_bits() == value.to_bits() || (value.is_nan() && !d.is_finite()) => d,
+        _ => Decimal::binary64(value),
+    }
+}
+
 fn quantity(
     raw: &RawQuantity,
     span: Range<usize>,
     rule: Rule,
+    source: &str,
     errors: &mut Vec<SceneError>,
-) -> Option<f64> {
+) -> Option<Decimal> {
     let at = |kind| SceneError::at(kind, span.clone());
-    let (value, dimension) = match raw {
-        RawQuantity::Number(v) => (*v, rule.dimension),
+    let (decimal, dimension) = match raw {
+        RawQuantity::Float(v) => (Ok(float_decimal(*v, source, &span)), rule.dimension),
+        RawQuantity::Integer(i) => (Decimal::parse(&i.to_string()), rule.dimension),
         RawQuantity::Text(text) => match parse_quantity(text) {
             Ok(q) if q.dimension == Dimension::NONE && rule.dimension != Dimension::NONE => {
                 // A bare number in a string, "0.0728", is SI like a bare TOML number.
-                (q.value, rule.dimension)
+                (Decimal::parse(&q.si), rule.dimension)
             }
-            Ok(q) => (q.value, q.dimension),
+            Ok(q) => (Decimal::parse(&q.si), q.dimension),
             Err(error) => {
                 errors.push(at(SceneErrorKind::Unit {
                     key: rule.key,
@@ -309,29 +406,37 @@ fn quantity(
             }
         },
     };
+    let decimal = match decimal {
+        Ok(d) => d,
+        Err(problem) => {
+            errors.push(at(SceneErrorKind::Unreadable {
+                key: rule.key,
+                problem,
+            }));
+            return None;
+        }
+    };
+    let value = shown(&decimal);
+    let key = rule.key;
+    let x = decimal.to_f64();
     let kind = if dimension != rule.dimension {
         SceneErrorKind::WrongDimension {
-            key: rule.key,
+            key,
             found: dimension,
             expected: rule.dimension,
         }
-    } else if !value.is_finite() {
-        SceneErrorKind::NotFinite {
-            key: rule.key,
-            value,
-        }
-    } else if value < 0.0 && rule.zero_allowed {
-        SceneErrorKind::Negative {
-            key: rule.key,
-            value,
-        }
-    } else if value <= 0.0 && !rule.zero_allowed {
-        SceneErrorKind::NotPositive {
-            key: rule.key,
-            value,
-        }
+    } else if !decimal.is_finite() {
+        SceneErrorKind::NotFinite { key, value }
+    } else if decimal.is_negative() && rule.zero_allowed {
+        SceneErrorKind::Negative { key, value }
+    } else if (decimal.is_negative() || decimal.is_zero()) && !rule.zero_allowed {
+        SceneErrorKind::NotPositive { key, value }
+    } else if x == 0.0 && !decimal.is_zero() {
+        SceneErrorKind::BelowBinary64 { key, value }
+    } else if x.is_infinite() {
+        SceneErrorKind::AboveBinary64 { key, value }
     } else {
-        return Some(value);
+        return Some(decimal);
     };
     errors.push(at(kind));
     None
@@ -416,20 +521,21 @@ pub fn parse_scene(source: &str) -> Result<Scene, Vec<SceneError>> {
                         rule: Rule,
                         table_value: Option<f64>,
                         errors: &mut Vec<SceneError>|
-     -> Option<f64> {
+     -> Option<Decimal> {
         match (given, table_value) {
             (Some(q), table_value) => {
-                let v = quantity(q.get_ref(), q.span(), rule, errors)?;
+                let v = quantity(q.get_ref(), q.span(), rule, source, errors)?;
                 if let Some(t) = table_value {
                     overrides.push(Override {
                         key: rule.key,
                         table: t,
-                        given: v,
+                        given: v.to_f64(),
                     });
                 }
                 Some(v)
             }
-            (None, Some(t)) => Some(t),
+            // A table value is the decimal its source writes.
+            (None, Some(t)) => Some(Decimal::shortest(t)),
             (None, None) => {
                 errors.push(SceneError {
                     kind: SceneErrorKind::MissingValue(rule.key),
@@ -464,11 +570,12 @@ pub fn parse_scene(source: &str) -> Result<Scene, Vec<SceneError>> {
     );
 
     let mut constant = |given: &Option<Spanned<RawQuantity>>, key, default: f64| match given {
-        None => Some(default),
+        None => Some(Decimal::shortest(default)),
         Some(q) => quantity(
             q.get_ref(),
             q.span(),
             rule(key, Dimension::NONE, false),
+            source,
             &mut errors,
         ),
     };
@@ -477,11 +584,12 @@ pub fn parse_scene(source: &str) -> Result<Scene, Vec<SceneError>> {
     let b = constant(&raw.b, "B", defaults.b);
     let c = constant(&raw.c, "C", defaults.c);
     let tolerance = match constant(&raw.tolerance, "tolerance", DEFAULT_TOLERANCE) {
-        Some(t) if t < 1.0 => Some(t),
+        // Below 1 as typed and as read: 0.99999999999999999 rounds to 1.
+        Some(t) if t.exact().is_some_and(|r| *r < 1) && t.to_f64() < 1.0 => Some(t.to_f64()),
         Some(t) => {
             let span = raw.tolerance.as_ref().map(Spanned::span);
             errors.push(SceneError {
-                kind: SceneErrorKind::BadTolerance(t),
+                kind: SceneErrorKind::BadTolerance(t.text().to_string()),
                 span,
             });
             None
@@ -492,11 +600,24 @@ pub fn parse_scene(source: &str) -> Result<Scene, Vec<SceneError>> {
     let length = |key| rule(key, Dimension::LENGTH, false);
     let spacing_span = raw.spacing.span();
     let spacing = match raw.spacing.into_inner() {
-        RawSpacing::Single(q) => quantity(&q, spacing_span, length("spacing"), &mut errors)
-            .map(|h| Spacing::Single { h }),
+        RawSpacing::Single(q) => {
+            quantity(&q, spacing_span, length("spacing"), source, &mut errors).map(|h| (h, None, 1))
+        }
         RawSpacing::Range(r) => {
-            let from = quantity(r.from.get_ref(), r.from.span(), length("from"), &mut errors);
-            let to = quantity(r.to.get_ref(), r.to.span(), length("to"), &mut errors);
+            let from = quantity(
+                r.from.get_ref(),
+                r.from.span(),
+                length("from"),
+                source,
+                &mut errors,
+            );
+            let to = quantity(
+                r.to.get_ref(),
+                r.to.span(),
+                length("to"),
+                source,
+                &mut errors,
+            );
             let count = *r.count.get_ref();
             let count = if (1..=MAX_COUNT).contains(&count) {
                 Some(count as u32)
@@ -508,20 +629,20 @@ pub fn parse_scene(source: &str) -> Result<Scene, Vec<SceneError>> {
                 None
             };
             match (from, to, count) {
-                (Some(from), Some(to), Some(1)) if from != to => {
+                (Some(from), Some(to), Some(1)) if from.to_f64() != to.to_f64() => {
                     errors.push(SceneError::at(
                         SceneErrorKind::SinglePointRange,
                         spacing_span,
                     ));
                     None
                 }
-                (Some(from), Some(to), Some(count)) => Some(Spacing::Range { from, to, count }),
+                (Some(from), Some(to), Some(count)) => Some((from, Some(to), count)),
                 _ => None,
             }
         }
     };
 
-    let fluid = match (sigma, rho, eta) {
+    let fluid = match (&sigma, &rho, &eta) {
         (Some(sigma), Some(rho), Some(eta)) => Some(SceneFluid {
             table_name: table.map(|f| f.name),
             label: table.map_or("fluid given in the scene".to_string(), |f| {
@@ -530,9 +651,9 @@ pub fn parse_scene(source: &str) -> Result<Scene, Vec<SceneError>> {
             source: table.map_or("values given in the scene".to_string(), |f| {
                 f.source.to_string()
             }),
-            sigma,
-            rho,
-            eta,
+            sigma: sigma.to_f64(),
+            rho: rho.to_f64(),
+            eta: eta.to_f64(),
             overrides,
         }),
         _ => None,
@@ -540,36 +661,51 @@ pub fn parse_scene(source: &str) -> Result<Scene, Vec<SceneError>> {
 
     // In the order of the file, whatever order the checks ran in.
     errors.sort_by_key(|e| e.span.as_ref().map_or(usize::MAX, |s| s.start));
+    if !errors.is_empty() {
+        return Err(errors);
+    }
     match (
-        errors.is_empty(),
-        dimensions,
-        fluid,
-        a,
-        b,
-        c,
-        spacing,
-        tolerance,
+        dimensions, fluid, sigma, rho, eta, a, b, c, spacing, tolerance,
     ) {
         (
-            true,
             Some(dimensions),
             Some(fluid),
+            Some(sigma),
+            Some(rho),
+            Some(eta),
             Some(a),
             Some(b),
             Some(c),
-            Some(spacing),
+            Some((from, to, count)),
             Some(tolerance),
         ) => Ok(Scene {
             name: raw.name.into_inner(),
             fluid,
             scheme: Scheme {
+                a: a.to_f64(),
+                b: b.to_f64(),
+                c: c.to_f64(),
+                dimensions,
+            },
+            spacing: match &to {
+                None => Spacing::Single { h: from.to_f64() },
+                Some(to) => Spacing::Range {
+                    from: from.to_f64(),
+                    to: to.to_f64(),
+                    count,
+                },
+            },
+            tolerance,
+            typed: TypedScene {
                 a,
                 b,
                 c,
-                dimensions,
+                sigma,
+                rho,
+                eta,
+                from,
+                to,
             },
-            spacing,
-            tolerance,
         }),
         _ => Err(errors),
     }

@@ -42,7 +42,9 @@ pub use examples::EXAMPLES;
 pub use file::{
     parse_scene, Override, Scene, SceneFluid, Spacing, DEFAULT_TOLERANCE, KEYS, MAX_COUNT,
 };
-pub use precision::{binary64_safe, candidates, choose, mpfr_bits_for, mpfr_bound, Candidate};
+pub use precision::{
+    binary64_safe, candidates, choose, mpfr_bits_for, mpfr_bound, Candidate, BINARY64_INPUTS,
+};
 pub use report::{
     evaluate, ArithmeticChoice, CandidateCost, EvalOptions, GvPair, NoteBound, PointReport,
     PublishedValue, SceneReport, COMPARED, FULL_FORMULA, REGIME_THRESHOLDS,

@@ -2,20 +2,33 @@
 //! meets the scene's tolerance.
 //!
 //! The bounds are relative errors of the computed Δt against the exact
-//! (1.9) for the binary64 inputs, each with its justification:
+//! (1.9) at the values as written, each with its justification:
 //!
 //! - `f64`: 2 ulp, and 1 ulp ≤ 2⁻⁵²·|Δt| for a normal result, so
 //!   2⁻⁵¹ ≈ 4.4e-16. The kernel is proved within 1 ulp (½ ulp + 3·10⁻¹⁵
 //!   ulp for a normal result, see `criterion::batch`); the selection keeps
 //!   the earlier, looser 2 ulp, which still holds.
 //! - `correct`: the correctly rounded binary64, at most ½ ulp: 2⁻⁵³ ≈ 1.1e-16.
+//! - Both read the binary64 of each value, which differs from the decimal
+//!   by up to u = 2⁻⁵³ relative, unless every value is a binary64 number.
+//!   With b ∝ ABCηH/σ and c ∝ ABρH³/σ, ln b moves by at most 6u(1 + u)
+//!   and ln c by 7u(1 + u); Δt(λb, λ²c) = λΔt, so ∂lnΔt/∂ln b = w and
+//!   ∂lnΔt/∂ln c = (1 − w)/2 with w ∈ [0, 1], and ln Δt moves by at most
+//!   max(6w + 3.5(1 − w))·u(1 + u) = 6u(1 + u): Δt by less than 7u. So
+//!   both bounds grow by 7·2⁻⁵³ ≈ 7.8e-16.
 //! - `dd`: double-double, 2⁻⁹⁶ ≈ 1.3e-29, the bound the correctly rounded
 //!   path itself relies on (from the per-operation bounds of
-//!   [`crate::criterion::DD_OP_BOUNDS`]).
-//! - `mpfr:p`: the path to Δt has at most 8 roundings to nearest (4
-//!   products and a division for b/2, 5 and a division for c, then square,
-//!   add, root, add), each within 2⁻ᵖ; 2⁴⁻ᵖ leaves a factor 2 of margin
-//!   over 8·2⁻ᵖ. So p = ⌈log₂(16/tolerance)⌉.
+//!   [`crate::criterion::DD_OP_BOUNDS`]). It reads each decimal as the
+//!   double-double nearest to its mantissa (within 2⁻¹⁰⁶), and forms the
+//!   products of mantissas in dd × dd (7·2⁻¹⁰⁶ each instead of 2·2⁻¹⁰⁶):
+//!   counting as in `criterion::correct_fast`, b/2 carries at most
+//!   50·2⁻¹⁰⁶, c 58·2⁻¹⁰⁶ and Δt 64·2⁻¹⁰⁶ = 2⁻¹⁰⁰, within 2⁻⁹⁶.
+//! - `mpfr:p`: each decimal is read rounded to nearest at p bits; counting
+//!   those roundings (6 behind b/2, 7 behind c, H three times) with the
+//!   4 + 1 and 5 + 1 of the products and divisions, b/2 is within 11·2⁻ᵖ
+//!   and c within 13·2⁻ᵖ; then the square (23), the sum (24), the root
+//!   (13) and the last sum leave Δt within 14·2⁻ᵖ (to first order; 2⁻ᵖ ≤
+//!   2⁻⁵³ makes the rest negligible) < 2⁴⁻ᵖ. So p = ⌈log₂(16/tolerance)⌉.
 //!
 //! The binary64-based ones hold only while Δt lies well inside the
 //! binary64 range (a subnormal result has fewer significant bits, and a
@@ -91,20 +104,34 @@ pub fn binary64_safe(dt: f64) -> bool {
     (2f64.powi(-960)..=2f64.powi(1000)).contains(&dt)
 }
 
+/// The error that reading the values as binary64 adds to the bound of a
+/// binary64 arithmetic, when some value is not a binary64 number.
+pub const BINARY64_INPUTS: f64 = 7.0 * f64::EPSILON / 2.0; // 7·2⁻⁵³
+
 /// The candidates in order of cost, each marked sufficient or not.
-pub fn candidates(tolerance: f64, binary64_ok: bool) -> Vec<Candidate> {
+/// `inputs_binary64`: whether every value of the scene is a binary64
+/// number, so that the binary64 arithmetics read the values exactly.
+pub fn candidates(tolerance: f64, binary64_ok: bool, inputs_binary64: bool) -> Vec<Candidate> {
     let bits = mpfr_bits_for(tolerance);
     let precision = Precision::new(u64::from(bits)).expect("within range");
+    let (reading, read) = if inputs_binary64 {
+        (0.0, "")
+    } else {
+        (
+            BINARY64_INPUTS,
+            ", + 7·2⁻⁵³ for reading the values as binary64",
+        )
+    };
     let list = [
         (
             Arithmetic::F64,
-            2f64.powi(-51),
-            "≤ 2 ulp ≤ 2⁻⁵¹ relative (stable binary64 kernel)".to_string(),
+            2f64.powi(-51) + reading,
+            format!("≤ 2 ulp ≤ 2⁻⁵¹ relative (stable binary64 kernel){read}"),
         ),
         (
             Arithmetic::Correct,
-            2f64.powi(-53),
-            "≤ ½ ulp ≤ 2⁻⁵³ relative (correctly rounded binary64)".to_string(),
+            2f64.powi(-53) + reading,
+            format!("≤ ½ ulp ≤ 2⁻⁵³ relative (correctly rounded binary64){read}"),
         ),
         (
             Arithmetic::DoubleDouble,
@@ -114,7 +141,7 @@ pub fn candidates(tolerance: f64, binary64_ok: bool) -> Vec<Candidate> {
         (
             Arithmetic::Mpfr(precision),
             mpfr_bound(bits),
-            format!("≤ 8 roundings × 2⁻ᵖ < 2⁴⁻ᵖ relative; p = ⌈log₂(16/tolerance)⌉ = {bits} (at least 53)"),
+            format!("≤ 14·2⁻ᵖ < 2⁴⁻ᵖ relative (values read and 8 operations rounded at p bits); p = ⌈log₂(16/tolerance)⌉ = {bits} (at least 53)"),
         ),
     ];
     list.into_iter()
@@ -143,7 +170,7 @@ mod tests {
     use super::*;
 
     fn chosen(tolerance: f64) -> String {
-        let c = candidates(tolerance, true);
+        let c = candidates(tolerance, true, true);
         c[choose(&c)].arithmetic.to_string()
     }
 
@@ -161,6 +188,16 @@ mod tests {
     }
 
     #[test]
+    fn decimal_inputs_widen_the_binary64_bounds() {
+        let c = candidates(1e-15, true, false);
+        assert!((c[0].error_bound - 11.0 * 2f64.powi(-53)).abs() < 1e-30);
+        assert!((c[1].error_bound - 8.0 * 2f64.powi(-53)).abs() < 1e-30);
+        assert_eq!(c[choose(&c)].arithmetic, Arithmetic::Correct);
+        let c = candidates(4.5e-16, true, false);
+        assert_eq!(c[choose(&c)].arithmetic, Arithmetic::DoubleDouble);
+    }
+
+    #[test]
     fn mpfr_precision_meets_the_tolerance_with_no_bit_to_spare() {
         for t in [1e-30, 1e-50, 3e-77, 1e-200, 2f64.powi(-200)] {
             let p = mpfr_bits_for(t);
@@ -174,7 +211,7 @@ mod tests {
 
     #[test]
     fn extreme_results_need_mpfr() {
-        let c = candidates(1e-6, binary64_safe(1e-300));
+        let c = candidates(1e-6, binary64_safe(1e-300), true);
         assert!(matches!(c[choose(&c)].arithmetic, Arithmetic::Mpfr(_)));
     }
 }

@@ -8,7 +8,9 @@ use super::cost::ns_per_eval;
 use super::file::Scene;
 use super::precision::{binary64_safe, candidates, choose, Candidate};
 use super::terms::{term_checks, TermCheck};
-use crate::criterion::{Arithmetic, Bound, Evaluator, Params, Precision, Regime, Value};
+use crate::criterion::{
+    dd_right_digits, Arithmetic, Bound, Evaluator, Point, Precision, Regime, TypedParams, Value,
+};
 use crate::physics::{note_as_galusinski_vigneaux, Criterion};
 use serde::Serialize;
 
@@ -103,7 +105,9 @@ pub struct PointReport {
 /// The note's bound (1.9) at one spacing.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct NoteBound {
-    /// Δt, s, rounded to binary64.
+    /// Δt, s, rounded to binary64 (0 or ∞ when Δt lies outside the
+    /// binary64 range: `null` in JSON, where `dt_text` has the value).
+    #[serde(serialize_with = "binary64_or_null")]
     pub dt: f64,
     /// Δt in the chosen arithmetic, with the digits the tolerance justifies.
     pub dt_text: String,
@@ -132,7 +136,10 @@ pub struct PublishedValue {
     pub formula: &'static str,
     /// Publication.
     pub source: &'static str,
-    /// Its Δt, s (absent when σ = 0: no limit).
+    /// `limited`, `no_limit` (σ = 0), or `overflow` / `underflow` when its
+    /// binary64 evaluation leaves the binary64 range.
+    pub status: &'static str,
+    /// Its Δt, s (absent unless the status is `limited`).
     pub dt: Option<f64>,
     /// Its Δt over the note's (absent when either is unbounded).
     pub ratio_to_note: Option<f64>,
@@ -141,11 +148,25 @@ pub struct PublishedValue {
 /// The full formula (1.9).
 pub const FULL_FORMULA: &str = "b/2 + √(b²/4 + c)";
 
-fn params(scene: &Scene, h: f64) -> Params {
-    scene
-        .scheme
-        .params(&scene.fluid.as_fluid(), h)
-        .expect("a validated scene gives valid parameters")
+fn binary64_or_null<S: serde::Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+    if x.is_finite() && *x != 0.0 {
+        s.serialize_f64(*x)
+    } else {
+        s.serialize_none()
+    }
+}
+
+/// A published Δt, computed in binary64: its status and value.
+fn published_dt(dt: f64, no_limit: bool) -> (&'static str, Option<f64>) {
+    if no_limit {
+        ("no_limit", None)
+    } else if dt.is_nan() || dt.is_infinite() {
+        ("overflow", None)
+    } else if dt == 0.0 {
+        ("underflow", None)
+    } else {
+        ("limited", Some(dt))
+    }
 }
 
 /// Significant digits the tolerance justifies, capped by what the
@@ -153,7 +174,9 @@ fn params(scene: &Scene, h: f64) -> Params {
 fn digits(tolerance: f64, arithmetic: Arithmetic) -> usize {
     let wanted = (-tolerance.log10()).ceil().max(1.0) as usize + 1;
     let carried = match arithmetic {
-        Arithmetic::DoubleDouble => 33,
+        // The right digits of a normal double-double (the scene chooses dd
+        // only for Δt well inside the binary64 range).
+        Arithmetic::DoubleDouble => dd_right_digits(1.0),
         Arithmetic::Mpfr(p) | Arithmetic::Interval(p) => p.decimal_digits() - 1,
         _ => 17,
     };
@@ -183,14 +206,28 @@ pub fn evaluate(scene: &Scene, options: EvalOptions) -> SceneReport {
         None
     };
     let hs = scene.spacing.values();
-    let points: Vec<Params> = hs.iter().map(|&h| params(scene, h)).collect();
+    let typed = scene.typed_points();
+    // The points as `arithmetic` reads them: a validated scene's values
+    // all lie within the binary64 range.
+    let points = |arithmetic: Arithmetic| -> Vec<Point> {
+        typed
+            .iter()
+            .map(|t| {
+                Point::from_typed(arithmetic, t.clone())
+                    .expect("a validated scene's values lie within the binary64 range")
+            })
+            .collect()
+    };
 
     // Δt in binary64 first, to know whether the binary64-based bounds hold.
     let mut f64_eval = Evaluator::new(Arithmetic::F64);
-    let binary64_ok = points
-        .iter()
-        .all(|p| f64_eval.dt(p).is_none_or(|v| binary64_safe(v.to_f64())));
-    let list = candidates(scene.tolerance, binary64_ok);
+    let binary64_ok = points(Arithmetic::F64).iter().all(|p| {
+        f64_eval
+            .dt_at(p)
+            .is_ok_and(|v| v.is_none_or(|v| binary64_safe(v.to_f64())))
+    });
+    let inputs_binary64 = typed.iter().all(TypedParams::all_binary64);
+    let list = candidates(scene.tolerance, binary64_ok, inputs_binary64);
     let index = choose(&list);
     let chosen = list[index].arithmetic;
     let cheaper: Vec<String> = list[..index]
@@ -218,7 +255,7 @@ pub fn evaluate(scene: &Scene, options: EvalOptions) -> SceneReport {
         .enumerate()
         .map(|(i, candidate)| CandidateCost {
             ns_per_eval: if measure {
-                ns_per_eval(candidate.arithmetic, &points)
+                ns_per_eval(candidate.arithmetic, &points(candidate.arithmetic))
             } else {
                 None
             },
@@ -232,9 +269,12 @@ pub fn evaluate(scene: &Scene, options: EvalOptions) -> SceneReport {
     let digits = digits(scene.tolerance, chosen);
     let points = hs
         .iter()
-        .zip(&points)
+        .zip(points(chosen))
         .map(|(&h, p)| {
-            let note = match (&no_limit, evaluator.bound(p)) {
+            let bound = evaluator.bound_at(&p).expect(
+                "the chosen arithmetic represents Δt: a binary64 one only within 2⁻⁹⁶⁰ … 2¹⁰⁰⁰",
+            );
+            let note = match (&no_limit, bound) {
                 (None, Bound::Limited(limit)) => {
                     let z = limit.z.to_f64();
                     let b = limit.b.to_f64();
@@ -268,11 +308,13 @@ pub fn evaluate(scene: &Scene, options: EvalOptions) -> SceneReport {
             let published = COMPARED
                 .iter()
                 .map(|&criterion| {
-                    let dt = Some(criterion.dt(h, &fluid, None)).filter(|d| d.is_finite());
+                    let (status, dt) =
+                        published_dt(criterion.dt(h, &fluid, None), scene.fluid.sigma == 0.0);
                     PublishedValue {
                         label: criterion.label(),
                         formula: criterion.formula(),
                         source: criterion.source(),
+                        status,
                         dt,
                         ratio_to_note: dt.zip(note.as_ref()).map(|(d, n)| d / n.dt),
                     }

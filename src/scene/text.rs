@@ -210,7 +210,12 @@ fn render_one(out: &mut String, r: &SceneReport) {
     for p in &r.points {
         let _ = write!(out, "              {:<10}", sci(p.h));
         for v in &p.published {
-            let dt = v.dt.map_or("no limit".to_string(), sci);
+            let dt = match (v.dt, v.status) {
+                (Some(dt), _) => sci(dt),
+                (None, "no_limit") => "no limit".to_string(),
+                // overflow, underflow: never a number that looks right.
+                (None, status) => status.to_string(),
+            };
             let ratio = v
                 .ratio_to_note
                 .map_or("—".to_string(), |x| format!("{x:.3}"));

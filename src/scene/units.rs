@@ -103,10 +103,13 @@ impl fmt::Display for Dimension {
 }
 
 /// A value in SI units with its dimension.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Quantity {
-    /// The value in kg, m, s.
+    /// The value in kg, m, s, rounded once to binary64.
     pub value: f64,
+    /// The same value as a decimal, exactly: the number as written with
+    /// its decimal exponent shifted (`20e-6` for `20 um`).
+    pub si: String,
     /// Its dimension.
     pub dimension: Dimension,
 }
@@ -233,19 +236,34 @@ fn split_number(text: &str) -> Option<(String, &str)> {
     Some((number, &text[i..]))
 }
 
-/// `number` · 10^`shift`, rounded once.
-fn shifted(number: &str, shift: i32) -> f64 {
+/// `number` · 10^`shift` as a decimal text, exactly.
+fn shifted(number: &str, shift: i32) -> String {
+    if shift == 0 {
+        return number.to_string();
+    }
     let (mantissa, exponent) = match number.find(['e', 'E']) {
-        Some(i) => (&number[..i], number[i + 1..].parse::<i64>().unwrap_or(0)),
-        None => (number, 0),
+        Some(i) => (&number[..i], &number[i + 1..]),
+        None => (number, "0"),
     };
     if mantissa.contains(['n', 'i']) {
         // nan, inf: no decimal exponent to shift.
-        return number.parse().unwrap_or(f64::NAN);
+        return number.to_string();
     }
-    format!("{mantissa}e{}", exponent + i64::from(shift))
-        .parse()
-        .unwrap_or(f64::NAN)
+    match exponent.parse::<i64>() {
+        Ok(e) => format!("{mantissa}e{}", e.saturating_add(i64::from(shift))),
+        // An exponent beyond i64 stays beyond any range after a shift of
+        // at most ±30·12.
+        Err(_) => number.to_string(),
+    }
+}
+
+/// The quantity whose SI decimal is `si`.
+fn quantity(si: String, dimension: Dimension) -> Quantity {
+    Quantity {
+        value: si.parse().unwrap_or(f64::NAN),
+        si,
+        dimension,
+    }
 }
 
 /// Reads `text` as a number with an optional unit, in SI.
@@ -254,16 +272,10 @@ pub fn parse_quantity(text: &str) -> Result<Quantity, UnitError> {
     let (number, rest) = split_number(text).ok_or_else(|| UnitError::NoNumber(text.to_string()))?;
     let rest = rest.trim();
     if rest.is_empty() {
-        return Ok(Quantity {
-            value: shifted(&number, 0),
-            dimension: Dimension::NONE,
-        });
+        return Ok(quantity(number, Dimension::NONE));
     }
     let (shift, dimension) = parse_unit(rest)?;
-    Ok(Quantity {
-        value: shifted(&number, shift),
-        dimension,
-    })
+    Ok(quantity(shifted(&number, shift), dimension))
 }
 
 /// Reads a unit expression: the power of ten that converts it to SI, and
@@ -459,6 +471,15 @@ mod tests {
         close("2", 2.0, Dimension::NONE);
         close("-3 m", -3.0, Dimension::LENGTH);
         close("1 PPa", 1e15, Dimension::new(1, -1, -2));
+    }
+
+    #[test]
+    fn the_si_decimal_is_exact() {
+        assert_eq!(parse_quantity("20 um").unwrap().si, "20e-6");
+        assert_eq!(parse_quantity("1e-400 N/m").unwrap().si, "1e-400");
+        assert_eq!(parse_quantity("1.5e+2 nm").unwrap().si, "1.5e-7");
+        assert_eq!(parse_quantity("72.8 mN/m").unwrap().si, "72.8e-3");
+        assert_eq!(parse_quantity("1e-400 mPa s").unwrap().value, 0.0);
     }
 
     #[test]

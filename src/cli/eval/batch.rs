@@ -8,7 +8,7 @@
 
 use super::staged::Staged;
 use crate::cli::{progress, say, CliError};
-use dtcheck::criterion::{Arithmetic, Evaluator, ParamError, ParamName, Params, RawParams, Value};
+use dtcheck::criterion::{Arithmetic, EvalError, Evaluator, ParamName, Point, Value};
 use std::fs::{self, File};
 use std::io::{self, BufWriter};
 use std::path::{Path, PathBuf};
@@ -55,26 +55,25 @@ fn locate_columns(headers: &csv::StringRecord, path: &str) -> Result<[usize; 8],
     }
 }
 
-/// Why one row cannot be evaluated: the column and a message.
+/// The point of one row as `arith` reads it, or why it cannot be read:
+/// the column and a message.
 fn row_params(
     record: &csv::StringRecord,
     columns: &[usize; 8],
-) -> Result<Params, (String, String)> {
-    let mut raw = RawParams::default();
-    for (param, &column) in ParamName::ALL.iter().zip(columns) {
-        let text = record.get(column).unwrap_or("").trim();
-        let value: f64 = text
-            .parse()
-            .map_err(|_| (param.to_string(), format!("`{text}` is not a number")))?;
-        raw.set(*param, value);
-    }
-    Params::new(raw).map_err(|e: ParamError| (e.name().to_string(), e.to_string()))
+    arith: Arithmetic,
+) -> Result<Point, (String, String)> {
+    let texts = columns.map(|column| record.get(column).unwrap_or(""));
+    Point::read(arith, texts).map_err(|e| (e.name().to_string(), e.to_string()))
 }
 
-fn dt_text(value: Option<Value>) -> String {
-    match value {
-        None => "inf".to_string(),
-        Some(v) => v.to_string(),
+/// The `dt` cell: the value, `none` without a surface-tension limit; a Δt
+/// the arithmetic cannot represent (or an input it cannot read) is an
+/// error of the row, with its column.
+fn dt_text(dt: Result<Option<Value>, EvalError>) -> Result<String, (String, String)> {
+    match dt {
+        Ok(None) => Ok("none".to_string()),
+        Ok(Some(v)) => Ok(v.to_string()),
+        Err(e) => Err((e.column().to_string(), e.to_string())),
     }
 }
 
@@ -133,9 +132,10 @@ pub(super) fn run_batch(
     {
         row += 1;
         let line = record.position().map(|p| p.line()).unwrap_or(0);
-        match row_params(&record, &columns) {
-            Ok(params) => {
-                let dt = dt_text(evaluator.dt(&params));
+        match row_params(&record, &columns, arith)
+            .and_then(|point| dt_text(evaluator.dt_at(&point)))
+        {
+            Ok(dt) => {
                 record.push_field(&dt);
                 writer
                     .write_record(&record)

@@ -6,7 +6,9 @@ mod batch;
 mod staged;
 
 use super::{stdout_is_terminal, CliError, Format};
-use dtcheck::criterion::{Arithmetic, Bound, Evaluator, ParamName, Params, RawParams, Regime};
+use dtcheck::criterion::{
+    read_binary64, Arithmetic, Bound, Evaluator, ParamName, Point, Regime, Value,
+};
 use std::io::{self, Write};
 use std::path::PathBuf;
 
@@ -17,10 +19,34 @@ pub struct EvalArgs {
     #[arg(value_name = "NAME=VALUE")]
     pub params: Vec<String>,
     /// The arithmetic: f32, f64-naive, f64, dd, correct, mpfr:BITS, interval:BITS.
-    #[arg(long, default_value = "f64")]
+    #[arg(
+        long,
+        default_value = "f64",
+        long_help = "The arithmetic: f32, f64-naive, f64, dd, correct, mpfr:BITS, interval:BITS.\n\
+        dd, mpfr:BITS and interval:BITS read every value as typed, exactly (0.1 is one tenth; \
+        an interval encloses it). f64-naive, f64 and correct read the nearest binary64 (correct \
+        is the correctly rounded bound at those binary64 inputs); f32 reads the binary64 and \
+        rounds it to binary32. These refuse (exit 2, or a bad row in CSV) a value that would \
+        become 0 or infinity, such as sigma=1e-400."
+    )]
     pub arith: Arithmetic,
     /// Output format for a single evaluation (the batch mode writes CSV).
-    #[arg(long, value_enum, default_value_t = Format::Text, conflicts_with = "input")]
+    #[arg(
+        long,
+        value_enum,
+        default_value_t = Format::Text,
+        conflicts_with = "input",
+        long_help = "Output format for a single evaluation (the batch mode writes CSV).\n\
+        text: Δt alone when piped, with b, c, Z and the regime on a terminal; `none` when \
+        there is no surface-tension limit (sigma*nu = 0).\n\
+        json: {\"status\": \"limited\" or \"no_limit\", \"limited\": bool, \"dt\": decimal \
+        string or null, \"dt_f64\": number or null (null also when Δt lies outside the binary64 \
+        range), \"b\", \"c\", \"z\": decimal strings, null when outside the arithmetic's \
+        range, \"regime\"}.\n\
+        A Δt that overflows or underflows in the chosen arithmetic is never printed as a \
+        number: it is an error (exit 2) that suggests --arith mpfr:BITS. In CSV the dt column \
+        holds `none` when there is no limit, and such a Δt makes the row bad (column `dt`)."
+    )]
     pub format: Format,
     /// Evaluate every row of this CSV file (header names the columns).
     #[arg(long, conflicts_with = "params")]
@@ -43,9 +69,9 @@ pub fn run(args: EvalArgs) -> Result<(), CliError> {
     }
 }
 
-fn parse_words(words: &[String]) -> Result<RawParams, CliError> {
-    let mut raw = RawParams::default();
-    let mut seen: Vec<ParamName> = Vec::new();
+/// The eight values as typed, in the order of [`ParamName::ALL`].
+fn parse_words(words: &[String]) -> Result<[String; 8], CliError> {
+    let mut texts: [Option<String>; 8] = Default::default();
     for word in words {
         let Some((name, value)) = word.split_once('=') else {
             return Err(CliError::usage(
@@ -64,25 +90,31 @@ fn parse_words(words: &[String]) -> Result<RawParams, CliError> {
                 Some(hint),
             ));
         };
-        if seen.contains(&param) {
+        let slot = &mut texts[ParamName::ALL
+            .iter()
+            .position(|&p| p == param)
+            .expect("every name is listed")];
+        if slot.is_some() {
             return Err(CliError::usage(
                 format!("parameter `{param}` is given twice"),
                 None,
             ));
         }
-        let value: f64 = value.trim().parse().map_err(|_| {
-            CliError::usage(
+        let value = value.trim();
+        // A word that is no number is named before any missing one.
+        if read_binary64(value).is_err() {
+            return Err(CliError::usage(
                 format!("`{value}` is not a number (parameter `{param}`)"),
                 None,
-            )
-        })?;
-        raw.set(param, value);
-        seen.push(param);
+            ));
+        }
+        *slot = Some(value.to_string());
     }
     let missing: Vec<&str> = ParamName::ALL
         .into_iter()
-        .filter(|p| !seen.contains(p))
-        .map(ParamName::as_str)
+        .zip(&texts)
+        .filter(|(_, t)| t.is_none())
+        .map(|(p, _)| p.as_str())
         .collect();
     if !missing.is_empty() {
         return Err(CliError::usage(
@@ -93,33 +125,56 @@ fn parse_words(words: &[String]) -> Result<RawParams, CliError> {
             ),
         ));
     }
-    Ok(raw)
+    Ok(texts.map(|t| t.expect("none is missing")))
+}
+
+/// b, c or Z as printed, or why there is no number to print: `overflow`
+/// or `underflow` in the arithmetic (a scale is zero only without
+/// viscosity, when `may_be_zero`).
+fn scale(value: &Value, may_be_zero: bool) -> Result<String, &'static str> {
+    if value.is_nan() || !value.is_finite() {
+        Err("overflow")
+    } else if value.is_zero() && !may_be_zero {
+        Err("underflow")
+    } else {
+        Ok(value.to_string())
+    }
 }
 
 fn run_single(args: &EvalArgs) -> Result<(), CliError> {
-    let params = Params::new(parse_words(&args.params)?)?;
+    let texts = parse_words(&args.params)?;
+    let refused = |e: &dyn std::fmt::Display| CliError::usage(e.to_string(), None);
+    let point =
+        Point::read(args.arith, texts.each_ref().map(String::as_str)).map_err(|e| refused(&e))?;
+    let inviscid = point.is_inviscid();
     let mut evaluator = Evaluator::new(args.arith);
-    let bound = evaluator.bound(&params);
+    let bound = evaluator.bound_at(&point).map_err(|e| refused(&e))?;
     let mut out = io::stdout().lock();
     let written = match args.format {
         Format::Json => {
             let json = match &bound {
                 Bound::NoLimit => serde_json::json!({
                     "arith": args.arith.to_string(),
+                    "status": "no_limit",
                     "limited": false,
-                    "dt": "inf",
+                    "dt": null,
                     "dt_f64": null,
                 }),
                 Bound::Limited(limit) => {
                     let z = limit.z.to_f64();
+                    let json_scale = |v: &Value, may_be_zero| match scale(v, may_be_zero) {
+                        Ok(text) => serde_json::json!(text),
+                        Err(_) => serde_json::Value::Null,
+                    };
                     serde_json::json!({
                         "arith": args.arith.to_string(),
+                        "status": "limited",
                         "limited": true,
                         "dt": limit.dt.to_string(),
-                        "dt_f64": finite_or_null(limit.dt.to_f64()),
-                        "b": limit.b.to_string(),
-                        "c": limit.c.to_string(),
-                        "z": limit.z.to_string(),
+                        "dt_f64": binary64_or_null(limit.dt.to_f64()),
+                        "b": json_scale(&limit.b, inviscid),
+                        "c": json_scale(&limit.c, false),
+                        "z": json_scale(&limit.z, inviscid),
                         "regime": Regime::from_z(z).as_str(),
                     })
                 }
@@ -128,19 +183,27 @@ fn run_single(args: &EvalArgs) -> Result<(), CliError> {
         }
         Format::Text => match &bound {
             Bound::NoLimit if stdout_is_terminal() => {
-                writeln!(out, "dt = inf (no surface-tension limit: sigma*nu = 0)")
+                writeln!(out, "dt = none (no surface-tension limit: sigma*nu = 0)")
             }
-            Bound::NoLimit => writeln!(out, "inf"),
+            Bound::NoLimit => writeln!(out, "none"),
             Bound::Limited(limit) if stdout_is_terminal() => {
                 let z = limit.z.to_f64();
+                let text_scale = |v: &Value, may_be_zero| {
+                    scale(v, may_be_zero).unwrap_or_else(|why| {
+                        format!(
+                            "{why} (outside the range of {}; use --arith mpfr:BITS)",
+                            args.arith
+                        )
+                    })
+                };
                 writeln!(
                     out,
                     "dt     = {}   [{}]\nb      = {}   (viscous time scale ABCηH/(σν), s)\nc      = {}   (capillary scale ABρH³/(σν), s²)\nZ      = {}   (b/(2√c))\nregime = {}",
                     limit.dt,
                     args.arith,
-                    limit.b,
-                    limit.c,
-                    limit.z,
+                    text_scale(&limit.b, inviscid),
+                    text_scale(&limit.c, false),
+                    text_scale(&limit.z, inviscid),
                     Regime::from_z(z).as_str()
                 )
             }
@@ -154,8 +217,10 @@ fn run_single(args: &EvalArgs) -> Result<(), CliError> {
     })
 }
 
-fn finite_or_null(x: f64) -> serde_json::Value {
-    if x.is_finite() {
+/// A number when `x` is a positive finite binary64, `null` otherwise (a
+/// Δt of MPFR beyond the binary64 range has no binary64 to give).
+fn binary64_or_null(x: f64) -> serde_json::Value {
+    if x.is_finite() && x != 0.0 {
         serde_json::json!(x)
     } else {
         serde_json::Value::Null
