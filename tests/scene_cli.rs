@@ -75,3 +75,27 @@ fn a_missing_file_exits_1() {
 fn no_file_is_a_usage_error() {
     assert_eq!(dtcheck(&["scene"]).0, 2);
 }
+
+#[test]
+fn a_non_utf8_scene_is_refused_with_its_line_and_column() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("latin1.toml");
+    // `é` in Latin-1 on line 3, after the 12 characters `fluid = "caf`.
+    std::fs::write(
+        &path,
+        b"name = \"x\"\ndimensions = 3\nfluid = \"caf\xe9\"\nspacing = \"20 um\"\n",
+    )
+    .unwrap();
+    let file = path.to_str().unwrap();
+    let located = format!("{file}:3:13: the file is not UTF-8 text (byte 0xe9");
+    let (code, stdout, stderr) = dtcheck(&["scene", file]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stdout.is_empty());
+    assert!(stderr.contains(&located), "{stderr}");
+    // The report reads scenes the same way, before it writes anything.
+    let out = dir.path().join("report");
+    let (code, _, stderr) = dtcheck(&["report", "--scene", file, "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains(&located), "{stderr}");
+    assert!(!out.exists());
+}

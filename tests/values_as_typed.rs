@@ -228,10 +228,22 @@ fn scene(text: &str) -> Output {
 fn scene_values_beyond_binary64_are_refused_quoting_them() {
     let base = "name = \"x\"\ndimensions = 3\nfluid = \"water\"\nspacing = \"20 um\"\n";
     for (line, quoted) in [
-        ("sigma = \"1e-400 N/m\"", "`sigma` = 1e-400 is below the smallest positive binary64"),
-        ("rho = \"1e400 kg/m^3\"", "`rho` = 1e400 is above the largest binary64"),
-        ("eta = 1e-999", "`eta` = 1e-999 is below the smallest positive binary64"),
-        ("tolerance = 1e-1000", "`tolerance` = 1e-1000 is below the smallest positive binary64"),
+        (
+            "sigma = \"1e-400 N/m\"",
+            "`sigma` = 1e-400 is below the smallest positive binary64",
+        ),
+        (
+            "rho = \"1e400 kg/m^3\"",
+            "`rho` = 1e400 is above the largest binary64",
+        ),
+        (
+            "eta = 1e-999",
+            "`eta` = 1e-999 is below the smallest positive binary64",
+        ),
+        (
+            "tolerance = 1e-1000",
+            "`tolerance` = 1e-1000 is below the smallest positive binary64",
+        ),
     ] {
         let out = scene(&format!("{base}{line}\n"));
         assert_eq!(out.status.code(), Some(2), "{line}: {}", stdout(&out));

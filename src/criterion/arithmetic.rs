@@ -202,12 +202,14 @@ impl fmt::Display for Value {
             Value::F32(x) => f.write_str(&shortest_f32(*x)),
             Value::F64(x) => f.write_str(&shortest_f64(*x)),
             Value::DoubleDouble(x) => {
-                if x.lo == 0.0 || !x.hi.is_finite() {
+                let digits = dd_right_digits(x.hi);
+                // The shortest round trip of hi is right to its last digit
+                // unless hi is subnormal (or nearly), with fewer bits.
+                if !x.hi.is_finite() || (x.lo == 0.0 && digits >= 17) {
                     f.write_str(&shortest_f64(x.hi))
                 } else {
                     let sum = Float::with_val(2200, x.hi) + x.lo;
-                    let s = sum.to_string_radix(10, Some(dd_right_digits(x.hi)));
-                    f.write_str(&s)
+                    f.write_str(&sum.to_string_radix(10, Some(digits)))
                 }
             }
             Value::Mpfr(x) => fmt::Display::fmt(x, f),
