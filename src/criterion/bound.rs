@@ -374,3 +374,57 @@ impl<T: Arith> Workspace<T> {
 pub fn bound<T: Arith>(params: &Params, precision: T::Precision) -> Bound<T> {
     Workspace::<T>::new(precision).bound(params)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::criterion::{Decimal, DoubleDouble, Interval, Mpfr, Precision, Sampler};
+    use rug::Float;
+
+    fn typed_of(p: &Params) -> TypedParams {
+        TypedParams::new(ParamName::ALL.map(|n| Decimal::binary64(p.get(n)))).expect("valid")
+    }
+
+    /// Typed inputs that are binary64 numbers go through the same
+    /// operations as the binary64 inputs: bit for bit the same in MPFR
+    /// (which reads both exactly from 53 bits on), within the dd bound in
+    /// double-double (dd × dd products instead of dd × f64).
+    #[test]
+    fn typed_binary64_inputs_give_the_binary64_results() {
+        let points: Vec<Params> = Sampler::new(5).take(400).collect();
+        let p = Precision::new(113).expect("in range");
+        let mut mpfr = Workspace::<Mpfr>::new(p);
+        let mut interval = Workspace::<Interval>::new(p);
+        let mut dd = Workspace::<DoubleDouble>::new(());
+        let mut reference = Workspace::<Mpfr>::new(Precision::new(1024).expect("in range"));
+        for params in &points {
+            let typed = typed_of(params);
+            assert_eq!(mpfr.bound(params), mpfr.bound_typed(&typed), "{params:?}");
+            assert_eq!(interval.dt(params), interval.dt_typed(&typed), "{params:?}");
+            let exact = reference.dt(params).expect("σν > 0");
+            let got = dd.dt_typed(&typed).expect("σν > 0");
+            if got.hi.is_finite() && got.hi.abs() > 2f64.powi(-960) && got.hi < 2f64.powi(1000) {
+                let sum = Float::with_val(2200, got.hi) + got.lo;
+                let err = Float::with_val(2200, &sum - exact.as_float()).abs() / exact.as_float();
+                assert!(err.to_f64() < 2f64.powi(-96), "{params:?}");
+            }
+        }
+    }
+
+    /// An interval at typed decimals encloses the bound at the decimals.
+    #[test]
+    fn typed_intervals_enclose_the_decimal_bound() {
+        let texts = ["0.1", "0.3", "0.7", "1e-400", "1e-350", "2", "0.1", "0.9"];
+        let typed =
+            TypedParams::new(texts.map(|t| Decimal::parse(t).expect("a number"))).expect("valid");
+        let mut narrow = Workspace::<Interval>::new(Precision::new(64).expect("in range"));
+        let mut wide = Workspace::<Mpfr>::new(Precision::new(4000).expect("in range"));
+        let enclosure = narrow.dt_typed(&typed).expect("σν > 0");
+        let exact = wide.dt_typed(&typed).expect("σν > 0");
+        let (lo, hi) = enclosure.floats();
+        assert!(*lo <= *exact.as_float() && *exact.as_float() <= *hi);
+        // The binary64 inputs would have been zero: no limit at all.
+        assert_eq!(typed.get(ParamName::Sigma).to_f64(), 0.0);
+        assert!(!typed.has_no_limit());
+    }
+}

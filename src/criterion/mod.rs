@@ -7,7 +7,14 @@
 //! arithmetics are the naive reference points (`f32`, `f64-naive`), the
 //! stable binary64 default (`f64`), double-double, MPFR at any precision,
 //! MPFR intervals, and the correctly rounded binary64 (`correct`).
-//! [`Arithmetic`] names them and [`Evaluator`] dispatches by name. For many
+//! [`Arithmetic`] names them and [`Evaluator`] dispatches by name.
+//!
+//! Values as typed are [`Decimal`]s; [`Point::read`] reads eight of them
+//! as an arithmetic does: exactly ([`TypedParams`]) for `dd`, MPFR and
+//! intervals, as binary64 [`Params`] for the others, which refuse a value
+//! that would become 0 or infinity ([`InputError`]).
+//! [`Evaluator::bound_at`] refuses a Δt its arithmetic cannot represent
+//! ([`RangeError`]) rather than return ∞ or 0. For many
 //! points, [`ParamColumns`] stores them column by column for the vectorised
 //! batch kernels [`dt_batch_f64`], [`dt_batch_naive_f64`] and
 //! [`CorrectWorkspace::dt_batch`]. No I/O happens here.

@@ -128,16 +128,16 @@ impl fmt::Display for InputError {
             ),
             InputProblem::BelowRange(format) => write!(
                 f,
-                "{name} = {text}: {text} is below the smallest positive {} value ({}) and \
-                 would be read as 0; {}",
+                "{name} = {text} is below the smallest positive {} value ({}) and would be \
+                 read as 0; {}",
                 format.name(),
                 format.smallest(),
                 format.wider()
             ),
             InputProblem::AboveRange(format) => write!(
                 f,
-                "{name} = {text}: {text} is above the largest {} value ({}) and would be \
-                 read as infinity; {}",
+                "{name} = {text} is above the largest {} value ({}) and would be read as \
+                 infinity; {}",
                 format.name(),
                 format.largest(),
                 format.wider()

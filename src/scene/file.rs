@@ -13,6 +13,12 @@
 //! tolerance = 1e-6          # relative accuracy required of Δt; default 1e-6
 //! ```
 //!
+//! Every value is kept as written (a decimal, in SI: TOML floats are read
+//! again from the source, so `1e-1000` is not 0) for the arithmetics that
+//! read decimals exactly, and must lie within the binary64 range, in which
+//! the scene is also evaluated: a value binary64 would read as 0 or as
+//! infinity is an error that quotes it.
+//!
 //! Required: `name`, `dimensions`, `spacing`, and either `fluid` or all of
 //! `sigma`, `rho`, `eta`. A value written beside `fluid` overrides the
 //! table's (an explicit number is a deliberate choice, e.g. a different
