@@ -7,7 +7,14 @@
 //! arithmetics are the naive reference points (`f32`, `f64-naive`), the
 //! stable binary64 default (`f64`), double-double, MPFR at any precision,
 //! MPFR intervals, and the correctly rounded binary64 (`correct`).
-//! [`Arithmetic`] names them and [`Evaluator`] dispatches by name. For many
+//! [`Arithmetic`] names them and [`Evaluator`] dispatches by name.
+//!
+//! Values as typed are [`Decimal`]s; [`Point::read`] reads eight of them
+//! as an arithmetic does: exactly ([`TypedParams`]) for `dd`, MPFR and
+//! intervals, as binary64 [`Params`] for the others, which refuse a value
+//! that would become 0 or infinity ([`InputError`]).
+//! [`Evaluator::bound_at`] refuses a Δt its arithmetic cannot represent
+//! ([`RangeError`]) rather than return ∞ or 0. For many
 //! points, [`ParamColumns`] stores them column by column for the vectorised
 //! batch kernels [`dt_batch_f64`], [`dt_batch_naive_f64`] and
 //! [`CorrectWorkspace::dt_batch`]. No I/O happens here.
@@ -32,22 +39,34 @@ mod columns;
 mod correct;
 mod correct_fast;
 mod dd;
+mod decimal;
 mod dispatch;
 mod mpfr;
 mod native;
 mod params;
+mod point;
+mod range;
 mod sample;
+mod typed;
 
 pub use accuracy::{encloses, relative_error, round_to_f64, ulp_error, ulp_error_f64};
 pub use arith::{scale_f64, split_f64, Arith};
-pub use arithmetic::{shortest_f64, Arithmetic, ArithmeticError, Evaluator, Value};
+pub use arithmetic::{
+    dd_right_digits, shortest_f64, Arithmetic, ArithmeticError, Evaluator, Value,
+};
 pub use batch::{dt_batch_f64, dt_batch_naive_f64};
 pub use bound::{bound, Bound, Limit, Regime, Workspace};
 pub use columns::{ParamColumns, ParamSlice};
 pub use correct::{correct_dt, CorrectWorkspace, ZivStats};
 pub use correct_fast::FAST_PATH_ERROR;
 pub use dd::{DoubleDouble, DD_OP_BOUNDS};
+pub use decimal::{
+    read_binary64, Binary64Reading, Decimal, DecimalProblem, MAX_DECIMAL_EXPONENT, MAX_DIGITS,
+};
 pub use mpfr::{Interval, Mpfr, Precision, PrecisionError, MAX_PRECISION, MIN_PRECISION};
 pub use native::{Naive, Scaled};
 pub use params::{ParamError, ParamName, Params, RawParams};
+pub use point::{Format, InputError, InputProblem, Point};
+pub use range::{EvalError, RangeError, RangeKind};
 pub use sample::Sampler;
+pub use typed::{Mantissa, TypedParams};
