@@ -7,7 +7,6 @@
 
 use super::{CliError, Format};
 use dtcheck::scene::{evaluate, parse_scene, render_errors, render_text, EvalOptions};
-use std::io::Write;
 use std::path::PathBuf;
 
 /// Arguments of `dtcheck scene`.
@@ -70,12 +69,5 @@ pub fn run(args: SceneArgs) -> Result<(), CliError> {
             format!("{json:#}\n")
         }
     };
-    std::io::stdout()
-        .lock()
-        .write_all(text.as_bytes())
-        .map_err(|source| CliError::Io {
-            action: "write",
-            path: PathBuf::from("<stdout>"),
-            source,
-        })
+    super::write_stdout(text.as_bytes())
 }

@@ -47,7 +47,9 @@ pub fn render_errors(file_name: &str, source: &str, errors: &[SceneError]) -> St
             let _ = writeln!(out, "  = hint: {hint}");
         }
     }
-    out
+    // The quoted line and the messages come from the file: make them safe
+    // to print (byte for byte, so the columns above stay right).
+    crate::render::printable(&out).into_owned()
 }
 
 #[cfg(test)]

@@ -39,7 +39,9 @@ pub fn render_text(reports: &[SceneReport]) -> String {
     if trimmed.is_empty() {
         trimmed.push('\n');
     }
-    trimmed
+    // Scene names come from files (TOML strings may hold escapes of control
+    // characters): nothing reaches a terminal that could act on it.
+    crate::render::printable(&trimmed).into_owned()
 }
 
 fn render_one(out: &mut String, r: &SceneReport) {
