@@ -338,7 +338,10 @@ fn figures(
                         points: s
                             .points
                             .iter()
+                            // A Δt outside the binary64 range (0 or ∞ there)
+                            // cannot be placed on a logarithmic axis.
                             .filter_map(|p| Some((p.h, p.note.as_ref()?.dt)))
+                            .filter(|(_, dt)| dt.is_normal())
                             .collect(),
                     })
                     .collect::<Vec<_>>(),
