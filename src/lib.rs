@@ -7,6 +7,7 @@ pub mod algebra;
 pub mod check;
 pub mod criterion;
 pub mod figures;
+pub mod formula;
 pub mod mutate;
 pub mod physics;
 pub mod render;

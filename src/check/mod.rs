@@ -216,13 +216,7 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
                         "the numeric re-evaluation ({} points at {} bits, largest residual \
                          {:.3e}) disagrees with the exact verdict `{}`: this is a bug in \
                          dtcheck, please report it",
-                        n.points,
-                        n.precision,
-                        n.max_residual,
-                        serde_json::to_value(outcome.verdict)
-                            .ok()
-                            .and_then(|v| v.as_str().map(str::to_string))
-                            .unwrap_or_default()
+                        n.points, n.precision, n.max_residual, outcome.verdict
                     ),
                     steps: vec![s.id.value.clone()],
                 });
@@ -257,6 +251,7 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
             numeric,
         });
     }
+    let result = result_report(derivation, &steps);
     findings.extend(inputs_finding);
     findings.extend(declaration_dimensions(&setup, derivation));
     findings.extend(unstated);
@@ -282,7 +277,58 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
         findings,
         limits,
         inputs,
+        result,
     }
+}
+
+/// The declared result and whether its step is certified.
+fn result_report(derivation: &Derivation, steps: &[StepReport]) -> Option<ResultReport> {
+    let decl = derivation.result.as_ref()?;
+    let step = derivation
+        .steps
+        .iter()
+        .find(|s| s.id.value == decl.step.value)?;
+    let report = steps.iter().find(|s| s.id == decl.step.value)?;
+    let expression = match decl.side.value {
+        crate::syntax::ast::Side::Lhs => &step.relation.lhs,
+        crate::syntax::ast::Side::Rhs => &step.relation.rhs,
+    };
+    let constants: Vec<&str> = derivation
+        .symbols
+        .iter()
+        .filter(|s| s.constant.is_some())
+        .map(|s| s.name.value.as_str())
+        .collect();
+    let mut inputs = Vec::new();
+    expression.collect_symbols(&mut inputs);
+    inputs.retain(|name| !constants.contains(&name.as_str()));
+    let reason = match report.verdict {
+        Verdict::Certified => None,
+        Verdict::Given => Some(format!(
+            "step {} is given, not derived: a result must be a certified step",
+            step.id.value
+        )),
+        v => Some(format!(
+            "step {} is {}: only a certified step can be the result",
+            step.id.value,
+            v.as_str()
+        )),
+    };
+    Some(ResultReport {
+        of: format!(
+            "{} of {}",
+            match decl.side.value {
+                crate::syntax::ast::Side::Lhs => "lhs",
+                crate::syntax::ast::Side::Rhs => "rhs",
+            },
+            step.id.value
+        ),
+        relation: step.relation.to_string(),
+        expression: expression.to_string(),
+        inputs,
+        certified: reason.is_none(),
+        reason,
+    })
 }
 
 /// Dimension findings for the `assume` facts and the limits, which are

@@ -21,6 +21,25 @@ pub enum Verdict {
     Given,
 }
 
+impl Verdict {
+    /// The verdict's name, as in JSON: `certified`, `refuted`, `unproved`,
+    /// `given`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Verdict::Certified => "certified",
+            Verdict::Refuted => "refuted",
+            Verdict::Unproved => "unproved",
+            Verdict::Given => "given",
+        }
+    }
+}
+
+impl std::fmt::Display for Verdict {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 /// Whether a step can be reversed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -287,6 +306,28 @@ pub struct Report {
     pub limits: Vec<LimitReport>,
     /// Whether the inputs can hold together.
     pub inputs: InputsReport,
+    /// The declared result, if any.
+    pub result: Option<ResultReport>,
+}
+
+/// The derivation's declared result: the certified bound the rest of the
+/// tool evaluates.
+#[derive(Clone, Debug, Serialize)]
+pub struct ResultReport {
+    /// `rhs of 1.9`.
+    pub of: String,
+    /// The step's relation, as text (`dt < …`).
+    pub relation: String,
+    /// The result's expression, as text.
+    pub expression: String,
+    /// The symbols it depends on, in order of first occurrence (constants
+    /// such as π excluded): the inputs of `eval --derivation`.
+    pub inputs: Vec<String>,
+    /// Whether its step is certified (a result must be derived and
+    /// certified, not given).
+    pub certified: bool,
+    /// Why not, when it is not.
+    pub reason: Option<String>,
 }
 
 impl Report {
@@ -297,6 +338,7 @@ impl Report {
             .iter()
             .all(|s| matches!(s.verdict, Verdict::Certified | Verdict::Given))
             && self.limits.iter().all(|l| l.certified)
+            && self.result.as_ref().is_none_or(|r| r.certified)
             && self
                 .findings
                 .iter()

@@ -109,6 +109,14 @@ pub enum CliError {
         /// How to fix it, when known.
         hint: Option<String>,
     },
+    /// What was asked needs a certified derivation, and this one is not.
+    #[error("{message}")]
+    NotCertified {
+        /// What is not certified.
+        message: String,
+        /// What to run to see why.
+        hint: String,
+    },
     /// Diagnostics already rendered (codes, spans, hints), printed as they are.
     #[error("{0}")]
     Rendered(String),
@@ -140,7 +148,7 @@ impl CliError {
     pub fn exit_code(&self) -> i32 {
         match self {
             CliError::RowsSkipped { .. } => 3,
-            CliError::Io { .. } => 1,
+            CliError::Io { .. } | CliError::NotCertified { .. } => 1,
             _ => 2,
         }
     }
@@ -155,6 +163,7 @@ impl CliError {
     pub fn hint(&self) -> Option<&str> {
         match self {
             CliError::Usage { hint, .. } | CliError::Located { hint, .. } => hint.as_deref(),
+            CliError::NotCertified { hint, .. } => Some(hint),
             _ => None,
         }
     }

@@ -119,7 +119,7 @@ impl DoubleDouble {
 
     /// JMP Algorithm 17 (DWDivDW2): relative error ≤ 15u² + 56u³.
     #[inline(always)]
-    fn divided_by<const FUSED: bool>(self, y: DoubleDouble) -> DoubleDouble {
+    pub(crate) fn divided_by<const FUSED: bool>(self, y: DoubleDouble) -> DoubleDouble {
         let th = self.hi / y.hi;
         let r = y.times_f64::<FUSED>(th);
         let pi_h = self.hi - r.hi;

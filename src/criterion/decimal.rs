@@ -188,6 +188,11 @@ impl Decimal {
         }
     }
 
+    /// Whether the value is a whole number.
+    pub fn is_integer(&self) -> bool {
+        self.exact.as_ref().is_some_and(|r| *r.denom() == 1)
+    }
+
     /// Whether the binary64 is the decimal itself.
     pub fn is_binary64(&self) -> bool {
         match (&self.exact, Rational::from_f64(self.binary64)) {

@@ -177,6 +177,24 @@ pub fn render_report(report: &Report, color: bool) -> String {
         step_block(&mut out, &st, s);
     }
     inputs_block(&mut out, &st, &report.inputs);
+    if let Some(r) = &report.result {
+        let _ = match &r.reason {
+            None => writeln!(
+                out,
+                "{}: {} ({}), of {}",
+                st.paint("32", "result"),
+                r.of,
+                r.relation,
+                r.inputs.join(", ")
+            ),
+            Some(why) => writeln!(
+                out,
+                "{}: {}: {why}",
+                st.paint("31;1", "RESULT NOT CERTIFIED"),
+                r.of
+            ),
+        };
+    }
     if !report.findings.is_empty() {
         let _ = writeln!(out, "\n{}", st.paint("1", "Findings"));
         for f in &report.findings {

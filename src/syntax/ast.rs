@@ -21,6 +21,22 @@ pub struct Derivation {
     pub steps: Vec<Step>,
     /// `limit` declarations, in file order.
     pub limits: Vec<LimitDecl>,
+    /// The `result` declaration: the certified bound the rest of the tool
+    /// evaluates, if the file names one.
+    pub result: Option<ResultDecl>,
+}
+
+/// `result ( "lhs" | "rhs" ) "of" STEP-ID`: the side of a certified step
+/// that `eval`, `bench` and the figures evaluate (for the note, the right
+/// side of (1.9)).
+#[derive(Clone, Debug)]
+pub struct ResultDecl {
+    /// Which side of the step's relation.
+    pub side: Spanned<Side>,
+    /// The step whose side is the result.
+    pub step: Spanned<String>,
+    /// The whole declaration.
+    pub span: Span,
 }
 
 impl Derivation {

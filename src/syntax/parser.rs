@@ -13,7 +13,7 @@
 //!
 //! ```text
 //! file          ::= { statement }
-//! statement     ::= title | symbol | assume | step | limit
+//! statement     ::= title | symbol | assume | step | limit | result
 //! title         ::= "title" STRING
 //! symbol        ::= "symbol" IDENT STRING { attribute }
 //!                   (each attribute at most once, in any order; "sign" and
@@ -38,6 +38,7 @@
 //!                 | "identity"
 //! limit         ::= "limit" STRING ( "lhs" | "rhs" ) "of" STEP-ID
 //!                   "as" IDENT "->" ( "0" | "inf" ) ":" expr [ "order" INT ] [ "error" INT ]
+//! result        ::= "result" ( "lhs" | "rhs" ) "of" STEP-ID   (at most one)
 //! relation      ::= expr ( "=" | "<" | "<=" | ">" | ">=" ) expr
 //! expr          ::= term { ( "+" | "-" ) term }
 //! term          ::= unary { ( "*" | "/" ) unary }
@@ -78,7 +79,8 @@ pub(crate) const MAX_POWER: i64 = 64;
 const MAX_ORDER: u32 = 64;
 
 /// The keywords that start a statement.
-pub(crate) const STATEMENT_KEYWORDS: [&str; 5] = ["title", "symbol", "assume", "step", "limit"];
+pub(crate) const STATEMENT_KEYWORDS: [&str; 6] =
+    ["title", "symbol", "assume", "step", "limit", "result"];
 /// Keywords that may follow a relation, and so never start an expression.
 const JUSTIFICATION_KEYWORDS: [&str; 3] = ["given", "from", "by"];
 const ATTRIBUTE_KEYWORDS: [&str; 5] = ["display", "sign", "stated", "dim", "constant"];
@@ -295,7 +297,7 @@ impl<'a> Parser<'a> {
                 }
                 _ => {
                     let general =
-                        "statements start with `title`, `symbol`, `assume`, `step` or `limit`";
+                        "statements start with `title`, `symbol`, `assume`, `step`, `limit` or `result`";
                     // A misspelt attribute on a symbol's continuation line
                     // also lands here.
                     let keywords: Vec<&str> = STATEMENT_KEYWORDS
@@ -319,6 +321,7 @@ impl<'a> Parser<'a> {
                 "symbol" => self.symbol(start),
                 "assume" => self.assume(start),
                 "step" => self.step(start),
+                "result" => self.result(start),
                 _ => self.limit(start),
             };
             match result {
@@ -778,9 +781,8 @@ impl<'a> Parser<'a> {
         })
     }
 
-    fn limit(&mut self, start: Span) -> PResult<()> {
-        let name = self
-            .string("the limit's name in quotes, as in `limit \"name\" rhs of 1.9 as x -> 0: …`")?;
+    /// `lhs` or `rhs`, for a limit or the result.
+    fn side(&mut self, example: &str) -> PResult<Spanned<Side>> {
         let token = self.peek().clone();
         let side = match &token.kind {
             TokenKind::Ident(w) if w == "lhs" => Side::Lhs,
@@ -788,12 +790,39 @@ impl<'a> Parser<'a> {
             _ => {
                 return Err(self.expected(
                     "`lhs` or `rhs`",
-                    Some("say which side of the step's relation is taken".into()),
+                    Some(format!(
+                        "say which side of the step's relation is taken, as in {example}"
+                    )),
                 ))
             }
         };
         self.advance();
-        let side = Spanned::new(side, token.span);
+        Ok(Spanned::new(side, token.span))
+    }
+
+    fn result(&mut self, start: Span) -> PResult<()> {
+        let side = self.side("`result rhs of 1.9`")?;
+        self.keyword("of", "`of` after the side")?;
+        let step = self.step_id("the id of the step whose side is the result")?;
+        let span = start.to(self.prev_span());
+        if let Some(first) = &self.derivation.result {
+            let first = first.span;
+            self.error(
+                Diagnostic::error("duplicate-result", span, "a second `result`")
+                    .with_label("the result is declared again here")
+                    .with_related(first, "first declared here")
+                    .with_hint("a derivation has one result: keep one `result` line"),
+            );
+            return Ok(());
+        }
+        self.derivation.result = Some(ResultDecl { side, step, span });
+        Ok(())
+    }
+
+    fn limit(&mut self, start: Span) -> PResult<()> {
+        let name = self
+            .string("the limit's name in quotes, as in `limit \"name\" rhs of 1.9 as x -> 0: …`")?;
+        let side = self.side("`limit \"name\" rhs of 1.9 as x -> 0: …`")?;
         self.keyword("of", "`of` after the side")?;
         let step = self.step_id("the id of the step whose side is taken")?;
         self.keyword("as", "`as` after the step id")?;

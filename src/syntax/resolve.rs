@@ -15,7 +15,7 @@ use std::collections::{HashMap, HashSet};
 
 /// Words of the grammar that cannot name a symbol: a symbol so named would be
 /// read as the keyword in some position, or as a function.
-const RESERVED: [&str; 28] = [
+const RESERVED: [&str; 29] = [
     "sqrt",
     "abs",
     "display",
@@ -41,6 +41,7 @@ const RESERVED: [&str; 28] = [
     "assume",
     "step",
     "limit",
+    "result",
     "multiply",
     "divide",
     "substitute",
@@ -336,6 +337,19 @@ fn check_steps(derivation: &Derivation, broken: &HashSet<String>, errors: &mut V
         errors.push(d);
     }
 
+    if let Some(result) = &derivation.result {
+        if !exists(&result.step.value) {
+            errors.push(missing(
+                &result.step.value,
+                result.step.span,
+                "missing-step",
+                format!(
+                    "the result is taken of step `{}`, which does not exist",
+                    result.step.value
+                ),
+            ));
+        }
+    }
     for limit in &derivation.limits {
         if !exists(&limit.step.value) {
             errors.push(missing(

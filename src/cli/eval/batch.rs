@@ -18,34 +18,99 @@ use std::fs::File;
 use std::io;
 use std::path::Path;
 
-/// Where each parameter sits among the input columns.
-fn locate_columns(headers: &csv::StringRecord, path: &str) -> Result<[usize; 8], CliError> {
-    let mut columns = [usize::MAX; 8];
-    for (i, header) in headers.iter().enumerate() {
-        let header = header.trim();
-        if header == "dt" {
-            return Err(CliError::BadInput {
-                path: path.to_string(),
-                message: "the input already has a `dt` column, which the output would add"
-                    .to_string(),
-            });
-        }
-        if let Some(p) = ParamName::from_name(header) {
-            let slot = &mut columns[ParamName::ALL.iter().position(|q| *q == p).expect("listed")];
-            if *slot != usize::MAX {
-                return Err(CliError::BadInput {
-                    path: path.to_string(),
-                    message: format!("column `{p}` appears twice in the header"),
-                });
-            }
-            *slot = i;
+/// What a batch evaluates in each row: the columns it reads, the column it
+/// adds, and the cell it computes from the cells it reads (or the column at
+/// fault and why).
+pub(super) trait Rows {
+    /// The names of the columns read, in the order `evaluate` takes them.
+    fn columns(&self) -> Vec<String>;
+    /// The name of the column added.
+    fn output(&self) -> String;
+    /// The added cell from the row's cells.
+    fn evaluate(&mut self, cells: Cells<'_>) -> Result<String, (String, String)>;
+}
+
+/// The cells of one row that a [`Rows`] reads, in the order of its columns.
+pub(super) struct Cells<'r> {
+    record: &'r csv::StringRecord,
+    columns: &'r [usize],
+}
+
+impl Cells<'_> {
+    /// The `i`-th column's cell (empty if the row is short).
+    pub(super) fn get(&self, i: usize) -> &str {
+        self.record.get(self.columns[i]).unwrap_or("")
+    }
+}
+
+/// The note's (1.9) through its hand kernels.
+pub(super) struct NoteRows {
+    arith: Arithmetic,
+    evaluator: Evaluator,
+}
+
+impl NoteRows {
+    pub(super) fn new(arith: Arithmetic) -> NoteRows {
+        NoteRows {
+            arith,
+            evaluator: Evaluator::new(arith),
         }
     }
-    let missing: Vec<&str> = ParamName::ALL
+}
+
+impl Rows for NoteRows {
+    fn columns(&self) -> Vec<String> {
+        ParamName::ALL
+            .iter()
+            .map(|p| p.as_str().to_string())
+            .collect()
+    }
+
+    fn output(&self) -> String {
+        "dt".to_string()
+    }
+
+    fn evaluate(&mut self, cells: Cells<'_>) -> Result<String, (String, String)> {
+        let texts: [&str; 8] = std::array::from_fn(|i| cells.get(i));
+        let point =
+            Point::read(self.arith, texts).map_err(|e| (e.name().to_string(), e.to_string()))?;
+        dt_text(self.evaluator.dt_at(&point))
+    }
+}
+
+/// Where each column `rows` reads sits in the header.
+fn locate_columns(
+    headers: &csv::StringRecord,
+    wanted: &[String],
+    output: &str,
+    path: &str,
+) -> Result<Vec<usize>, CliError> {
+    let mut columns = vec![usize::MAX; wanted.len()];
+    for (i, header) in headers.iter().enumerate() {
+        let header = header.trim();
+        if header == output {
+            return Err(CliError::BadInput {
+                path: path.to_string(),
+                message: format!(
+                    "the input already has a `{output}` column, which the output would add"
+                ),
+            });
+        }
+        if let Some(k) = wanted.iter().position(|w| w == header) {
+            if columns[k] != usize::MAX {
+                return Err(CliError::BadInput {
+                    path: path.to_string(),
+                    message: format!("column `{header}` appears twice in the header"),
+                });
+            }
+            columns[k] = i;
+        }
+    }
+    let missing: Vec<&str> = wanted
         .iter()
-        .zip(columns)
-        .filter(|(_, c)| *c == usize::MAX)
-        .map(|(p, _)| p.as_str())
+        .zip(&columns)
+        .filter(|(_, c)| **c == usize::MAX)
+        .map(|(w, _)| w.as_str())
         .collect();
     if missing.is_empty() {
         Ok(columns)
@@ -53,22 +118,12 @@ fn locate_columns(headers: &csv::StringRecord, path: &str) -> Result<[usize; 8],
         Err(CliError::BadInput {
             path: path.to_string(),
             message: format!(
-                "the header lacks column(s) {} (expected A,B,C,H,sigma,nu,eta,rho in any order)",
-                missing.join(", ")
+                "the header lacks column(s) {} (expected {} in any order)",
+                missing.join(", "),
+                wanted.join(",")
             ),
         })
     }
-}
-
-/// The point of one row as `arith` reads it, or why it cannot be read:
-/// the column and a message.
-fn row_params(
-    record: &csv::StringRecord,
-    columns: &[usize; 8],
-    arith: Arithmetic,
-) -> Result<Point, (String, String)> {
-    let texts = columns.map(|column| record.get(column).unwrap_or(""));
-    Point::read(arith, texts).map_err(|e| (e.name().to_string(), e.to_string()))
 }
 
 /// The `dt` cell: the value, `none` without a surface-tension limit; a Δt
@@ -85,7 +140,7 @@ fn dt_text(dt: Result<Option<Value>, EvalError>) -> Result<String, (String, Stri
 pub(super) fn run_batch(
     input: &Path,
     output: Option<&Path>,
-    arith: Arithmetic,
+    evaluator: &mut dyn Rows,
     skip_invalid: bool,
 ) -> Result<(), CliError> {
     let input_name = input.display().to_string();
@@ -111,14 +166,16 @@ pub(super) fn run_batch(
         Ok(Next::End) => {
             return Err(CliError::BadInput {
                 path: input_name,
-                message: "is empty; its first line must be a header naming the columns \
-                          A,B,C,H,sigma,nu,eta,rho"
-                    .to_string(),
+                message: format!(
+                    "is empty; its first line must be a header naming the columns {}",
+                    evaluator.columns().join(",")
+                ),
             })
         }
         Err(Failure::Read(source) | Failure::BeforeWait(source)) => return Err(read_error(source)),
     };
-    let columns = locate_columns(&headers, &input_name)?;
+    let output_column = evaluator.output();
+    let columns = locate_columns(&headers, &evaluator.columns(), &output_column, &input_name)?;
 
     let output = plan.open()?;
     let output_name = output.name().to_path_buf();
@@ -135,11 +192,10 @@ pub(super) fn run_batch(
     let mut writer = csv::WriterBuilder::new()
         .buffer_capacity(1 << 16)
         .from_writer(output);
-    headers.push_field("dt");
+    headers.push_field(&output_column);
     writer.write_record(&headers).map_err(csv_write_error)?;
 
     let bar = progress(input_meta.len(), "evaluating");
-    let mut evaluator = Evaluator::new(arith);
     let mut rows: u64 = 0;
     let mut skipped: u64 = 0;
     loop {
@@ -171,9 +227,11 @@ pub(super) fn run_batch(
             }
         };
         rows += 1;
-        match row_params(&record, &columns, arith)
-            .and_then(|point| dt_text(evaluator.dt_at(&point)))
-        {
+        let cell = evaluator.evaluate(Cells {
+            record: &record,
+            columns: &columns,
+        });
+        match cell {
             Ok(dt) => {
                 record.push_field(&dt);
                 writer.write_record(&record).map_err(csv_write_error)?;

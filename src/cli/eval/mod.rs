@@ -3,6 +3,7 @@
 //! it with `records`).
 
 mod batch;
+mod formula;
 mod records;
 
 use super::{stdout_is_terminal, CliError, Format};
@@ -51,6 +52,11 @@ pub struct EvalArgs {
     /// Evaluate every row of this CSV file (header names the columns).
     #[arg(long, conflicts_with = "params")]
     pub input: Option<PathBuf>,
+    /// Evaluate the `result` this derivation file declares instead of the
+    /// note's (1.9): NAME=VALUE words (or CSV columns) name its symbols. The
+    /// derivation must be certified (exit 1 otherwise).
+    #[arg(long, value_name = "FILE")]
+    pub derivation: Option<PathBuf>,
     /// Where to write the CSV result (default: standard output, streamed row
     /// by row). A file is replaced only once every row is written; a FIFO or
     /// a device is written through; a symlink is followed; the input is refused.
@@ -65,11 +71,24 @@ pub struct EvalArgs {
 
 /// Runs `dtcheck eval`.
 pub fn run(args: EvalArgs) -> Result<(), CliError> {
-    match &args.input {
-        Some(input) => {
-            batch::run_batch(input, args.output.as_deref(), args.arith, args.skip_invalid)
+    let certified = args.derivation.as_deref().map(formula::load).transpose()?;
+    match (&args.input, &certified) {
+        (Some(input), Some(certified)) => batch::run_batch(
+            input,
+            args.output.as_deref(),
+            &mut formula::FormulaRows::new(certified, args.arith),
+            args.skip_invalid,
+        ),
+        (Some(input), None) => batch::run_batch(
+            input,
+            args.output.as_deref(),
+            &mut batch::NoteRows::new(args.arith),
+            args.skip_invalid,
+        ),
+        (None, Some(certified)) => {
+            formula::run_single(certified, &args.params, args.arith, args.format)
         }
-        None => run_single(&args),
+        (None, None) => run_single(&args),
     }
 }
 

@@ -1,0 +1,502 @@
+//! A derivation's declared result, compiled once and evaluated at any
+//! precision.
+//!
+//! [`Formula::from_result`] takes the side of the step a derivation names
+//! with `result` (for the note, the right side of (1.9)) and flattens it
+//! into a straight-line program over registers. [`Formula::evaluate`] runs
+//! it in the arithmetic asked for, from inputs as typed ([`Decimal`]s):
+//!
+//! - `f32`, `f64-naive`: the formula as written, in hardware floats, from
+//!   the binary64 reading of each input;
+//! - `f64`: a double-double significand with an unbounded integer
+//!   exponent, rounded to binary64 once at the end, so that no intermediate
+//!   overflows or underflows anywhere in the binary64 range of the inputs
+//!   (its error is that of double-double arithmetic through the formula,
+//!   about 2⁻¹⁰⁰ relative for a well-conditioned formula, plus the final
+//!   rounding: within 1 ulp unless the formula cancels catastrophically);
+//! - `dd`: double-double in the binary64 exponent range, from the typed
+//!   decimals;
+//! - `mpfr:BITS`: MPFR at that precision, from the typed decimals;
+//! - `interval:BITS`: MPFR bounds rounded outward from enclosures of the
+//!   typed decimals, so the exact value lies between them;
+//! - `correct`: the correctly rounded binary64 of the exact value at the
+//!   binary64 inputs, by a Ziv loop over enclosures (see [`correct`]).
+//!
+//! Inputs are checked against the symbols' declared domains first: the
+//! result is certified only there. Nothing of the note is known here; the
+//! note's hand-written kernels in [`crate::criterion`] are its fast path.
+
+mod correct;
+mod number;
+
+pub use correct::MAX_ZIV_BITS;
+pub use number::{Enclosure, ScaledDd};
+
+use crate::criterion::{Arithmetic, Decimal, DoubleDouble};
+use crate::syntax::ast::{Constant, Derivation, Expr, ExprKind, Func, Side, SignClass};
+use number::Number;
+use rug::{Float, Rational};
+
+/// Index of a register (the operation that writes it).
+type Reg = usize;
+
+#[derive(Clone, Debug)]
+enum Op {
+    Number(Rational),
+    Input(usize),
+    Pi,
+    Neg(Reg),
+    Add(Reg, Reg),
+    Sub(Reg, Reg),
+    Mul(Reg, Reg),
+    Div(Reg, Reg),
+    Pow(Reg, i32),
+    Abs(Reg),
+    Sqrt(Reg),
+}
+
+/// One input of a formula: a symbol of the derivation.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Input {
+    /// The name used in expressions and on the command line (`sigma`).
+    pub name: String,
+    /// The typeset name (`σ`).
+    pub display: String,
+    /// The declared sign the result is certified under.
+    pub sign: SignClass,
+    /// Whether only integers are allowed.
+    pub integer: bool,
+}
+
+/// A derivation's result as a straight-line program.
+#[derive(Clone, Debug)]
+pub struct Formula {
+    ops: Vec<Op>,
+    inputs: Vec<Input>,
+    /// `rhs of 1.9`: where the formula comes from.
+    source: String,
+}
+
+/// Why a derivation's result cannot be compiled.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum FormulaError {
+    /// The file has no `result` line.
+    #[error("the derivation declares no `result`")]
+    NoResult,
+    /// The step named by `result` does not exist.
+    #[error("the result names step `{0}`, which does not exist")]
+    NoStep(String),
+    /// A symbol of the result is not declared.
+    #[error("the result uses `{0}`, which is not a declared symbol")]
+    UnknownSymbol(String),
+}
+
+/// Why an evaluation gives no number.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum EvaluationError {
+    /// The inputs are not the formula's: counted wrong.
+    #[error("expected {expected} inputs, got {got}")]
+    Count {
+        /// How many the formula takes.
+        expected: usize,
+        /// How many were given.
+        got: usize,
+    },
+    /// An input outside its symbol's declared domain.
+    #[error(
+        "{name} = {text} is outside its declared domain ({domain}), where the result is certified"
+    )]
+    Domain {
+        /// The symbol.
+        name: String,
+        /// The value as typed.
+        text: String,
+        /// The domain in words (`> 0`, `≥ 0, integer`).
+        domain: String,
+    },
+    /// A binary64-class arithmetic cannot represent an input.
+    #[error("{name} = {text} is {what} the binary64 range; use --arith mpfr:BITS")]
+    InputRange {
+        /// The symbol.
+        name: String,
+        /// The value as typed.
+        text: String,
+        /// `below` or `beyond`.
+        what: &'static str,
+    },
+    /// The formula is undefined at these inputs (a division by zero, the
+    /// root of a negative number).
+    #[error("the result is undefined at these inputs ({0})")]
+    Undefined(&'static str),
+    /// The value leaves the arithmetic's range.
+    #[error("the result {what} in {arith}; use --arith mpfr:BITS")]
+    Range {
+        /// `overflows` or `underflows`.
+        what: &'static str,
+        /// The arithmetic.
+        arith: String,
+    },
+    /// `correct` could not decide the rounding within its precision cap.
+    #[error(
+        "the correctly rounded binary64 is not decided at {bits} bits (the exact value may be \
+         zero or lie on a rounding boundary); the enclosure is [{lo}, {hi}]"
+    )]
+    Undecided {
+        /// The last precision tried.
+        bits: u32,
+        /// The enclosure's bounds, as text.
+        lo: String,
+        /// See `lo`.
+        hi: String,
+    },
+}
+
+/// The outcome of one evaluation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Evaluation {
+    /// The value as its arithmetic prints it: every digit it carries
+    /// (binary64 shortest round trip; MPFR digits of its precision; an
+    /// interval as `[lo, hi]`).
+    pub text: String,
+    /// The value rounded to binary64 (the midpoint of an interval).
+    pub f64: f64,
+}
+
+impl Formula {
+    /// Compile the side of the step that `derivation`'s `result` names.
+    pub fn from_result(derivation: &Derivation) -> Result<Formula, FormulaError> {
+        let decl = derivation.result.as_ref().ok_or(FormulaError::NoResult)?;
+        let step = derivation
+            .steps
+            .iter()
+            .find(|s| s.id.value == decl.step.value)
+            .ok_or_else(|| FormulaError::NoStep(decl.step.value.clone()))?;
+        let (side, word) = match decl.side.value {
+            Side::Lhs => (&step.relation.lhs, "lhs"),
+            Side::Rhs => (&step.relation.rhs, "rhs"),
+        };
+        let mut formula = Formula::compile(derivation, side)?;
+        formula.source = format!("{word} of {}", step.id.value);
+        Ok(formula)
+    }
+
+    /// Compile `expr` over `derivation`'s symbols.
+    pub fn compile(derivation: &Derivation, expr: &Expr) -> Result<Formula, FormulaError> {
+        let mut formula = Formula {
+            ops: Vec::new(),
+            inputs: Vec::new(),
+            source: expr.to_string(),
+        };
+        formula.emit(derivation, expr)?;
+        Ok(formula)
+    }
+
+    fn emit(&mut self, derivation: &Derivation, e: &Expr) -> Result<Reg, FormulaError> {
+        let op = match &e.kind {
+            ExprKind::Number(q) => Op::Number(q.clone()),
+            ExprKind::Symbol(name) => {
+                let decl = derivation
+                    .symbols
+                    .iter()
+                    .find(|s| s.name.value == *name)
+                    .ok_or_else(|| FormulaError::UnknownSymbol(name.clone()))?;
+                match decl.constant.as_ref().map(|c| c.value) {
+                    Some(Constant::Pi) => Op::Pi,
+                    None => {
+                        let index = match self.inputs.iter().position(|i| i.name == *name) {
+                            Some(i) => i,
+                            None => {
+                                self.inputs.push(Input {
+                                    name: name.clone(),
+                                    display: decl
+                                        .display
+                                        .as_ref()
+                                        .map_or_else(|| name.clone(), |d| d.value.clone()),
+                                    sign: decl.domain.value.sign,
+                                    integer: decl.domain.value.integer,
+                                });
+                                self.inputs.len() - 1
+                            }
+                        };
+                        Op::Input(index)
+                    }
+                }
+            }
+            ExprKind::Neg(a) => Op::Neg(self.emit(derivation, a)?),
+            ExprKind::Add(a, b) => Op::Add(self.emit(derivation, a)?, self.emit(derivation, b)?),
+            ExprKind::Sub(a, b) => Op::Sub(self.emit(derivation, a)?, self.emit(derivation, b)?),
+            ExprKind::Mul(a, b) => Op::Mul(self.emit(derivation, a)?, self.emit(derivation, b)?),
+            ExprKind::Div(a, b) => Op::Div(self.emit(derivation, a)?, self.emit(derivation, b)?),
+            // Exponents are bounded by the parser (|n| ≤ 64).
+            ExprKind::Pow(a, n) => Op::Pow(self.emit(derivation, a)?, n.value as i32),
+            ExprKind::Call(f, a) => {
+                let a = self.emit(derivation, a)?;
+                match f.value {
+                    Func::Abs => Op::Abs(a),
+                    Func::Sqrt => Op::Sqrt(a),
+                }
+            }
+        };
+        self.ops.push(op);
+        Ok(self.ops.len() - 1)
+    }
+
+    /// The inputs, in order of first occurrence in the formula.
+    pub fn inputs(&self) -> &[Input] {
+        &self.inputs
+    }
+
+    /// Where the formula comes from (`rhs of 1.9`).
+    pub fn source(&self) -> &str {
+        &self.source
+    }
+
+    /// Run the program in one number type.
+    fn run<N: Number>(&self, values: &[N], cx: N::Context) -> Result<N, EvaluationError> {
+        let mut regs: Vec<N> = Vec::with_capacity(self.ops.len());
+        for op in &self.ops {
+            let r = &regs;
+            let value = match op {
+                Op::Number(q) => N::rational(q, cx),
+                Op::Input(i) => N::clone_value(&values[*i]),
+                Op::Pi => N::pi(cx),
+                Op::Neg(a) => N::neg(&r[*a]),
+                Op::Add(a, b) => N::add(&r[*a], &r[*b]),
+                Op::Sub(a, b) => N::sub(&r[*a], &r[*b]),
+                Op::Mul(a, b) => N::mul(&r[*a], &r[*b]),
+                Op::Div(a, b) => {
+                    N::div(&r[*a], &r[*b]).ok_or(EvaluationError::Undefined("division by zero"))?
+                }
+                Op::Pow(a, n) => N::powi(&r[*a], *n)
+                    .ok_or(EvaluationError::Undefined("a negative power of zero"))?,
+                Op::Abs(a) => N::abs(&r[*a]),
+                Op::Sqrt(a) => N::sqrt(&r[*a]).ok_or(EvaluationError::Undefined(
+                    "the square root of a negative number",
+                ))?,
+            };
+            regs.push(value);
+        }
+        regs.pop()
+            .ok_or(EvaluationError::Undefined("an empty formula"))
+    }
+
+    /// Check `values` against the inputs' domains (exactly, as typed) and,
+    /// for the binary64 arithmetics, against the binary64 range.
+    fn check_inputs(&self, arith: Arithmetic, values: &[Decimal]) -> Result<(), EvaluationError> {
+        if values.len() != self.inputs.len() {
+            return Err(EvaluationError::Count {
+                expected: self.inputs.len(),
+                got: values.len(),
+            });
+        }
+        let binary = matches!(
+            arith,
+            Arithmetic::F32 | Arithmetic::F64Naive | Arithmetic::F64 | Arithmetic::Correct
+        );
+        for (input, value) in self.inputs.iter().zip(values) {
+            let (zero, negative) = (value.is_zero(), value.is_negative());
+            let sign_ok = value.is_finite()
+                && match input.sign {
+                    SignClass::Positive => !zero && !negative,
+                    SignClass::Nonnegative => !negative,
+                    SignClass::Negative => negative,
+                    SignClass::Nonpositive => negative || zero,
+                    SignClass::Nonzero => !zero,
+                    SignClass::Real => true,
+                };
+            let integer_ok = !input.integer || value.is_integer();
+            if !sign_ok || !integer_ok {
+                return Err(EvaluationError::Domain {
+                    name: input.name.clone(),
+                    text: value.text().to_string(),
+                    domain: domain_words(input),
+                });
+            }
+            if binary {
+                let x = value.to_f64();
+                let what = if x.is_infinite() {
+                    Some("beyond")
+                } else if x == 0.0 && !zero {
+                    Some("below")
+                } else {
+                    None
+                };
+                if let Some(what) = what {
+                    return Err(EvaluationError::InputRange {
+                        name: input.name.clone(),
+                        text: value.text().to_string(),
+                        what,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// A hardware float's result `y` passes unless it stands for a range
+    /// error: ∞ is an overflow and NaN an undefined intermediate (∞ − ∞);
+    /// a zero whose exact value is not zero (asked of the unbounded
+    /// exponent evaluation) is an underflow, never a plausible 0.
+    fn hardware_result(
+        &self,
+        y: f64,
+        values: &[Decimal],
+        range: impl Fn(&'static str) -> EvaluationError,
+    ) -> Result<(), EvaluationError> {
+        if y.is_nan() {
+            return Err(EvaluationError::Undefined(
+                "an intermediate overflowed, giving ∞ − ∞ or ∞/∞",
+            ));
+        }
+        if y.is_infinite() {
+            return Err(range("overflows"));
+        }
+        if y == 0.0 {
+            let xs: Vec<ScaledDd> = values
+                .iter()
+                .map(|v| {
+                    ScaledDd::rational(&Rational::from_f64(v.to_f64()).unwrap_or_default(), ())
+                })
+                .collect();
+            if self
+                .run(&xs, ())
+                .is_ok_and(|exact| exact.exponent().is_some())
+            {
+                return Err(range("underflows"));
+            }
+        }
+        Ok(())
+    }
+
+    /// Evaluate the formula at `values` (one per input, in order) in `arith`.
+    pub fn evaluate(
+        &self,
+        arith: Arithmetic,
+        values: &[Decimal],
+    ) -> Result<Evaluation, EvaluationError> {
+        self.check_inputs(arith, values)?;
+        let binary64 = |values: &[Decimal]| -> Vec<Rational> {
+            values
+                .iter()
+                .map(|v| Rational::from_f64(v.to_f64()).unwrap_or_default())
+                .collect()
+        };
+        let exact = |values: &[Decimal]| -> Vec<Rational> {
+            values
+                .iter()
+                .map(|v| v.exact().cloned().unwrap_or_default())
+                .collect()
+        };
+        let range = |what: &'static str| EvaluationError::Range {
+            what,
+            arith: arith.to_string(),
+        };
+        match arith {
+            Arithmetic::F32 => {
+                let xs: Vec<f32> = values.iter().map(|v| v.to_f64() as f32).collect();
+                let y = self.run(&xs, ())?;
+                self.hardware_result(f64::from(y), values, range)?;
+                Ok(Evaluation {
+                    text: crate::criterion::Value::F32(y).to_string(),
+                    f64: f64::from(y),
+                })
+            }
+            Arithmetic::F64Naive => {
+                let xs: Vec<f64> = values.iter().map(Decimal::to_f64).collect();
+                let y = self.run(&xs, ())?;
+                self.hardware_result(y, values, range)?;
+                Ok(Evaluation {
+                    text: crate::criterion::shortest_f64(y),
+                    f64: y,
+                })
+            }
+            Arithmetic::F64 => {
+                let xs: Vec<ScaledDd> = binary64(values)
+                    .iter()
+                    .map(|q| ScaledDd::rational(q, ()))
+                    .collect();
+                let y = self.run(&xs, ())?;
+                let f = y.to_f64();
+                match y.exponent() {
+                    Some(_) if f.is_infinite() => Err(range("overflows")),
+                    Some(_) if f == 0.0 => Err(range("underflows")),
+                    _ => Ok(Evaluation {
+                        text: crate::criterion::shortest_f64(f),
+                        f64: f,
+                    }),
+                }
+            }
+            Arithmetic::DoubleDouble => {
+                let xs: Vec<DoubleDouble> = exact(values)
+                    .iter()
+                    .map(|q| DoubleDouble::rational(q, ()))
+                    .collect();
+                let y = self.run(&xs, ())?;
+                if !y.hi.is_finite() {
+                    return Err(range("overflows"));
+                }
+                Ok(Evaluation {
+                    text: crate::criterion::Value::DoubleDouble(y).to_string(),
+                    f64: y.hi,
+                })
+            }
+            Arithmetic::Mpfr(p) => {
+                let bits = p.bits();
+                let xs: Vec<Float> = exact(values)
+                    .iter()
+                    .map(|q| Float::rational(q, bits))
+                    .collect();
+                let y = self.run(&xs, bits)?;
+                Ok(Evaluation {
+                    text: mpfr_text(&y),
+                    f64: y.to_f64(),
+                })
+            }
+            Arithmetic::Interval(p) => {
+                let bits = p.bits();
+                let xs: Vec<Enclosure> = exact(values)
+                    .iter()
+                    .map(|q| Enclosure::rational(q, bits))
+                    .collect();
+                let y = self.run(&xs, bits)?;
+                let mid = Float::with_val(bits, &y.lo + &y.hi) / 2u32;
+                Ok(Evaluation {
+                    text: format!("[{}, {}]", mpfr_text(&y.lo), mpfr_text(&y.hi)),
+                    f64: mid.to_f64(),
+                })
+            }
+            Arithmetic::Correct => {
+                let f = correct::correctly_rounded(self, &binary64(values))?;
+                if f.is_infinite() {
+                    return Err(range("overflows"));
+                }
+                Ok(Evaluation {
+                    text: crate::criterion::shortest_f64(f),
+                    f64: f,
+                })
+            }
+        }
+    }
+}
+
+/// An MPFR value with the decimal digits its precision carries.
+fn mpfr_text(x: &Float) -> String {
+    let digits = ((f64::from(x.prec()) * std::f64::consts::LOG10_2).floor() as usize).max(1);
+    x.to_string_radix(10, Some(digits))
+}
+
+fn domain_words(input: &Input) -> String {
+    let sign = match input.sign {
+        SignClass::Positive => "> 0",
+        SignClass::Nonnegative => "≥ 0",
+        SignClass::Negative => "< 0",
+        SignClass::Nonpositive => "≤ 0",
+        SignClass::Nonzero => "≠ 0",
+        SignClass::Real => "real",
+    };
+    if input.integer {
+        format!("{sign}, integer")
+    } else {
+        sign.to_string()
+    }
+}

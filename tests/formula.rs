@@ -1,0 +1,159 @@
+//! Any derivation's declared result, compiled and evaluated in every
+//! arithmetic: for the note's (1.9), the general evaluator agrees with the
+//! hand kernels (bit for bit for `correct`), the stable `f64` never
+//! overflows or underflows where the exact value is a normal binary64, and
+//! an interval encloses the exact value.
+
+use dtcheck::criterion::{
+    Arithmetic, Decimal, Evaluator, ParamName, Params, Precision, Sampler, Value,
+};
+use dtcheck::formula::{EvaluationError, Formula};
+use dtcheck::syntax::parse;
+
+const NOTE: &str = include_str!("../derivation/surface-tension.deriv");
+
+fn note() -> Formula {
+    Formula::from_result(&parse(NOTE).expect("the note parses")).expect("the note has a result")
+}
+
+/// The note's parameters in the formula's input order, as exact binary64.
+fn inputs(formula: &Formula, p: &Params) -> Vec<Decimal> {
+    formula
+        .inputs()
+        .iter()
+        .map(|i| {
+            let name = ParamName::from_name(&i.name).expect("a note parameter");
+            Decimal::binary64(p.get(name))
+        })
+        .collect()
+}
+
+fn hand_correct(p: &Params) -> Option<f64> {
+    match Evaluator::new(Arithmetic::Correct).dt(p) {
+        Some(Value::F64(x)) => Some(x),
+        Some(other) => panic!("correct gave {other:?}"),
+        None => None,
+    }
+}
+
+#[test]
+fn the_notes_result_has_the_eight_parameters_as_inputs() {
+    let f = note();
+    let mut names: Vec<&str> = f.inputs().iter().map(|i| i.name.as_str()).collect();
+    names.sort_unstable();
+    assert_eq!(names, ["A", "B", "C", "H", "eta", "nu", "rho", "sigma"]);
+    assert_eq!(f.source(), "rhs of 1.9");
+}
+
+#[test]
+fn general_correct_is_bit_identical_to_the_hand_kernel_on_the_oracle_sample() {
+    let f = note();
+    let mut compared = 0;
+    for p in Sampler::new(7).take(400) {
+        let Some(want) = hand_correct(&p) else {
+            continue;
+        };
+        if want == 0.0 || want.is_infinite() {
+            continue;
+        }
+        let got = f
+            .evaluate(Arithmetic::Correct, &inputs(&f, &p))
+            .unwrap_or_else(|e| panic!("{p:?}: {e}"));
+        assert_eq!(got.f64.to_bits(), want.to_bits(), "{p:?}");
+        compared += 1;
+    }
+    assert!(compared > 300, "{compared}");
+}
+
+#[test]
+fn general_f64_is_within_one_ulp_of_correct_and_never_out_of_range() {
+    let f = note();
+    for p in Sampler::new(11).take(400) {
+        let Some(want) = hand_correct(&p) else {
+            continue;
+        };
+        if !want.is_normal() {
+            continue;
+        }
+        let got = f
+            .evaluate(Arithmetic::F64, &inputs(&f, &p))
+            .unwrap_or_else(|e| panic!("{p:?}: {e}"))
+            .f64;
+        let ulps = (got.to_bits() as i64 - want.to_bits() as i64).abs();
+        assert!(ulps <= 1, "{p:?}: {got:e} vs {want:e}");
+    }
+}
+
+#[test]
+fn an_interval_encloses_the_correctly_rounded_value() {
+    let f = note();
+    let p = Precision::new(80).expect("80 bits");
+    for params in Sampler::new(3).take(100) {
+        let Some(want) = hand_correct(&params) else {
+            continue;
+        };
+        if !want.is_normal() {
+            continue;
+        }
+        let got = f
+            .evaluate(Arithmetic::Interval(p), &inputs(&f, &params))
+            .expect("an enclosure");
+        let (lo, hi) = got.text[1..got.text.len() - 1]
+            .split_once(", ")
+            .expect("[lo, hi]");
+        let (lo, hi): (f64, f64) = (lo.parse().expect("lo"), hi.parse().expect("hi"));
+        // The enclosure of the exact value holds the binary64 nearest to it
+        // within the rounding of its own decimal bounds.
+        assert!(
+            lo <= want * (1.0 + 1e-15) && want <= hi * (1.0 + 1e-15),
+            "{lo} {want} {hi}"
+        );
+    }
+}
+
+#[test]
+fn values_outside_the_declared_domains_are_refused() {
+    let f = note();
+    let mut values: Vec<Decimal> = f
+        .inputs()
+        .iter()
+        .map(|_| Decimal::parse("1").expect("1"))
+        .collect();
+    let sigma = f
+        .inputs()
+        .iter()
+        .position(|i| i.name == "sigma")
+        .expect("sigma");
+    values[sigma] = Decimal::parse("-0.07").expect("a number");
+    let e = f.evaluate(Arithmetic::F64, &values).expect_err("σ < 0");
+    assert!(matches!(e, EvaluationError::Domain { .. }), "{e}");
+    assert!(e.to_string().contains("sigma = -0.07"), "{e}");
+    values[sigma] = Decimal::parse("1e-400").expect("a number");
+    let e = f
+        .evaluate(Arithmetic::F64, &values)
+        .expect_err("below binary64");
+    assert!(e.to_string().contains("below the binary64 range"), "{e}");
+    // MPFR reads the typed decimal itself, so 1e-400 is a value there.
+    let bits = Precision::new(128).expect("128 bits");
+    let y = f
+        .evaluate(Arithmetic::Mpfr(bits), &values)
+        .expect("a value");
+    assert!(y.text.ends_with("e400"), "a huge bound: {}", y.text);
+}
+
+#[test]
+fn the_capillary_wave_period_is_evaluated_from_its_own_file() {
+    let source = include_str!("../derivation/examples/capillary-wave-period.deriv");
+    let f = Formula::from_result(&parse(source).expect("parses")).expect("a result");
+    let names: Vec<&str> = f.inputs().iter().map(|i| i.name.as_str()).collect();
+    assert_eq!(names, ["rho", "lambda", "sigma"]);
+    let at = |text: &str| Decimal::parse(text).expect("a number");
+    // T = √(ρλ³/(2πσ)) for water, λ = 1 mm.
+    let values = [at("998.2"), at("1e-3"), at("0.0728")];
+    let t = f
+        .evaluate(Arithmetic::Correct, &values)
+        .expect("a value")
+        .f64;
+    let want = (998.2f64 * 1e-9 / (2.0 * std::f64::consts::PI * 0.0728)).sqrt();
+    assert!((t / want - 1.0).abs() < 1e-15, "{t} vs {want}");
+}
