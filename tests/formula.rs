@@ -98,9 +98,8 @@ fn an_interval_encloses_the_correctly_rounded_value() {
         let got = f
             .evaluate(Arithmetic::Interval(p), &inputs(&f, &params))
             .expect("an enclosure");
-        let (lo, hi) = got.text[1..got.text.len() - 1]
-            .split_once(", ")
-            .expect("[lo, hi]");
+        let text = got.to_string();
+        let (lo, hi) = text[1..text.len() - 1].split_once(", ").expect("[lo, hi]");
         let (lo, hi): (f64, f64) = (lo.parse().expect("lo"), hi.parse().expect("hi"));
         // The enclosure of the exact value holds the binary64 nearest to it
         // within the rounding of its own decimal bounds.
@@ -138,7 +137,7 @@ fn values_outside_the_declared_domains_are_refused() {
     let y = f
         .evaluate(Arithmetic::Mpfr(bits), &values)
         .expect("a value");
-    assert!(y.text.ends_with("e400"), "a huge bound: {}", y.text);
+    assert!(y.to_string().ends_with("e400"), "a huge bound: {y}");
 }
 
 #[test]

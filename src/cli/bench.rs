@@ -39,6 +39,10 @@ pub struct BenchArgs {
     /// Precision of the reference, in bits (at least 2048).
     #[arg(long, default_value_t = 2048)]
     pub reference_bits: u64,
+    /// Time the general evaluator of this derivation's `result` instead of
+    /// the note's hand kernels (for the note's own file, both).
+    #[arg(long, value_name = "FILE")]
+    pub derivation: Option<std::path::PathBuf>,
 }
 
 /// One line of the result.
@@ -68,6 +72,27 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
     }
     let reference_precision =
         Precision::new(args.reference_bits).map_err(|e| CliError::usage(e.to_string(), None))?;
+    if let Some(file) = &args.derivation {
+        let (name, derivation) = super::verify::load(&Some(file.clone()))?;
+        let formula =
+            dtcheck::formula::Formula::from_result(&derivation).map_err(|e| CliError::Located {
+                location: name.clone(),
+                message: e.to_string(),
+                hint: Some("add a line `result rhs of STEP` (see derivation/README.md)".into()),
+            })?;
+        // The general evaluator is slower than the hand kernels: a smaller
+        // default sample.
+        let points = args.points.min(20_000);
+        let reference = Precision::new(1024).map_err(|e| CliError::usage(e.to_string(), None))?;
+        return super::bench_formula::run(
+            &formula,
+            &name,
+            points,
+            args.seed,
+            reference,
+            args.format,
+        );
+    }
     let n = args.points.max(CHUNK);
     let (rows, sample, reference) = measure_all(n, args.seed, reference_precision, true);
 

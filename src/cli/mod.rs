@@ -3,6 +3,7 @@
 //! no I/O; everything that touches a file or a terminal lives here.
 
 pub mod bench;
+mod bench_formula;
 pub mod eval;
 pub mod limits;
 pub mod mutate;

@@ -42,7 +42,8 @@ type Reg = usize;
 
 #[derive(Clone, Debug)]
 enum Op {
-    Number(Rational),
+    /// A constant: its exact value and its nearest double-double.
+    Number(Rational, DoubleDouble),
     Input(usize),
     Pi,
     Neg(Reg),
@@ -151,15 +152,37 @@ pub enum EvaluationError {
     },
 }
 
-/// The outcome of one evaluation.
-#[derive(Clone, Debug, PartialEq)]
+/// The outcome of one evaluation. It displays as its arithmetic prints it,
+/// with every digit it carries (binary64's shortest round trip, MPFR's
+/// digits of its precision, an interval as `[lo, hi]`); formatting waits
+/// until asked, so a loop that needs only [`Evaluation::f64`] pays nothing
+/// for it.
+#[derive(Clone, Debug)]
 pub struct Evaluation {
-    /// The value as its arithmetic prints it: every digit it carries
-    /// (binary64 shortest round trip; MPFR digits of its precision; an
-    /// interval as `[lo, hi]`).
-    pub text: String,
     /// The value rounded to binary64 (the midpoint of an interval).
     pub f64: f64,
+    value: Computed,
+}
+
+#[derive(Clone, Debug)]
+enum Computed {
+    F32(f32),
+    F64(f64),
+    Dd(ScaledDd),
+    Mpfr(Float),
+    Interval(Enclosure),
+}
+
+impl std::fmt::Display for Evaluation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.value {
+            Computed::F32(x) => write!(f, "{}", crate::criterion::Value::F32(*x)),
+            Computed::F64(x) => f.write_str(&crate::criterion::shortest_f64(*x)),
+            Computed::Dd(x) => f.write_str(&x.dd_text()),
+            Computed::Mpfr(x) => f.write_str(&mpfr_text(x)),
+            Computed::Interval(x) => write!(f, "[{}, {}]", mpfr_text(&x.lo), mpfr_text(&x.hi)),
+        }
+    }
 }
 
 impl Formula {
@@ -193,7 +216,7 @@ impl Formula {
 
     fn emit(&mut self, derivation: &Derivation, e: &Expr) -> Result<Reg, FormulaError> {
         let op = match &e.kind {
-            ExprKind::Number(q) => Op::Number(q.clone()),
+            ExprKind::Number(q) => Op::Number(q.clone(), DoubleDouble::rational(q, ())),
             ExprKind::Symbol(name) => {
                 let decl = derivation
                     .symbols
@@ -257,7 +280,7 @@ impl Formula {
         for op in &self.ops {
             let r = &regs;
             let value = match op {
-                Op::Number(q) => N::rational(q, cx),
+                Op::Number(q, dd) => N::constant(q, *dd, cx),
                 Op::Input(i) => N::clone_value(&values[*i]),
                 Op::Pi => N::pi(cx),
                 Op::Neg(a) => N::neg(&r[*a]),
@@ -354,9 +377,7 @@ impl Formula {
         if y == 0.0 {
             let xs: Vec<ScaledDd> = values
                 .iter()
-                .map(|v| {
-                    ScaledDd::rational(&Rational::from_f64(v.to_f64()).unwrap_or_default(), ())
-                })
+                .map(|v| ScaledDd::binary64(v.to_f64(), ()))
                 .collect();
             if self
                 .run(&xs, ())
@@ -381,6 +402,7 @@ impl Formula {
                 .map(|v| Rational::from_f64(v.to_f64()).unwrap_or_default())
                 .collect()
         };
+        let scaled = |x: f64| ScaledDd::binary64(x, ());
         let exact = |values: &[Decimal]| -> Vec<Rational> {
             values
                 .iter()
@@ -397,8 +419,8 @@ impl Formula {
                 let y = self.run(&xs, ())?;
                 self.hardware_result(f64::from(y), values, range)?;
                 Ok(Evaluation {
-                    text: crate::criterion::Value::F32(y).to_string(),
                     f64: f64::from(y),
+                    value: Computed::F32(y),
                 })
             }
             Arithmetic::F64Naive => {
@@ -406,38 +428,34 @@ impl Formula {
                 let y = self.run(&xs, ())?;
                 self.hardware_result(y, values, range)?;
                 Ok(Evaluation {
-                    text: crate::criterion::shortest_f64(y),
                     f64: y,
+                    value: Computed::F64(y),
                 })
             }
             Arithmetic::F64 => {
-                let xs: Vec<ScaledDd> = binary64(values)
-                    .iter()
-                    .map(|q| ScaledDd::rational(q, ()))
-                    .collect();
+                let xs: Vec<ScaledDd> = values.iter().map(|v| scaled(v.to_f64())).collect();
                 let y = self.run(&xs, ())?;
                 let f = y.to_f64();
                 match y.exponent() {
                     Some(_) if f.is_infinite() => Err(range("overflows")),
                     Some(_) if f == 0.0 => Err(range("underflows")),
                     _ => Ok(Evaluation {
-                        text: crate::criterion::shortest_f64(f),
                         f64: f,
+                        value: Computed::F64(f),
                     }),
                 }
             }
             Arithmetic::DoubleDouble => {
-                let xs: Vec<DoubleDouble> = exact(values)
+                // Double-double accuracy with the exponent kept apart, as the
+                // note's `dd` does, from the typed decimals.
+                let xs: Vec<ScaledDd> = exact(values)
                     .iter()
-                    .map(|q| DoubleDouble::rational(q, ()))
+                    .map(|q| ScaledDd::rational(q, ()))
                     .collect();
                 let y = self.run(&xs, ())?;
-                if !y.hi.is_finite() {
-                    return Err(range("overflows"));
-                }
                 Ok(Evaluation {
-                    text: crate::criterion::Value::DoubleDouble(y).to_string(),
-                    f64: y.hi,
+                    f64: y.to_f64(),
+                    value: Computed::Dd(y),
                 })
             }
             Arithmetic::Mpfr(p) => {
@@ -448,8 +466,8 @@ impl Formula {
                     .collect();
                 let y = self.run(&xs, bits)?;
                 Ok(Evaluation {
-                    text: mpfr_text(&y),
                     f64: y.to_f64(),
+                    value: Computed::Mpfr(y),
                 })
             }
             Arithmetic::Interval(p) => {
@@ -461,8 +479,8 @@ impl Formula {
                 let y = self.run(&xs, bits)?;
                 let mid = Float::with_val(bits, &y.lo + &y.hi) / 2u32;
                 Ok(Evaluation {
-                    text: format!("[{}, {}]", mpfr_text(&y.lo), mpfr_text(&y.hi)),
                     f64: mid.to_f64(),
+                    value: Computed::Interval(y),
                 })
             }
             Arithmetic::Correct => {
@@ -471,8 +489,8 @@ impl Formula {
                     return Err(range("overflows"));
                 }
                 Ok(Evaluation {
-                    text: crate::criterion::shortest_f64(f),
                     f64: f,
+                    value: Computed::F64(f),
                 })
             }
         }

@@ -27,6 +27,16 @@ pub(super) trait Number: Sized {
     type Context: Copy;
     /// The exact rational `q`, rounded as the type rounds.
     fn rational(q: &Rational, cx: Self::Context) -> Self;
+    /// The binary64 number `x`, exactly where the type can hold it.
+    fn binary64(x: f64, cx: Self::Context) -> Self {
+        Self::rational(&Rational::from_f64(x).unwrap_or_default(), cx)
+    }
+    /// A constant of the formula, from its exact value and its nearest
+    /// double-double (precomputed once, so the fast types need no GMP).
+    fn constant(q: &Rational, dd: DoubleDouble, cx: Self::Context) -> Self {
+        let _ = dd;
+        Self::rational(q, cx)
+    }
     /// π.
     fn pi(cx: Self::Context) -> Self;
     /// `−a`.
@@ -69,6 +79,12 @@ macro_rules! hardware {
             fn rational(q: &Rational, _: ()) -> Self {
                 q.to_f64() as $t
             }
+            fn binary64(x: f64, _: ()) -> Self {
+                x as $t
+            }
+            fn constant(_: &Rational, dd: DoubleDouble, _: ()) -> Self {
+                dd.hi as $t
+            }
             fn pi(_: ()) -> Self {
                 std::f64::consts::PI as $t
             }
@@ -110,6 +126,12 @@ hardware!(f64);
 
 impl Number for DoubleDouble {
     type Context = ();
+    fn binary64(x: f64, _: ()) -> Self {
+        DoubleDouble::from_f64(x)
+    }
+    fn constant(_: &Rational, dd: DoubleDouble, _: ()) -> Self {
+        dd
+    }
     fn rational(q: &Rational, _: ()) -> Self {
         // The nearest binary64, then the remainder, exactly enough for 106 bits.
         let hi = q.to_f64();
@@ -210,6 +232,17 @@ impl ScaledDd {
         crate::criterion::scale_f64(self.m.hi, self.e.clamp(-1100, 1100))
     }
 
+    /// The value as decimal text with the digits a double-double carries
+    /// (28 significant digits), whatever its exponent.
+    pub fn dd_text(self) -> String {
+        if self.m.hi == 0.0 {
+            return "0".to_string();
+        }
+        let mut x = Float::with_val(128, self.m.hi) + self.m.lo;
+        x <<= self.e.clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32;
+        x.to_string_radix(10, Some(28))
+    }
+
     /// The binary exponent (the value is in [2^e, 2^(e+1)) in magnitude).
     pub fn exponent(self) -> Option<i64> {
         (self.m.hi != 0.0).then_some(self.e)
@@ -218,6 +251,24 @@ impl ScaledDd {
 
 impl Number for ScaledDd {
     type Context = ();
+    fn binary64(x: f64, _: ()) -> Self {
+        if x == 0.0 {
+            return Self::zero();
+        }
+        let (m, e) = crate::criterion::split_f64(x.abs());
+        let m = if x < 0.0 { -m } else { m };
+        ScaledDd {
+            m: DoubleDouble::from_f64(m),
+            e,
+        }
+    }
+    fn constant(q: &Rational, dd: DoubleDouble, cx: ()) -> Self {
+        if dd.hi.is_normal() {
+            Self::normalised(dd, 0)
+        } else {
+            Self::rational(q, cx)
+        }
+    }
     fn rational(q: &Rational, _: ()) -> Self {
         // Scale q into [1, 2) by a power of two first: its own exponent may
         // lie far outside the binary64 range.

@@ -153,7 +153,7 @@ pub(super) fn run_single(
                 "result": certified.formula.source(),
                 "bounds": certified.bounded,
                 "arith": arith.to_string(),
-                "value": value.text,
+                "value": value.to_string(),
                 "value_f64": if value.f64.is_finite() && value.f64 != 0.0 {
                     serde_json::json!(value.f64)
                 } else {
@@ -168,11 +168,11 @@ pub(super) fn run_single(
                 || certified.formula.source().to_string(),
                 |b| format!("bound on {b}")
             ),
-            value.text,
+            value,
             certified.formula.source(),
             certified.relation
         ),
-        Format::Text => format!("{}\n", value.text),
+        Format::Text => format!("{value}\n"),
     };
     write_stdout(text.as_bytes())
 }
@@ -224,7 +224,7 @@ impl Rows for FormulaRows<'_> {
         self.certified
             .formula
             .evaluate(self.arith, &self.values)
-            .map(|v| v.text)
+            .map(|v| v.to_string())
             .map_err(|e| (self.output(), e.to_string()))
     }
 }
