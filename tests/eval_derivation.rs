@@ -160,3 +160,32 @@ fn a_csv_names_the_results_symbols_and_gets_a_column_named_after_what_it_bounds(
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("lambda"), "{}", stderr(&o));
 }
+
+#[test]
+fn bench_times_any_derivations_result_and_measures_its_error() {
+    let o = run(&[
+        "bench",
+        "--derivation",
+        WAVE,
+        "--points",
+        "600",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let json: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("json");
+    assert_eq!(json["result"], "rhs of w.7");
+    let rows = json["rows"].as_array().expect("rows");
+    let row = |name: &str| {
+        rows.iter()
+            .find(|r| r["arith"] == name)
+            .unwrap_or_else(|| panic!("no {name}"))
+    };
+    for name in ["f64", "correct"] {
+        assert_eq!(row(name)["failures"], 0, "{name}");
+        assert!(row(name)["max_ulp"].as_f64().expect("ulp") <= 1.0, "{name}");
+    }
+    assert_eq!(row("correct")["max_ulp"].as_f64(), Some(0.0));
+    // The formula as written fails somewhere across the binary64 range.
+    assert!(row("f64-naive")["failures"].as_u64().expect("a count") > 0);
+}
