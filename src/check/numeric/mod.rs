@@ -10,6 +10,7 @@
 //! point, is a disagreement, reported as an internal error.
 
 mod program;
+mod solve;
 
 use super::report::{NumericReport, Verdict};
 use super::step::Outcome;
@@ -23,6 +24,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rug::float::Constant as MpfrConstant;
 use rug::ops::{NegAssign, SubFrom};
+use solve::{solve_defining, Scratch};
 use rug::{Assign, Float};
 use std::collections::HashMap;
 
@@ -128,51 +130,6 @@ fn copy(to: &mut [Float], from: &[Float]) {
     for (t, f) in to.iter_mut().zip(from) {
         t.assign(f);
     }
-}
-
-/// Solve an equation linear in the symbol at `slot` numerically, into
-/// `out`: directly when it reads `name = e`, else by a secant whose step is
-/// chosen so the change in the equation is not lost to rounding (terms may
-/// differ by 10⁶⁰⁰). `at` and `scratch` are working space.
-fn solve_linear(
-    machine: &mut Machine,
-    r: &Compiled,
-    slot: usize,
-    env: &[Float],
-    at: &mut [Float],
-    scratch: [&mut Float; 2],
-    out: &mut Float,
-) -> bool {
-    if r.op == RelOp::Eq {
-        if r.lhs_symbol == Some(slot) {
-            return value(machine, &r.rhs, env, out);
-        }
-        if r.rhs_symbol == Some(slot) {
-            return value(machine, &r.lhs, env, out);
-        }
-    }
-    let [f0, fh] = scratch;
-    copy(at, env);
-    at[slot].assign(0);
-    let Some(m0) = difference(machine, r, at, f0) else {
-        return false;
-    };
-    let half = f64::from(out.prec() / 2);
-    for k in (0..=64).flat_map(|i| [i * 128, -(i * 128)]) {
-        at[slot].assign(Float::i_exp(1, k));
-        let Some(mh) = difference(machine, r, at, fh) else {
-            return false;
-        };
-        // fh ← the change, then out ← −f0·h/change.
-        *fh -= &*f0;
-        if log2_abs(fh) > log2_sum(m0, mh) - half {
-            out.assign(&*f0 * &at[slot]);
-            *out /= &*fh;
-            out.neg_assign();
-            return true;
-        }
-    }
-    false
 }
 
 /// `log₂(|v| / 2^log_scale)`, −∞ when `v` is zero or the scale is.
@@ -281,16 +238,19 @@ impl CompiledStep {
     }
 }
 
-/// The relative residual of `d_S − k·m·d_P` at one point, as `log₂`.
+/// The relative residual of `d_S − k·m·d_P` at one point, as `log₂`, and
+/// the tolerance it is held to there: the cross-check's own, widened by the
+/// estimated error of any symbol solved for beyond the working precision.
 fn residual(
     ev: &mut Evaluator,
     step: &CompiledStep,
     rule: &RuleKind,
     k: i8,
     env: &[Float],
-) -> Option<f64> {
+) -> Option<(f64, f64)> {
     let Evaluator {
         machine,
+        log_tol,
         env_p,
         at,
         s,
@@ -298,21 +258,27 @@ fn residual(
         m,
         t,
         u,
-        ..
     } = ev;
+    let prec = f64::from(s.prec());
+    // Bits by which the solved values fall short of the working precision.
+    let mut excess: f64 = 0.0;
     copy(env_p, env);
     for &slot in &step.substituted {
-        let solved = step.premises[1..]
-            .iter()
-            .any(|d| solve_linear(machine, d, slot, env, at, [&mut *t, &mut *u], m));
-        if !solved {
-            return None;
-        }
+        let log_error = step.premises[1..].iter().find_map(|d| {
+            let scratch = Scratch {
+                at: &mut at[..],
+                f0: &mut *t,
+                f1: &mut *u,
+            };
+            solve_defining(machine, d, slot, env, scratch, m)
+        })?;
+        excess = excess.max(log_error + prec);
         env_p[slot].assign(&*m);
     }
+    let tolerance = *log_tol + excess;
     let ms = difference(machine, &step.relation, env_p, s)?;
     if matches!(rule, RuleKind::Identity) {
-        return Some(log_relative(s, ms));
+        return Some((log_relative(s, ms), tolerance));
     }
     let mp = difference(machine, &step.premises[0], env_p, p)?;
     match rule {
@@ -330,12 +296,16 @@ fn residual(
         RuleKind::Solve(_) => {
             // The solution the step states must satisfy the premise.
             let unknown = step.unknown?;
-            if !solve_linear(machine, &step.relation, unknown, env_p, at, [t, u], m) {
-                return None;
-            }
+            let scratch = Scratch {
+                at: &mut at[..],
+                f0: t,
+                f1: u,
+            };
+            let log_error = solve_defining(machine, &step.relation, unknown, env_p, scratch, m)?;
+            let tolerance = tolerance.max(*log_tol + log_error + prec);
             env_p[unknown].assign(&*m);
             let mp = difference(machine, &step.premises[0], env_p, p)?;
-            return Some(log_relative(p, mp));
+            return Some((log_relative(p, mp), tolerance));
         }
         _ => m.assign(1),
     }
@@ -346,7 +316,7 @@ fn residual(
     t.assign(&*m * &*p);
     t.sub_from(&*s);
     let scale = log2_sum(ms, log2_abs(m) + mp);
-    Some(log_relative(t, scale))
+    Some((log_relative(t, scale), tolerance))
 }
 
 /// `take square roots`: the premise and `x² − y` must have the same sign.
@@ -450,11 +420,13 @@ pub fn cross_check(
         } else {
             None
         };
-        let Some(r) = r else { continue };
+        let Some((r, tolerance)) = r else { continue };
         evaluated += 1;
-        let best = r_other.map_or(r, |o| o.min(r));
+        // Each orientation against its own tolerance: the other may fit.
+        let fits = r <= tolerance || r_other.is_some_and(|(o, tol)| o <= tol);
+        let best = r_other.map_or(r, |(o, _)| o.min(r));
         max_log_residual = max_log_residual.max(best);
-        if best > ev.log_tol {
+        if !fits {
             holds_everywhere = false;
         }
         if outcome.verdict == Verdict::Certified
