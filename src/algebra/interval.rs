@@ -33,14 +33,44 @@ impl Interval {
         }
     }
 
-    fn add(&self, o: &Interval) -> Interval {
+    /// `self + o`.
+    pub fn add(&self, o: &Interval) -> Interval {
         Interval {
             lo: Rational::from(&self.lo + &o.lo),
             hi: Rational::from(&self.hi + &o.hi),
         }
     }
 
-    fn mul(&self, o: &Interval) -> Interval {
+    /// `-self`.
+    pub fn neg(&self) -> Interval {
+        Interval {
+            lo: Rational::from(-&self.hi),
+            hi: Rational::from(-&self.lo),
+        }
+    }
+
+    /// `self − o`.
+    pub fn sub(&self, o: &Interval) -> Interval {
+        self.add(&o.neg())
+    }
+
+    /// `self²`: tighter than `self · self`, which forgets that both factors
+    /// are the same value.
+    pub fn square(&self) -> Interval {
+        let a = self.abs();
+        Interval {
+            lo: Rational::from(&a.lo * &a.lo),
+            hi: Rational::from(&a.hi * &a.hi),
+        }
+    }
+
+    /// Whether both ends are the same rational: the value is known exactly.
+    pub fn is_point(&self) -> bool {
+        self.lo == self.hi
+    }
+
+    /// `self · o`.
+    pub fn mul(&self, o: &Interval) -> Interval {
         let products = [
             Rational::from(&self.lo * &o.lo),
             Rational::from(&self.lo * &o.hi),
@@ -63,7 +93,8 @@ impl Interval {
         })
     }
 
-    fn abs(&self) -> Interval {
+    /// `|self|`.
+    pub fn abs(&self) -> Interval {
         if self.lo.cmp0() != Ordering::Less {
             self.clone()
         } else if self.hi.cmp0() != Ordering::Greater {
@@ -80,9 +111,16 @@ impl Interval {
         }
     }
 
-    fn sqrt(&self) -> Option<Interval> {
+    /// An enclosure of `√x` for every `x ≥ 0` of the interval (`None` if
+    /// none is); exact for the square of a rational.
+    pub fn sqrt(&self) -> Option<Interval> {
         if self.hi.cmp0() == Ordering::Less {
             return None;
+        }
+        if self.is_point() {
+            if let Some(root) = exact_sqrt(&self.lo) {
+                return Some(Interval::point(root));
+            }
         }
         let lo = if self.lo.cmp0() == Ordering::Greater {
             sqrt_bound(&self.lo, false)
@@ -114,6 +152,19 @@ impl Interval {
     }
 }
 
+/// `√q` when it is rational (`q ≥ 0` with a square numerator and
+/// denominator).
+fn exact_sqrt(q: &Rational) -> Option<Rational> {
+    if q.cmp0() == Ordering::Less || !q.numer().is_perfect_square() || !q.denom().is_perfect_square()
+    {
+        return None;
+    }
+    Some(Rational::from((
+        q.numer().clone().sqrt(),
+        q.denom().clone().sqrt(),
+    )))
+}
+
 /// A lower (`up == false`) or upper bound of `√q`, `q > 0`.
 fn sqrt_bound(q: &Rational, up: bool) -> Rational {
     // Choose a scale 2^k so that √(q·4^k) has about SQRT_BITS bits.
@@ -136,6 +187,9 @@ fn sqrt_bound(q: &Rational, up: bool) -> Rational {
 pub struct PointEvaluator<'a> {
     cx: &'a Context,
     values: HashMap<Var, Option<Interval>>,
+    /// Whether a square root is defined only where its whole radicand
+    /// interval is nonnegative (see [`PointEvaluator::strict`]).
+    strict: bool,
 }
 
 impl<'a> PointEvaluator<'a> {
@@ -144,6 +198,19 @@ impl<'a> PointEvaluator<'a> {
         PointEvaluator {
             cx,
             values: point.iter().map(|(v, x)| (*v, Some(x.clone()))).collect(),
+            strict: false,
+        }
+    }
+
+    /// An evaluator for which a square root is undefined unless its radicand
+    /// is nonnegative at every value of the point's intervals. Ordinarily a
+    /// radicand interval that reaches below zero gives the roots of its
+    /// nonnegative part; strictly, an expression that evaluates is defined,
+    /// and continuous, on the whole box the intervals span.
+    pub fn strict(cx: &'a Context, point: &HashMap<Var, Interval>) -> Self {
+        PointEvaluator {
+            strict: true,
+            ..PointEvaluator::new(cx, point)
         }
     }
 
@@ -155,7 +222,12 @@ impl<'a> PointEvaluator<'a> {
             VarKind::Symbol { .. } => None,
             VarKind::Sqrt { radicand } => {
                 let r = radicand.clone();
-                self.poly(&r)?.sqrt()
+                let x = self.poly(&r)?;
+                if self.strict && x.lo.cmp0() == Ordering::Less {
+                    None
+                } else {
+                    x.sqrt()
+                }
             }
             VarKind::Abs { inner } => {
                 let i = inner.clone();

@@ -95,7 +95,7 @@ pub(super) fn check_inputs(setup: &mut Setup<'_>) -> (InputsReport, Option<Findi
         conditions.extend(cs);
     }
     let found = find_point(setup, &normals, &conditions, SEED, |_| true);
-    match found {
+    match found.point {
         Some(point) => {
             let witness = point_values(setup, &point, &symbols);
             let report = InputsReport {

@@ -8,9 +8,9 @@
 //! decided with exact rational intervals, so a reported counterexample is a
 //! proof, not a floating-point impression.
 
+use super::exact_solve::{self, Method, Point, Solved};
 use super::report::Counterexample;
 use super::setup::{Kind, Normal, Setup};
-use crate::algebra::context::VarKind;
 use crate::algebra::interval::{Interval, PointEvaluator};
 use crate::algebra::lower::Condition;
 use crate::algebra::poly::Var;
@@ -101,11 +101,10 @@ fn pi_enclosure() -> Interval {
     }
 }
 
-/// For the equations among `relations`, a variable to solve each for (a
-/// symbol it is linear in, not a constant, each used once), where there
-/// is one.
-fn solve_plan(setup: &Setup<'_>, relations: &[Normal]) -> Vec<(usize, Var)> {
-    let mut plan: Vec<(usize, Var)> = Vec::new();
+/// For the equations among `relations`, a symbol to solve each for and
+/// how (each symbol used once, never a constant), where there is one.
+fn solve_plan(setup: &Setup<'_>, relations: &[Normal]) -> Vec<(usize, Var, Method)> {
+    let mut plan: Vec<(usize, Var, Method)> = Vec::new();
     // Definitions (relations after the first) first: they give values to the
     // substituted symbols that the first premise then uses.
     let order: Vec<usize> = (1..relations.len())
@@ -116,60 +115,40 @@ fn solve_plan(setup: &Setup<'_>, relations: &[Normal]) -> Vec<(usize, Var)> {
         if n.kind != Kind::Eq {
             continue;
         }
-        let mut candidates: Vec<Var> =
-            n.d.num
-                .vars()
-                .into_iter()
-                .filter(|v| {
-                    matches!(setup.cx.kind(*v), VarKind::Symbol { .. })
-                        && n.d.num.degree_in(*v) == 1
-                        && !n.d.den.contains(*v)
-                        && !plan.iter().any(|(_, w)| w == v)
-                        && setup.decls.get(v).is_some_and(|d| d.constant.is_none())
-                })
-                .collect();
-        // Prefer unconstrained symbols: any value solves them.
-        candidates.sort_by_key(|v| {
-            let d = setup.decls[v];
+        let mut symbols = Vec::new();
+        exact_solve::symbols_of(&setup.cx, &n.d.num, &mut symbols);
+        let mut candidates: Vec<(Var, Method)> = symbols
+            .into_iter()
+            .filter(|v| {
+                !plan.iter().any(|(_, w, _)| w == v)
+                    && setup.decls.get(v).is_some_and(|d| d.constant.is_none())
+            })
+            .filter_map(|v| {
+                let m = exact_solve::method(&setup.cx, n, v)?;
+                // An integer symbol needs an exact integer: only a linear
+                // equation is likely to give one.
+                let integer = setup.decls[&v].domain.value.integer;
+                (!integer || m == Method::Linear).then_some((v, m))
+            })
+            .collect();
+        // The simplest method first; then unconstrained symbols, which any
+        // value solves; then declaration order, for reproducible points.
+        candidates.sort_by_key(|&(v, m)| {
+            let d = setup.decls[&v];
             (
+                m,
                 d.domain.value.integer,
-                setup.cx.symbol_sign(*v) != SignSet::ALL,
+                setup.cx.symbol_sign(v) != SignSet::ALL,
+                v,
             )
         });
         // An equation with no symbol to solve for (an identity such as
-        // x = x, or one non-linear in every symbol) is left to be checked
-        // exactly at each point drawn.
-        if let Some(&v) = candidates.first() {
-            plan.push((i, v));
+        // x = x) is left to be checked exactly at each point drawn.
+        if let Some(&(v, m)) = candidates.first() {
+            plan.push((i, v, m));
         }
     }
     plan
-}
-
-/// The value of `v` that solves `relation` (linear in `v`) at `point`: an
-/// exact rational, or an enclosure when the point holds enclosures (π). The
-/// solution is the exact real root; an enclosure of it is rigorous.
-fn solve_for(
-    setup: &Setup<'_>,
-    relation: &Normal,
-    v: Var,
-    point: &HashMap<Var, Interval>,
-) -> Option<Interval> {
-    let cs = relation.d.num.coefficients_in(v);
-    let mut ev = PointEvaluator::new(&setup.cx, point);
-    let c0 = ev.poly(&cs[0])?;
-    let c1 = ev.poly(&cs[1])?;
-    // v = −c0/c1, with c1 certified nonzero.
-    let inv = c1.inv()?;
-    let products = [
-        Rational::from(&c0.lo * &inv.lo),
-        Rational::from(&c0.lo * &inv.hi),
-        Rational::from(&c0.hi * &inv.lo),
-        Rational::from(&c0.hi * &inv.hi),
-    ];
-    let lo = products.iter().min()?.clone();
-    let hi = products.iter().max()?.clone();
-    Some(Interval { lo: -hi, hi: -lo })
 }
 
 /// Whether every value of `x` lies in `signs`.
@@ -178,30 +157,59 @@ fn decided_within(x: &Interval, signs: SignSet) -> bool {
         .is_some_and(|s| SignSet::of_rational(&Rational::from(s)).within(signs))
 }
 
+/// What a point search tried, whether or not it found a point.
+#[derive(Clone, Debug, Default)]
+pub(super) struct Searched {
+    /// The point found.
+    pub point: Option<Point>,
+    /// Points drawn.
+    pub drawn: usize,
+    /// Points at which every relation, assumption and condition held (and
+    /// which were therefore offered to `accept`).
+    pub admissible: usize,
+    /// The equations among the relations (by index) that could not be solved
+    /// for any symbol: they are only met by chance.
+    pub unsolved: Vec<usize>,
+    /// For the point found, the symbols known only by an enclosure of a root
+    /// (found by a sign change), with the relation each solves.
+    pub enclosed: Vec<(Var, usize)>,
+}
+
 /// A point of the symbols' domains where every relation of `relations`
 /// holds, and every `assume` fact and every condition in `conditions`
-/// (divisors nonzero, radicands nonnegative), and `accept` says yes.
+/// (divisors nonzero, radicands nonnegative), and `accept` says yes; and
+/// what was tried.
 ///
-/// Values are drawn from `seed`; equations are satisfied exactly by
-/// solving each for a variable it is linear in (in an order in which the
-/// coefficients are known). Every other truth is decided with exact
-/// rational intervals, π included through a rational enclosure, so the
-/// point found is a proof, not a floating-point impression.
+/// Values are drawn from `seed`; equations are satisfied by solving each
+/// for one of its symbols ([`exact_solve`]), in an order in which the other
+/// symbols have values. Every other truth is decided with exact rational
+/// intervals, π included through a rational enclosure, so the point found
+/// is a proof, not a floating-point impression.
 pub(super) fn find_point(
     setup: &Setup<'_>,
     relations: &[Normal],
     conditions: &[Condition],
     seed: u64,
     mut accept: impl FnMut(&mut PointEvaluator<'_>) -> bool,
-) -> Option<HashMap<Var, Interval>> {
+) -> Searched {
     let plan = solve_plan(setup, relations);
-    let solved: Vec<Var> = plan.iter().map(|(_, v)| *v).collect();
+    let solved: Vec<Var> = plan.iter().map(|(_, v, _)| *v).collect();
+    let mut searched = Searched {
+        unsolved: relations
+            .iter()
+            .enumerate()
+            .filter(|(i, n)| n.kind == Kind::Eq && !plan.iter().any(|(j, _, _)| j == i))
+            .map(|(i, _)| i)
+            .collect(),
+        ..Searched::default()
+    };
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     // Declaration order, so the same seed gives the same point on every run.
     let mut symbols: Vec<Var> = setup.vars.values().copied().collect();
     symbols.sort_unstable();
     'attempt: for _ in 0..ATTEMPTS {
-        let mut point: HashMap<Var, Interval> = HashMap::new();
+        searched.drawn += 1;
+        let mut point: Point = HashMap::new();
         for &v in &symbols {
             if solved.contains(&v) {
                 continue;
@@ -217,25 +225,32 @@ pub(super) fn find_point(
             };
             point.insert(v, value);
         }
-        // Solve in passes: an equation waits until its coefficients'
-        // symbols have values.
-        let mut pending: Vec<(usize, Var)> = plan.clone();
+        // Solve in passes: an equation waits until its other symbols have
+        // values.
+        let mut pending: Vec<(usize, Var, Method)> = plan.clone();
+        let mut enclosed = Vec::new();
         while !pending.is_empty() {
             let before = pending.len();
             let mut still = Vec::new();
-            for (i, v) in pending {
-                match solve_for(setup, &relations[i], v, &point) {
-                    Some(value) => {
+            for (i, v, m) in pending {
+                let signs = setup.cx.symbol_sign(v);
+                match exact_solve::solve(&setup.cx, &relations[i], v, m, &point, signs, &mut rng)
+                {
+                    Solved::Value(value) => {
                         let decl = setup.decls[&v];
-                        let exact = value.lo == value.hi;
-                        if !decided_within(&value, setup.cx.symbol_sign(v))
-                            || (decl.domain.value.integer && !(exact && *value.lo.denom() == 1))
+                        if !decided_within(&value, signs)
+                            || (decl.domain.value.integer
+                                && !(value.is_point() && *value.lo.denom() == 1))
                         {
                             continue 'attempt;
                         }
+                        if m.encloses() && !value.is_point() {
+                            enclosed.push((v, i));
+                        }
                         point.insert(v, value);
                     }
-                    None => still.push((i, v)),
+                    Solved::Failed => continue 'attempt,
+                    Solved::Waiting => still.push((i, v, m)),
                 }
             }
             if still.len() == before {
@@ -248,7 +263,7 @@ pub(super) fn find_point(
         let checked = relations
             .iter()
             .enumerate()
-            .filter(|(i, _)| !plan.iter().any(|(j, _)| j == i))
+            .filter(|(i, _)| !plan.iter().any(|(j, _, _)| j == i))
             .map(|(_, n)| n)
             .chain(setup.assumed.iter().map(|(_, n)| n));
         for n in checked {
@@ -268,16 +283,19 @@ pub(super) fn find_point(
         }
         // Solved values are defined only where their equation's divisors
         // are nonzero: evaluate each solved relation once more.
-        for (i, _) in &plan {
+        for (i, _, _) in &plan {
             if ev.ratfun(&relations[*i].d).is_none() {
                 continue 'attempt;
             }
         }
+        searched.admissible += 1;
         if accept(&mut ev) {
-            return Some(point);
+            searched.point = Some(point);
+            searched.enclosed = enclosed;
+            return searched;
         }
     }
-    None
+    searched
 }
 
 /// The side conditions of the premises of `step` (divisors, radicands), or
@@ -336,28 +354,133 @@ fn step_symbols(setup: &Setup<'_>, step: &Step) -> Vec<String> {
     names
 }
 
-/// A point where every premise holds and `conclusion` fails, if one is found.
+/// What a counterexample search tried, for a step it did not refute.
+#[derive(Clone, Debug, Default)]
+pub struct Tried {
+    /// Points drawn.
+    pub drawn: usize,
+    /// Points at which every premise, assumption and side condition held.
+    pub admissible: usize,
+    /// Admissible points at which the step was decided to hold.
+    pub held: usize,
+    /// The equations among the premises (by id) that could not be solved
+    /// for any symbol, so that points satisfy them only by chance.
+    pub unsolved: Vec<String>,
+}
+
+impl Tried {
+    /// Whether the step held at every admissible point, and there were
+    /// some: numeric evidence (not a proof) that it is true.
+    pub fn suggests_true(&self) -> bool {
+        self.admissible > 0 && self.held == self.admissible
+    }
+
+    /// What was searched, in words: "no counterexample among 400 points
+    /// drawn, …".
+    pub fn describe(&self) -> String {
+        let mut text = if self.admissible == 0 {
+            format!(
+                "no counterexample: none of the {} points drawn satisfies every premise",
+                self.drawn
+            )
+        } else if self.held == self.admissible {
+            format!(
+                "no counterexample among {} points drawn: at the {} where every premise holds, \
+                 the step holds too (numeric evidence, not a proof, that it is true)",
+                self.drawn, self.admissible
+            )
+        } else {
+            format!(
+                "no counterexample among {} points drawn: of the {} where every premise holds, \
+                 the step holds at {} and is not decided at the others",
+                self.drawn, self.admissible, self.held
+            )
+        };
+        match &self.unsolved[..] {
+            [] => {}
+            [one] => text.push_str(&format!(
+                "; premise {one} could not be solved for any of its symbols"
+            )),
+            many => text.push_str(&format!(
+                "; premises {} could not be solved for any of their symbols",
+                many.join(", ")
+            )),
+        }
+        text
+    }
+}
+
+/// The result of a counterexample search.
+#[derive(Clone, Debug, Default)]
+pub struct Search {
+    /// A point where every premise holds and the step fails.
+    pub counterexample: Option<Counterexample>,
+    /// What was tried, when no counterexample was found and a search ran.
+    pub tried: Option<Tried>,
+}
+
+/// A point where every premise holds and `conclusion` fails, if one is
+/// found (see [`search_all`], which also says what was tried).
 pub fn search(
     setup: &mut Setup<'_>,
     premises: &[Normal],
     conclusion: &Normal,
     step: &Step,
 ) -> Option<Counterexample> {
+    search_all(setup, premises, conclusion, step).counterexample
+}
+
+/// Search for a point where every premise (the step's premises, in order,
+/// as `premises`) holds and `conclusion` fails.
+pub fn search_all(
+    setup: &mut Setup<'_>,
+    premises: &[Normal],
+    conclusion: &Normal,
+    step: &Step,
+) -> Search {
     if !setup.search_counterexamples {
-        return None;
+        return Search::default();
     }
-    let mut conditions = premise_conditions(setup, step)?;
-    let (_, step_conditions) = setup.normal_cached(&step.relation).ok()?;
+    let Some(mut conditions) = premise_conditions(setup, step) else {
+        return Search::default();
+    };
+    let Ok((_, step_conditions)) = setup.normal_cached(&step.relation) else {
+        return Search::default();
+    };
     conditions.extend(step_conditions);
     let sides = (
         setup.lowerer().lower(&step.relation.lhs).ok(),
         setup.lowerer().lower(&step.relation.rhs).ok(),
     );
-    let point = find_point(setup, premises, &conditions, seed(&step.id.value), |ev| {
-        ev.ratfun(&conclusion.d).is_some_and(|x| {
-            x.sign().is_some() && !decided_within(&x, conclusion.kind.true_signs())
-        })
-    })?;
+    let mut held = 0;
+    let searched = find_point(setup, premises, &conditions, seed(&step.id.value), |ev| {
+        let Some(x) = ev.ratfun(&conclusion.d) else {
+            return false;
+        };
+        if decided_within(&x, conclusion.kind.true_signs()) {
+            held += 1;
+            return false;
+        }
+        x.sign().is_some()
+    });
+    let premise_ids: Vec<&str> = match &step.justification {
+        Justification::Derived { premises, .. } => {
+            premises.iter().map(|p| p.value.as_str()).collect()
+        }
+        Justification::Given { .. } => Vec::new(),
+    };
+    let id_of = |i: usize| premise_ids.get(i).map_or_else(|| i.to_string(), |s| s.to_string());
+    let Some(point) = searched.point else {
+        return Search {
+            counterexample: None,
+            tried: Some(Tried {
+                drawn: searched.drawn,
+                admissible: searched.admissible,
+                held,
+                unsolved: searched.unsolved.iter().map(|&i| id_of(i)).collect(),
+            }),
+        };
+    };
     let mut ev = PointEvaluator::new(&setup.cx, &point);
     let side = |ev: &mut PointEvaluator<'_>, r: &Option<_>| {
         r.as_ref().and_then(|r| ev.ratfun(r)).map_or_else(
@@ -368,18 +491,31 @@ pub fn search(
     let lhs = side(&mut ev, &sides.0);
     let rhs = side(&mut ev, &sides.1);
     let values = point_values(setup, &point, &step_symbols(setup, step));
-    Some(Counterexample {
-        values,
-        lhs,
-        rhs,
-        explanation: if premises.is_empty() {
-            "the relation fails at this point (decided with exact rational intervals)".into()
-        } else {
-            "every premise holds at this point and the step fails (decided with exact \
-             rational intervals)"
-                .into()
-        },
-    })
+    let mut explanation = if premises.is_empty() {
+        "the relation fails at this point (decided with exact rational intervals)".to_string()
+    } else {
+        "every premise holds at this point and the step fails (decided with exact rational \
+         intervals)"
+            .to_string()
+    };
+    for (v, i) in &searched.enclosed {
+        explanation.push_str(&format!(
+            "; {} is a root of premise {} known by an enclosure: the premise's lhs − rhs is \
+             continuous and changes sign across it, so a root lies inside, and everything \
+             was decided for every value of the enclosure",
+            setup.display(*v),
+            id_of(*i)
+        ));
+    }
+    Search {
+        counterexample: Some(Counterexample {
+            values,
+            lhs,
+            rhs,
+            explanation,
+        }),
+        tried: None,
+    }
 }
 
 #[cfg(test)]

@@ -9,6 +9,8 @@
 
 mod consistency;
 pub mod counterexample;
+mod exact_solve;
+mod explain;
 pub mod findings;
 pub mod limits;
 pub mod numeric;

@@ -11,7 +11,8 @@
 //! reversible when `m ≠ 0`. `take square roots` and `identity` have their own
 //! shapes, described where they are checked.
 
-use super::counterexample;
+use super::counterexample::{self, Tried};
+use super::explain;
 use super::report::{Certificate, ConditionReport, Counterexample, Implication, SignFact, Verdict};
 use super::setup::{normal_with, Kind, Normal, Setup};
 use crate::algebra::context::RatFun;
@@ -42,6 +43,10 @@ pub struct Outcome {
     pub orientation: Option<i8>,
     /// For `take square roots`: whether the dropped side was certified.
     pub dropped_side_certified: Option<bool>,
+    /// What the counterexample search tried, when it found nothing.
+    pub tried: Option<Tried>,
+    /// A rule that would prove a step its own rule does not.
+    pub proving_rule: Option<String>,
 }
 
 impl Outcome {
@@ -56,6 +61,25 @@ impl Outcome {
             notes: Vec::new(),
             orientation: None,
             dropped_side_certified: None,
+            tried: None,
+            proving_rule: None,
+        }
+    }
+
+    /// Search for a counterexample to a step that is not certified: refuted
+    /// if one is found, else what was tried is kept for the reason.
+    fn search(
+        &mut self,
+        setup: &mut Setup<'_>,
+        premises: &[Normal],
+        conclusion: &Normal,
+        step: &Step,
+    ) {
+        let found = counterexample::search_all(setup, premises, conclusion, step);
+        self.counterexample = found.counterexample;
+        self.tried = found.tried;
+        if self.counterexample.is_some() {
+            self.verdict = Verdict::Refuted;
         }
     }
 
@@ -153,6 +177,21 @@ pub fn check_step(setup: &mut Setup<'_>, step: &Step) -> Outcome {
             outcome.reason = Some(reason);
         }
     }
+    // An unproved step says what was searched, whether the evidence
+    // suggests it is true, and then which rule would prove it.
+    if outcome.verdict == Verdict::Unproved {
+        let rule = outcome.proving_rule.as_deref();
+        let more = match &outcome.tried {
+            Some(tried) => Some(explain::evidence(tried, rule)),
+            None => rule.map(str::to_string),
+        };
+        if let Some(more) = more {
+            outcome.reason = Some(match outcome.reason.take() {
+                Some(r) => format!("{r}. {more}"),
+                None => more,
+            });
+        }
+    }
     outcome
 }
 
@@ -202,7 +241,7 @@ fn by_multiplier(setup: &mut Setup<'_>, step: &Step, premises: &[&Step], rule: &
     // The premise in normal form, after substitution when asked.
     let premise = match premise_normal(setup, premises, rule, &mut conditions) {
         Ok(Ok(p)) => p,
-        Ok(Err(outcome)) => return outcome,
+        Ok(Err(outcome)) => return searched(setup, outcome, step, premises, None),
         Err(e) => return lower_failed(e),
     };
     let conclusion = match setup.normal_cached(&step.relation) {
@@ -215,7 +254,7 @@ fn by_multiplier(setup: &mut Setup<'_>, step: &Step, premises: &[&Step], rule: &
     let (multiplier, multiplier_text) = match &rule.kind {
         RuleKind::Solve(v) => match solve_multiplier(setup, step, &premise, &v.value) {
             Ok(Ok(m)) => m,
-            Ok(Err(outcome)) => return outcome,
+            Ok(Err(outcome)) => return searched(setup, outcome, step, premises, Some(&premise)),
             Err(e) => return lower_failed(e),
         },
         _ => match rule_multiplier(setup, rule, &mut conditions) {
@@ -226,21 +265,50 @@ fn by_multiplier(setup: &mut Setup<'_>, step: &Step, premises: &[&Step], rule: &
     let mut outcome = decide(setup, &premise, &conclusion, &multiplier, &multiplier_text);
     outcome.conditions = condition_reports(setup, &conditions);
     if outcome.verdict != Verdict::Certified {
-        let search_premises = premises_for_search(setup, premises);
-        outcome.counterexample = counterexample::search(setup, &search_premises, &conclusion, step);
-        if outcome.counterexample.is_some() {
-            outcome.verdict = Verdict::Refuted;
+        if outcome.orientation.is_none() {
+            let name = format!("({})", step.id.value);
+            if let Some(r) = explain::residual(setup, &name, &premise, &conclusion, &multiplier) {
+                outcome.reason = Some(format!("the rule does not give this relation: {r}"));
+            }
+        }
+        if let Some(search_premises) = premises_for_search(setup, premises) {
+            outcome.search(setup, &search_premises, &conclusion, step);
+        }
+        if outcome.verdict != Verdict::Refuted {
+            outcome.proving_rule = explain::proving_rule(setup, Some(&premise), &conclusion);
         }
     }
     outcome
 }
 
+/// A step whose rule does not apply (`outcome` says why) is still searched
+/// for a counterexample: a wrong step is refuted whatever rule it names.
+fn searched(
+    setup: &mut Setup<'_>,
+    mut outcome: Outcome,
+    step: &Step,
+    premises: &[&Step],
+    premise: Option<&Normal>,
+) -> Outcome {
+    let Ok((conclusion, _)) = setup.normal_cached(&step.relation) else {
+        return outcome;
+    };
+    if let Some(search_premises) = premises_for_search(setup, premises) {
+        outcome.search(setup, &search_premises, &conclusion, step);
+    }
+    if outcome.verdict != Verdict::Refuted {
+        outcome.proving_rule = explain::proving_rule(setup, premise, &conclusion);
+    }
+    outcome
+}
+
 /// The premises as the counterexample search needs them: every premise's
-/// own normal form (definitions included, so substituted symbols get values).
-fn premises_for_search(setup: &mut Setup<'_>, premises: &[&Step]) -> Vec<Normal> {
+/// own normal form, in order (definitions included, so substituted symbols
+/// get values); `None` if one cannot be lowered.
+fn premises_for_search(setup: &mut Setup<'_>, premises: &[&Step]) -> Option<Vec<Normal>> {
     premises
         .iter()
-        .filter_map(|p| setup.normal(&p.relation).ok())
+        .map(|p| setup.normal(&p.relation).ok())
         .collect()
 }
 
@@ -538,11 +606,7 @@ fn square_roots(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outc
         _ => {
             let mut o = Outcome::unproved("the premise is not of the form c·(x² − y) ⋈ 0");
             o.conditions = outcome.conditions;
-            o.counterexample =
-                counterexample::search(setup, std::slice::from_ref(&premise), &conclusion, step);
-            if o.counterexample.is_some() {
-                o.verdict = Verdict::Refuted;
-            }
+            o.search(setup, std::slice::from_ref(&premise), &conclusion, step);
             return o;
         }
     };
@@ -560,10 +624,7 @@ fn square_roots(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outc
     if let Some(reason) = failure {
         let mut o = Outcome::unproved(reason);
         o.conditions = outcome.conditions;
-        o.counterexample = counterexample::search(setup, &[premise], &conclusion, step);
-        if o.counterexample.is_some() {
-            o.verdict = Verdict::Refuted;
-        }
+        o.search(setup, &[premise], &conclusion, step);
         return o;
     }
     outcome.orientation = Some(1);
@@ -662,10 +723,7 @@ fn square_roots_of_equation(setup: &mut Setup<'_>, step: &Step, premise_step: &S
         _ => {
             let mut o = Outcome::unproved("the premise is not a nonzero multiple of x² − y = 0");
             o.conditions = conditions;
-            o.counterexample = counterexample::search(setup, &[premise], &conclusion, step);
-            if o.counterexample.is_some() {
-                o.verdict = Verdict::Refuted;
-            }
+            o.search(setup, &[premise], &conclusion, step);
             return o;
         }
     };
@@ -674,10 +732,7 @@ fn square_roots_of_equation(setup: &mut Setup<'_>, step: &Step, premise_step: &S
             "{x} may be negative, so x² = y gives |x| = √y, not x = √y: write abs({x})"
         ));
         o.conditions = conditions;
-        o.counterexample = counterexample::search(setup, &[premise], &conclusion, step);
-        if o.counterexample.is_some() {
-            o.verdict = Verdict::Refuted;
-        }
+        o.search(setup, &[premise], &conclusion, step);
         return o;
     }
     let mut o = Outcome::new(Verdict::Certified);
@@ -743,10 +798,7 @@ fn identity(setup: &mut Setup<'_>, step: &Step) -> Outcome {
         o
     } else {
         let mut o = Outcome::unproved("lhs − rhs does not reduce to 0");
-        o.counterexample = counterexample::search(setup, &[], &n, step);
-        if o.counterexample.is_some() {
-            o.verdict = Verdict::Refuted;
-        }
+        o.search(setup, &[], &n, step);
         o
     };
     outcome.conditions = condition_reports(setup, &conditions);
