@@ -155,7 +155,9 @@ impl Interval {
 /// `√q` when it is rational (`q ≥ 0` with a square numerator and
 /// denominator).
 fn exact_sqrt(q: &Rational) -> Option<Rational> {
-    if q.cmp0() == Ordering::Less || !q.numer().is_perfect_square() || !q.denom().is_perfect_square()
+    if q.cmp0() == Ordering::Less
+        || !q.numer().is_perfect_square()
+        || !q.denom().is_perfect_square()
     {
         return None;
     }

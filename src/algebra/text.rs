@@ -170,7 +170,13 @@ mod tests {
             den: Poly::var(h),
         };
         assert_eq!(ratfun_text(&cx, &r), "(2*dt*H^3 - 1)/H");
-        let name = |v: Var| if v == dt { "Δt".to_string() } else { "H".to_string() };
+        let name = |v: Var| {
+            if v == dt {
+                "Δt".to_string()
+            } else {
+                "H".to_string()
+            }
+        };
         assert_eq!(ratfun_typeset(&cx, &r, &name), "(2·Δt·H³ − 1)/H");
     }
 }

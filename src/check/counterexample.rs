@@ -234,8 +234,7 @@ pub(super) fn find_point(
             let mut still = Vec::new();
             for (i, v, m) in pending {
                 let signs = setup.cx.symbol_sign(v);
-                match exact_solve::solve(&setup.cx, &relations[i], v, m, &point, signs, &mut rng)
-                {
+                match exact_solve::solve(&setup.cx, &relations[i], v, m, &point, signs, &mut rng) {
                     Solved::Value(value) => {
                         let decl = setup.decls[&v];
                         if !decided_within(&value, signs)
@@ -469,7 +468,11 @@ pub fn search_all(
         }
         Justification::Given { .. } => Vec::new(),
     };
-    let id_of = |i: usize| premise_ids.get(i).map_or_else(|| i.to_string(), |s| s.to_string());
+    let id_of = |i: usize| {
+        premise_ids
+            .get(i)
+            .map_or_else(|| i.to_string(), |s| s.to_string())
+    };
     let Some(point) = searched.point else {
         return Search {
             counterexample: None,

@@ -223,9 +223,7 @@ fn quadratic(
         return None;
     }
     let root = discriminant.sqrt()?;
-    let over = c2
-        .mul(&Interval::point(Rational::from(2)))
-        .inv()?;
+    let over = c2.mul(&Interval::point(Rational::from(2))).inv()?;
     let mut roots = [
         c1.neg().add(&root).mul(&over),
         c1.neg().sub(&root).mul(&over),
@@ -348,7 +346,10 @@ mod tests {
         let mut cx = Context::new();
         let v = cx.add_symbol("v", SignSet::POS);
         let r = cx
-            .add(&RatFun::poly(Poly::var(v)), &RatFun::constant(Rational::from(1)))
+            .add(
+                &RatFun::poly(Poly::var(v)),
+                &RatFun::constant(Rational::from(1)),
+            )
             .unwrap();
         let root = cx.sqrt(&r).unwrap();
         let d = cx.sub(&root, &RatFun::constant(Rational::from(3))).unwrap();
@@ -377,7 +378,10 @@ mod tests {
         let vp = RatFun::poly(Poly::var(v));
         let root = cx.sqrt(&vp).unwrap();
         let d = cx
-            .sub(&cx.mul(&vp, &root).unwrap(), &RatFun::constant(Rational::from(2)))
+            .sub(
+                &cx.mul(&vp, &root).unwrap(),
+                &RatFun::constant(Rational::from(2)),
+            )
             .unwrap();
         let n = normal(d);
         let m = method(&cx, &n, v).unwrap();

@@ -255,10 +255,12 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
             reason: outcome.reason,
             counterexample: outcome.counterexample,
             notes: outcome.notes,
+            uncertified_premises: Vec::new(),
             dimension,
             numeric,
         });
     }
+    mark_uncertified_premises(&mut steps);
     findings.extend(inputs_finding);
     findings.extend(declaration_dimensions(&setup, derivation));
     findings.extend(unstated);
@@ -284,6 +286,61 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
         findings,
         limits,
         inputs,
+    }
+}
+
+/// Fill in each step's [`StepReport::uncertified_premises`]: a premise that
+/// is refuted or unproved, and, through a premise that is certified, the
+/// steps that one rests on. A wrong step's consequences are then marked as
+/// resting on it, whatever their own verdicts.
+fn mark_uncertified_premises(steps: &mut [StepReport]) {
+    let index: std::collections::HashMap<&str, usize> = steps
+        .iter()
+        .enumerate()
+        .map(|(i, s)| (s.id.as_str(), i))
+        .collect();
+    // In dependency order: premises may follow the steps that use them.
+    let mut done: Vec<Option<Vec<UncertifiedPremise>>> = vec![None; steps.len()];
+    fn visit(
+        i: usize,
+        steps: &[StepReport],
+        index: &std::collections::HashMap<&str, usize>,
+        done: &mut Vec<Option<Vec<UncertifiedPremise>>>,
+        depth: usize,
+    ) -> Vec<UncertifiedPremise> {
+        if let Some(d) = &done[i] {
+            return d.clone();
+        }
+        let mut out: Vec<UncertifiedPremise> = Vec::new();
+        // The parser refuses premise cycles; the depth bound only keeps a
+        // malformed report from recursing without end.
+        if depth <= steps.len() {
+            for p in &steps[i].premises {
+                let Some(&j) = index.get(p.as_str()) else {
+                    continue;
+                };
+                let found = match steps[j].verdict {
+                    Verdict::Refuted | Verdict::Unproved => vec![UncertifiedPremise {
+                        id: steps[j].id.clone(),
+                        verdict: steps[j].verdict,
+                    }],
+                    _ => visit(j, steps, index, done, depth + 1),
+                };
+                for f in found {
+                    if !out.contains(&f) {
+                        out.push(f);
+                    }
+                }
+            }
+        }
+        done[i] = Some(out.clone());
+        out
+    }
+    let marks: Vec<Vec<UncertifiedPremise>> = (0..steps.len())
+        .map(|i| visit(i, steps, &index, &mut done, 0))
+        .collect();
+    for (s, m) in steps.iter_mut().zip(marks) {
+        s.uncertified_premises = m;
     }
 }
 

@@ -88,6 +88,15 @@ pub struct Counterexample {
     pub explanation: String,
 }
 
+/// A step that another rests on and that is not certified itself.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct UncertifiedPremise {
+    /// Its id.
+    pub id: String,
+    /// Its verdict: `refuted` or `unproved`.
+    pub verdict: Verdict,
+}
+
 /// The dimensional check of a step.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 pub struct DimensionReport {
@@ -139,6 +148,11 @@ pub struct StepReport {
     pub counterexample: Option<Counterexample>,
     /// Remarks (e.g. the side of a square root that was dropped).
     pub notes: Vec<String>,
+    /// The steps this one rests on that are not certified: its premises
+    /// that are refuted or unproved and, through premises that are
+    /// certified, theirs. The verdict is about the step's own inference;
+    /// a certified step listed here holds only if these do.
+    pub uncertified_premises: Vec<UncertifiedPremise>,
     /// Dimensional check.
     pub dimension: DimensionReport,
     /// Numeric cross-check (`None` for given steps).

@@ -187,12 +187,20 @@ pub fn check_step(setup: &mut Setup<'_>, step: &Step) -> Outcome {
         };
         if let Some(more) = more {
             outcome.reason = Some(match outcome.reason.take() {
-                Some(r) => format!("{r}. {more}"),
+                Some(r) => format!("{r}. {}", capitalized(&more)),
                 None => more,
             });
         }
     }
     outcome
+}
+
+/// `text` with its first letter in upper case, to start a sentence.
+fn capitalized(text: &str) -> String {
+    let mut chars = text.chars();
+    chars.next().map_or_else(String::new, |first| {
+        first.to_uppercase().chain(chars).collect()
+    })
 }
 
 /// The multiplier a rule names, lowered; `None` for rules that have none.
@@ -264,7 +272,9 @@ fn by_multiplier(setup: &mut Setup<'_>, step: &Step, premises: &[&Step], rule: &
     };
     let mut outcome = decide(setup, &premise, &conclusion, &multiplier, &multiplier_text);
     outcome.conditions = condition_reports(setup, &conditions);
-    if outcome.verdict != Verdict::Certified {
+    // Explaining costs more than deciding: only when the reasons will be
+    // read (not when re-checking under weakened signs for a verdict).
+    if outcome.verdict != Verdict::Certified && setup.search_counterexamples {
         if outcome.orientation.is_none() {
             let name = format!("({})", step.id.value);
             if let Some(r) = explain::residual(setup, &name, &premise, &conclusion, &multiplier) {
@@ -290,6 +300,9 @@ fn searched(
     premises: &[&Step],
     premise: Option<&Normal>,
 ) -> Outcome {
+    if !setup.search_counterexamples {
+        return outcome;
+    }
     let Ok((conclusion, _)) = setup.normal_cached(&step.relation) else {
         return outcome;
     };
@@ -522,15 +535,48 @@ fn decide(
                 o.orientation = Some(k);
                 return o;
             } else if sign.within(SignSet::NONPOS) {
-                let mut o = Outcome::unproved(format!(
-                    "the multiplier {} is {} here: the relation must be reversed",
-                    if k == 1 {
-                        m_text.to_string()
+                let m_sign = setup.cx.sign(m);
+                let reason = if k == -1 && m_sign.within(SignSet::NONNEG) {
+                    // The step reversed the relation itself: the multiplier
+                    // is not what is wrong.
+                    if m_text == "1" {
+                        "the step reverses the relation of the premise (as lhs − rhs, the step \
+                         is −1 times the premise), but this rule never reverses a relation: \
+                         the step must keep the premise's relation"
+                            .to_string()
                     } else {
-                        format!("−({m_text})")
-                    },
-                    sign
-                ));
+                        let because = setup.because(m);
+                        let simple = m_text.chars().all(|c| c.is_alphanumeric() || c == '_');
+                        format!(
+                            "the step reverses the relation of the premise (as lhs − rhs, the \
+                             step is −{} times the premise), but the multiplier {m_text} is \
+                             {}{}, which keeps the direction: the step must keep the premise's \
+                             relation",
+                            if simple {
+                                m_text.to_string()
+                            } else {
+                                format!("({m_text})")
+                            },
+                            m_sign,
+                            if because.is_empty() {
+                                String::new()
+                            } else {
+                                format!(" because {}", because.join(", "))
+                            }
+                        )
+                    }
+                } else {
+                    format!(
+                        "the multiplier {} is {} here: the relation must be reversed",
+                        if k == 1 {
+                            m_text.to_string()
+                        } else {
+                            format!("−({m_text})")
+                        },
+                        sign
+                    )
+                };
+                let mut o = Outcome::unproved(reason);
                 o.certificate = outcome.certificate;
                 o.orientation = Some(k);
                 return o;
@@ -797,10 +843,49 @@ fn identity(setup: &mut Setup<'_>, step: &Step) -> Outcome {
         });
         o
     } else {
-        let mut o = Outcome::unproved("lhs − rhs does not reduce to 0");
+        let mut o = Outcome::unproved(identity_failure(setup, step, &n));
         o.search(setup, &[], &n, step);
         o
     };
     outcome.conditions = condition_reports(setup, &conditions);
     outcome
+}
+
+/// Why `identity` failed, with what was tried: for an equation what
+/// `lhs − rhs` reduces to; for an inequality the sign found for it.
+fn identity_failure(setup: &Setup<'_>, step: &Step, n: &Normal) -> String {
+    if n.kind == Kind::Eq {
+        return format!(
+            "lhs − rhs does not reduce to 0: with √u·√u = u and |u|·|u| = u² it reduces to {}",
+            explain::typeset(setup, &n.d)
+        );
+    }
+    // The normal form of `>` and `≥` is rhs − lhs; speak of lhs − rhs.
+    let flip = matches!(step.relation.op.value, RelOp::Gt | RelOp::Ge);
+    let (found, needed) = {
+        let sign = setup.cx.sign(&n.d);
+        let needed = n.kind.true_signs();
+        if flip {
+            (sign.neg(), needed.neg())
+        } else {
+            (sign, needed)
+        }
+    };
+    let lhs_minus_rhs = if flip {
+        setup.cx.neg(&n.d)
+    } else {
+        n.d.clone()
+    };
+    format!(
+        "`identity` on an inequality needs lhs − rhs {} certified from the declared signs \
+         and `assume` facts; lhs − rhs = {} was found {} (tried: the signs of its terms from \
+         their factors' signs, the `assume` facts, the terms of one sign against the rest, \
+         and each square root against the other terms by squaring)",
+        needed.relation(),
+        explain::typeset(setup, &lhs_minus_rhs),
+        match found.relation() {
+            "of unknown sign" => "to have no certified sign".to_string(),
+            r => format!("only {r}"),
+        }
+    )
 }

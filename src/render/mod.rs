@@ -11,4 +11,4 @@ mod terminal;
 
 pub use diagnostics::{render_diagnostic_line, render_diagnostics};
 pub use printable::printable;
-pub use terminal::{render_report, verdict_counts};
+pub use terminal::{render_report, uncertified_premises_text, verdict_counts};

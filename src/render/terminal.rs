@@ -42,6 +42,47 @@ pub fn verdict_counts(report: &Report) -> (usize, usize, usize, usize) {
     )
 }
 
+/// The line saying which uncertified steps `s` rests on, if any: a wrong
+/// step's consequences are read in its light.
+pub fn uncertified_premises_text(s: &StepReport) -> Option<String> {
+    if s.uncertified_premises.is_empty() {
+        return None;
+    }
+    let list: Vec<String> = s
+        .uncertified_premises
+        .iter()
+        .map(|p| {
+            let verdict = match p.verdict {
+                Verdict::Refuted => "refuted",
+                _ => "unproved",
+            };
+            format!("{} ({verdict})", p.id)
+        })
+        .collect();
+    let ids: Vec<&str> = s
+        .uncertified_premises
+        .iter()
+        .map(|p| p.id.as_str())
+        .collect();
+    let (it, them) = if ids.len() == 1 {
+        ("it", ids[0].to_string())
+    } else {
+        ("them", ids.join(", "))
+    };
+    Some(match s.verdict {
+        Verdict::Certified => format!(
+            "premise not certified: {}; this step follows from {it}, but holds only if {them} \
+             does",
+            list.join(", ")
+        ),
+        _ => format!(
+            "premise not certified: {}; this step was judged against {them} as written: \
+             fix {them} first",
+            list.join(", ")
+        ),
+    })
+}
+
 fn step_block(out: &mut String, st: &Style, s: &StepReport) {
     let arrow = s.implication.map_or(" ", |i| i.arrow());
     let from = if s.premises.is_empty() {
@@ -111,6 +152,9 @@ fn step_block(out: &mut String, st: &Style, s: &StepReport) {
     }
     for n in &s.notes {
         let _ = writeln!(out, "{:13}note: {}", "", n);
+    }
+    if let Some(text) = uncertified_premises_text(s) {
+        let _ = writeln!(out, "{:13}{}", "", st.paint("33", &text));
     }
     let dim = match (&s.dimension.dimension, &s.dimension.mismatch) {
         (Some(d), _) => format!("dimension [{d}] ✓"),

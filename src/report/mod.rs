@@ -139,6 +139,8 @@ pub enum RenderError {
 struct StepView {
     mathml: String,
     verdict_class: &'static str,
+    /// The uncertified steps this one rests on, in words.
+    rests_on: Option<String>,
 }
 
 /// Render the page.
@@ -165,6 +167,7 @@ pub fn render(
                 Verdict::Unproved => "unproved",
                 Verdict::Given => "given",
             },
+            rests_on: crate::render::uncertified_premises_text(r),
         })
         .collect();
     let limit_math: Vec<String> = derivation

@@ -24,8 +24,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rug::float::Constant as MpfrConstant;
 use rug::ops::{NegAssign, SubFrom};
-use solve::{solve_defining, Scratch};
 use rug::{Assign, Float};
+use solve::{solve_defining, Scratch};
 use std::collections::HashMap;
 
 /// A relation compiled for evaluation, oriented as the exact layer's normal

@@ -17,8 +17,8 @@
 
 use super::program::{log2_abs, log2_sum, Machine};
 use super::{copy, difference, value, Compiled};
-use rug::ops::NegAssign;
 use crate::syntax::ast::RelOp;
+use rug::ops::NegAssign;
 use rug::{Assign, Float};
 
 /// Headroom of the checks that a solution is a root, in bits: the same as
