@@ -216,11 +216,12 @@ mod inputs {
 
     #[test]
     fn inputs_neither_satisfied_nor_refuted_are_said_to_be_not_shown_consistent() {
-        // x² = 2 holds only at an irrational x: no rational point is found,
-        // and no sign argument refutes it. That is said, not passed over.
+        // n² = 2 for an integer n holds nowhere, but no point search finds
+        // an integer root and no sign argument refutes it. That is said, not
+        // passed over.
         let r = report(
-            "title \"t\"\nsymbol x \"x\" sign positive dim 1\nsymbol y \"y\" sign positive dim 1\n\
-             step 1 \"s\" x^2 = 2 given\nstep 2 \"t\" 2*x^2 = 4 from 1 by multiply by 2\n",
+            "title \"t\"\nsymbol n \"n\" sign positive integer dim 1\n\
+             step 1 \"s\" n^2 = 2 given\nstep 2 \"t\" 2*n^2 = 4 from 1 by multiply by 2\n",
         );
         assert_eq!(r.inputs.status, InputsStatus::NotShown, "{:?}", r.inputs);
         assert!(r.findings.iter().any(|f| f.kind == FindingKind::Inputs));

@@ -59,10 +59,20 @@ fn monomial_text(cx: &Context, s: &Style<'_>, m: &Monomial) -> String {
         .join(s.times())
 }
 
-fn coefficient_prefix(s: &Style<'_>, c: &Coeff, monomial_is_one: bool) -> (bool, String) {
+/// The sign of a term's coefficient, the text before its monomial, and
+/// the text after it (a typeset denominator: `y/2` rather than `1/2·y`).
+fn coefficient_parts(s: &Style<'_>, c: &Coeff, monomial_is_one: bool) -> (bool, String, String) {
     let negative = c.is_negative();
     let a = Rational::from(c.to_rational().abs_ref());
     let times = s.times();
+    if s.typeset && !monomial_is_one && *a.denom() != 1 {
+        let before = if *a.numer() == 1 {
+            String::new()
+        } else {
+            format!("{}{times}", a.numer())
+        };
+        return (negative, before, format!("/{}", a.denom()));
+    }
     let text = if monomial_is_one {
         a.to_string()
     } else if a == 1 {
@@ -74,7 +84,7 @@ fn coefficient_prefix(s: &Style<'_>, c: &Coeff, monomial_is_one: bool) -> (bool,
     } else {
         format!("{a}{times}")
     };
-    (negative, text)
+    (negative, text, String::new())
 }
 
 fn poly_styled(cx: &Context, s: &Style<'_>, p: &Poly) -> String {
@@ -86,7 +96,7 @@ fn poly_styled(cx: &Context, s: &Style<'_>, p: &Poly) -> String {
     let mut out = String::new();
     let minus = if s.typeset { "−" } else { "-" };
     for (i, (m, c)) in terms.iter().enumerate() {
-        let (negative, prefix) = coefficient_prefix(s, c, m.is_one());
+        let (negative, prefix, suffix) = coefficient_parts(s, c, m.is_one());
         match (i, negative) {
             (0, true) => out.push_str(minus),
             (0, false) => {}
@@ -99,6 +109,7 @@ fn poly_styled(cx: &Context, s: &Style<'_>, p: &Poly) -> String {
         }
         out.push_str(&prefix);
         out.push_str(&monomial_text(cx, s, m));
+        out.push_str(&suffix);
     }
     out
 }
@@ -164,12 +175,13 @@ mod tests {
         let p = Poly::var(dt)
             .mul(&Poly::var(h).mul(&Poly::var(h)).mul(&Poly::var(h)))
             .scale(Rational::from(2))
-            .sub(&Poly::constant(Rational::from(1)));
+            .sub(&Poly::constant(Rational::from(1)))
+            .add(&Poly::var(h).scale(Rational::from((3, 4))));
         let r = RatFun {
             num: p,
             den: Poly::var(h),
         };
-        assert_eq!(ratfun_text(&cx, &r), "(2*dt*H^3 - 1)/H");
+        assert_eq!(ratfun_text(&cx, &r), "(2*dt*H^3 + 3/4*H - 1)/H");
         let name = |v: Var| {
             if v == dt {
                 "Δt".to_string()
@@ -177,6 +189,6 @@ mod tests {
                 "H".to_string()
             }
         };
-        assert_eq!(ratfun_typeset(&cx, &r, &name), "(2·Δt·H³ − 1)/H");
+        assert_eq!(ratfun_typeset(&cx, &r, &name), "(2·Δt·H³ + 3·H/4 − 1)/H");
     }
 }

@@ -242,7 +242,11 @@ pub(super) fn proving_rule(
 
 /// The evidence part of a reason: what the search tried, and whether it
 /// suggests the step is true (then `rule`, if one was found).
-pub(super) fn evidence(tried: &Tried, rule: Option<&str>) -> String {
+///
+/// `identity_holds` says whether the rule's identity `d_S = k·m·d_P` held
+/// (the step failed on a sign): then no other rule is needed, only the
+/// sign.
+pub(super) fn evidence(tried: &Tried, rule: Option<&str>, identity_holds: bool) -> String {
     let mut text = tried.describe();
     if tried.suggests_true() {
         match rule {
@@ -250,6 +254,10 @@ pub(super) fn evidence(tried: &Tried, rule: Option<&str>) -> String {
                 text.push_str("; ");
                 text.push_str(r);
             }
+            None if identity_holds => text.push_str(
+                "; the rule's identity holds, so only the sign condition above is missing \
+                 (state it in the symbols' `sign` domains or with `assume`)",
+            ),
             None => text.push_str(
                 "; no simple rule was found that proves it (try smaller steps, or `identity` \
                  if it holds on its own)",

@@ -47,6 +47,9 @@ pub struct Outcome {
     pub tried: Option<Tried>,
     /// A rule that would prove a step its own rule does not.
     pub proving_rule: Option<String>,
+    /// Whether the rule's identity `d_S = k·m·d_P` was decided false (not
+    /// merely left undecided): then its residual explains the failure.
+    pub identity_fails: bool,
 }
 
 impl Outcome {
@@ -63,6 +66,7 @@ impl Outcome {
             dropped_side_certified: None,
             tried: None,
             proving_rule: None,
+            identity_fails: false,
         }
     }
 
@@ -182,7 +186,11 @@ pub fn check_step(setup: &mut Setup<'_>, step: &Step) -> Outcome {
     if outcome.verdict == Verdict::Unproved {
         let rule = outcome.proving_rule.as_deref();
         let more = match &outcome.tried {
-            Some(tried) => Some(explain::evidence(tried, rule)),
+            Some(tried) => Some(explain::evidence(
+                tried,
+                rule,
+                outcome.orientation.is_some(),
+            )),
             None => rule.map(str::to_string),
         };
         if let Some(more) = more {
@@ -275,7 +283,7 @@ fn by_multiplier(setup: &mut Setup<'_>, step: &Step, premises: &[&Step], rule: &
     // Explaining costs more than deciding: only when the reasons will be
     // read (not when re-checking under weakened signs for a verdict).
     if outcome.verdict != Verdict::Certified && setup.search_counterexamples {
-        if outcome.orientation.is_none() {
+        if outcome.identity_fails {
             let name = format!("({})", step.id.value);
             if let Some(r) = explain::residual(setup, &name, &premise, &conclusion, &multiplier) {
                 outcome.reason = Some(format!("the rule does not give this relation: {r}"));
@@ -467,10 +475,12 @@ fn decide(
         }
     }
     let Some(k) = orientation else {
-        return Outcome::unproved(
+        let mut o = Outcome::unproved(
             "the rule does not give this relation: after the rule, the two sides differ \
              from the step's by more than a rearrangement",
         );
+        o.identity_fails = true;
+        return o;
     };
     let km = if k == 1 { m.clone() } else { setup.cx.neg(m) };
     let sign = setup.cx.sign(&km);
