@@ -128,6 +128,21 @@ fn ratfun_styled(cx: &Context, s: &Style<'_>, r: &RatFun) -> String {
     if r.den.as_constant().is_some_and(|c| c == 1) {
         return poly_styled(cx, s, &r.num);
     }
+    // A single term's rational coefficient joins the denominator when
+    // typeset: `−T²·g/(4·π²)`, not `−T²·g/4/π²`.
+    if s.typeset && r.num.len() == 1 {
+        if let Some((_, c)) = r.num.terms().next() {
+            let q = c.to_rational();
+            if *q.denom() != 1 {
+                let d = Rational::from(q.denom().clone());
+                let folded = RatFun {
+                    num: r.num.scale(d.clone()),
+                    den: r.den.scale(d),
+                };
+                return ratfun_styled(cx, s, &folded);
+            }
+        }
+    }
     let num = poly_styled(cx, s, &r.num);
     let num = if r.num.len() > 1 {
         format!("({num})")

@@ -156,8 +156,9 @@ pub(super) fn residual(
 ) -> Option<String> {
     let given = setup.cx.mul(m, &premise.d).ok()?;
     let equation = premise.kind == Kind::Eq && conclusion.kind == Kind::Eq;
-    // (residual, the premise's side scaled, the scale), smallest first.
-    let mut best: Option<(RatFun, RatFun, RatFun)> = None;
+    // (residual, the premise's side scaled, the scale, the residual's
+    // weighted size), smallest first.
+    let mut best: Option<(RatFun, RatFun, RatFun, usize)> = None;
     for scale in scales(setup, equation, &conclusion.d, &given) {
         // An inequality keeps its direction only with k·m > 0: compare with
         // the orientation the relation allows when that is known.
@@ -173,15 +174,15 @@ pub(super) fn residual(
         let Ok(r) = setup.cx.sub(&conclusion.d, &scaled) else {
             continue;
         };
-        let size = r.num.len() + r.den.len();
-        if best
-            .as_ref()
-            .is_none_or(|(b, _, _)| size < b.num.len() + b.den.len())
-        {
-            best = Some((r, scaled, scale));
+        // Another scale than ±1 (the rule's own) must at least halve the
+        // residual to be worth the reader's while.
+        let rule_scale = scale.as_constant().is_some_and(|c| c == 1 || c == -1);
+        let size = (r.num.len() + r.den.len()) * if rule_scale { 1 } else { 2 };
+        if best.as_ref().is_none_or(|(_, _, _, b)| size < *b) {
+            best = Some((r, scaled, scale, size));
         }
     }
-    let (r, scaled, scale) = best?;
+    let (r, scaled, scale, _) = best?;
     let times = match scale.as_constant() {
         Some(c) if c == 1 || c == -1 => String::new(),
         _ => format!(", times {},", typeset(setup, &scale)),
