@@ -224,8 +224,32 @@ mod inputs {
              step 1 \"s\" n^2 = 2 given\nstep 2 \"t\" 2*n^2 = 4 from 1 by multiply by 2\n",
         );
         assert_eq!(r.inputs.status, InputsStatus::NotShown, "{:?}", r.inputs);
+        // It says what was searched.
+        assert!(
+            r.inputs
+                .explanation
+                .contains("(400 points drawn; step 1 could not be solved for any of its symbols)"),
+            "{}",
+            r.inputs.explanation
+        );
         assert!(r.findings.iter().any(|f| f.kind == FindingKind::Inputs));
         assert!(!r.all_certified());
+    }
+
+    /// x² = 2 holds only at an irrational x: the witness is √2, enclosed
+    /// by the quadratic formula evaluated with rational intervals.
+    #[test]
+    fn an_irrational_witness_is_found_by_its_enclosure() {
+        let r = report(
+            "title \"t\"\nsymbol x \"x\" sign positive dim 1\n\
+             step 1 \"s\" x^2 = 2 given\nstep 2 \"t\" 2*x^2 = 4 from 1 by multiply by 2\n",
+        );
+        assert_eq!(r.inputs.status, InputsStatus::Consistent, "{:?}", r.inputs);
+        assert_eq!(
+            r.inputs.witness,
+            [("x".to_string(), "≈1.414213562373095".to_string())]
+        );
+        assert!(r.all_certified(), "{:?}", r.findings);
     }
 
     #[test]

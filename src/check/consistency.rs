@@ -74,6 +74,7 @@ pub(super) fn check_inputs(setup: &mut Setup<'_>) -> (InputsReport, Option<Findi
         return (report, None);
     }
     let mut normals: Vec<Normal> = Vec::new();
+    let mut given_names: Vec<String> = Vec::new();
     let mut conditions: Vec<Condition> = Vec::new();
     let mut symbols = Vec::new();
     for input in &inputs {
@@ -91,6 +92,7 @@ pub(super) fn check_inputs(setup: &mut Setup<'_>) -> (InputsReport, Option<Findi
         // itself; the rest are relations the point must satisfy.
         if input.assumption.is_none() {
             normals.push(normal);
+            given_names.push(input.name.clone());
         }
         conditions.extend(cs);
     }
@@ -109,13 +111,32 @@ pub(super) fn check_inputs(setup: &mut Setup<'_>) -> (InputsReport, Option<Findi
             };
             (report, None)
         }
-        None => not_shown(
-            names,
-            "no point of the declared domains was found at which every given step and assume \
-             fact holds, and no contradiction among them was proved: the derived steps may be \
-             vacuous"
-                .into(),
-        ),
+        None => {
+            // Which equations no symbol could be solved for: points meet
+            // those only by chance, and they are where to look.
+            let unsolved: Vec<&str> = found
+                .unsolved
+                .iter()
+                .filter_map(|&i| given_names.get(i).map(String::as_str))
+                .collect();
+            let unsolved = match &unsolved[..] {
+                [] => String::new(),
+                [one] => format!("; step {one} could not be solved for any of its symbols"),
+                many => format!(
+                    "; steps {} could not be solved for any of their symbols",
+                    many.join(", ")
+                ),
+            };
+            not_shown(
+                names,
+                format!(
+                    "no point of the declared domains was found at which every given step and \
+                     assume fact holds ({} points drawn{unsolved}), and no contradiction among \
+                     them was proved: the derived steps may be vacuous",
+                    found.drawn
+                ),
+            )
+        }
     }
 }
 
