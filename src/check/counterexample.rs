@@ -4,9 +4,12 @@
 //! a concrete point where every premise holds and the step does not. Points
 //! are drawn (deterministically, seeded by the step id) from the symbols'
 //! domains with exact rational values; equations among the premises are
-//! satisfied exactly by solving each for a variable it is linear in. Truth is
-//! decided with exact rational intervals, so a reported counterexample is a
-//! proof, not a floating-point impression.
+//! satisfied by solving each for one of its symbols ([`super::exact_solve`]:
+//! exactly, or by a rigorous enclosure of a root). Truth is decided with
+//! exact rational intervals, so a reported counterexample is a proof, not a
+//! floating-point impression. A search that finds nothing says what it
+//! tried ([`Tried`]), so that "unproved" can tell a likely true step from a
+//! search that could not satisfy the premises.
 
 use super::exact_solve::{self, Method, Point, Solved};
 use super::report::Counterexample;

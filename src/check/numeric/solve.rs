@@ -49,7 +49,11 @@ pub(super) fn solve_defining(
     out: &mut Float,
 ) -> Option<f64> {
     let prec = f64::from(out.prec());
-    if r.op == RelOp::Eq {
+    // Only an equation defines a symbol (as in the exact layer).
+    if r.op != RelOp::Eq {
+        return None;
+    }
+    {
         // `v = e`: the value is evaluated like any other expression, to the
         // working precision up to the rounding the tolerance allows for.
         if r.lhs_symbol == Some(slot) {
