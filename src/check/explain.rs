@@ -199,12 +199,14 @@ pub(super) fn residual(
 }
 
 /// A rule that proves the step, found by simple exact checks: the step
-/// holds on its own, or it is the premise (`premise`, after substitution
-/// for `substitute`) times a factor of suitable certified sign.
+/// holds on its own, or it is the premise (`premise`, after the
+/// substitution when `substituted`) times a factor of suitable certified
+/// sign.
 pub(super) fn proving_rule(
     setup: &Setup<'_>,
     premise: Option<&Normal>,
     conclusion: &Normal,
+    substituted: bool,
 ) -> Option<String> {
     let own = setup.cx.sign(&conclusion.d);
     if (conclusion.kind == Kind::Eq && conclusion.d.is_zero())
@@ -229,12 +231,22 @@ pub(super) fn proving_rule(
     if !fits {
         return None;
     }
-    Some(match q.as_constant() {
-        Some(c) if c == 1 || (c == -1 && conclusion.kind == Kind::Eq) => {
-            "the step is the premise rearranged: use `rearrange`".to_string()
-        }
-        _ => format!(
+    let rearranged = q
+        .as_constant()
+        .is_some_and(|c| c == 1 || (c == -1 && conclusion.kind == Kind::Eq));
+    Some(match (rearranged, substituted) {
+        (true, false) => "the step is the premise rearranged: use `rearrange`".to_string(),
+        (true, true) => "the step is the premise after the substitution, rearranged: \
+                         substitute in one step and `rearrange` in the next"
+            .to_string(),
+        (false, false) => format!(
             "the step is the premise multiplied by {}: use `multiply by {}`",
+            typeset(setup, &q),
+            ratfun_text(&setup.cx, &q)
+        ),
+        (false, true) => format!(
+            "the step is the premise after the substitution, multiplied by {}: substitute \
+             in one step and `multiply by {}` in the next",
             typeset(setup, &q),
             ratfun_text(&setup.cx, &q)
         ),

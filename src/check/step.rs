@@ -293,7 +293,9 @@ fn by_multiplier(setup: &mut Setup<'_>, step: &Step, premises: &[&Step], rule: &
             outcome.search(setup, &search_premises, &conclusion, step);
         }
         if outcome.verdict != Verdict::Refuted {
-            outcome.proving_rule = explain::proving_rule(setup, Some(&premise), &conclusion);
+            let substituted = matches!(rule.kind, RuleKind::Substitute(_));
+            outcome.proving_rule =
+                explain::proving_rule(setup, Some(&premise), &conclusion, substituted);
         }
     }
     outcome
@@ -318,7 +320,7 @@ fn searched(
         outcome.search(setup, &search_premises, &conclusion, step);
     }
     if outcome.verdict != Verdict::Refuted {
-        outcome.proving_rule = explain::proving_rule(setup, premise, &conclusion);
+        outcome.proving_rule = explain::proving_rule(setup, premise, &conclusion, false);
     }
     outcome
 }
