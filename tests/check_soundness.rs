@@ -216,15 +216,40 @@ mod inputs {
 
     #[test]
     fn inputs_neither_satisfied_nor_refuted_are_said_to_be_not_shown_consistent() {
-        // x² = 2 holds only at an irrational x: no rational point is found,
-        // and no sign argument refutes it. That is said, not passed over.
+        // n² = 2 for an integer n holds nowhere, but no point search finds
+        // an integer root and no sign argument refutes it. That is said, not
+        // passed over.
         let r = report(
-            "title \"t\"\nsymbol x \"x\" sign positive dim 1\nsymbol y \"y\" sign positive dim 1\n\
-             step 1 \"s\" x^2 = 2 given\nstep 2 \"t\" 2*x^2 = 4 from 1 by multiply by 2\n",
+            "title \"t\"\nsymbol n \"n\" sign positive integer dim 1\n\
+             step 1 \"s\" n^2 = 2 given\nstep 2 \"t\" 2*n^2 = 4 from 1 by multiply by 2\n",
         );
         assert_eq!(r.inputs.status, InputsStatus::NotShown, "{:?}", r.inputs);
+        // It says what was searched.
+        assert!(
+            r.inputs
+                .explanation
+                .contains("(400 points drawn; step 1 could not be solved for any of its symbols)"),
+            "{}",
+            r.inputs.explanation
+        );
         assert!(r.findings.iter().any(|f| f.kind == FindingKind::Inputs));
         assert!(!r.all_certified());
+    }
+
+    /// x² = 2 holds only at an irrational x: the witness is √2, enclosed
+    /// by the quadratic formula evaluated with rational intervals.
+    #[test]
+    fn an_irrational_witness_is_found_by_its_enclosure() {
+        let r = report(
+            "title \"t\"\nsymbol x \"x\" sign positive dim 1\n\
+             step 1 \"s\" x^2 = 2 given\nstep 2 \"t\" 2*x^2 = 4 from 1 by multiply by 2\n",
+        );
+        assert_eq!(r.inputs.status, InputsStatus::Consistent, "{:?}", r.inputs);
+        assert_eq!(
+            r.inputs.witness,
+            [("x".to_string(), "≈1.414213562373095".to_string())]
+        );
+        assert!(r.all_certified(), "{:?}", r.findings);
     }
 
     #[test]

@@ -11,7 +11,8 @@
 //! reversible when `m ≠ 0`. `take square roots` and `identity` have their own
 //! shapes, described where they are checked.
 
-use super::counterexample;
+use super::counterexample::{self, Tried};
+use super::explain;
 use super::report::{Certificate, ConditionReport, Counterexample, Implication, SignFact, Verdict};
 use super::setup::{normal_with, Kind, Normal, Setup};
 use crate::algebra::context::RatFun;
@@ -42,6 +43,13 @@ pub struct Outcome {
     pub orientation: Option<i8>,
     /// For `take square roots`: whether the dropped side was certified.
     pub dropped_side_certified: Option<bool>,
+    /// What the counterexample search tried, when it found nothing.
+    pub tried: Option<Tried>,
+    /// A rule that would prove a step its own rule does not.
+    pub proving_rule: Option<String>,
+    /// Whether the rule's identity `d_S = k·m·d_P` was decided false (not
+    /// merely left undecided): then its residual explains the failure.
+    pub identity_fails: bool,
 }
 
 impl Outcome {
@@ -56,6 +64,26 @@ impl Outcome {
             notes: Vec::new(),
             orientation: None,
             dropped_side_certified: None,
+            tried: None,
+            proving_rule: None,
+            identity_fails: false,
+        }
+    }
+
+    /// Search for a counterexample to a step that is not certified: refuted
+    /// if one is found, else what was tried is kept for the reason.
+    fn search(
+        &mut self,
+        setup: &mut Setup<'_>,
+        premises: &[Normal],
+        conclusion: &Normal,
+        step: &Step,
+    ) {
+        let found = counterexample::search_all(setup, premises, conclusion, step);
+        self.counterexample = found.counterexample;
+        self.tried = found.tried;
+        if self.counterexample.is_some() {
+            self.verdict = Verdict::Refuted;
         }
     }
 
@@ -153,7 +181,34 @@ pub fn check_step(setup: &mut Setup<'_>, step: &Step) -> Outcome {
             outcome.reason = Some(reason);
         }
     }
+    // An unproved step says what was searched, whether the evidence
+    // suggests it is true, and then which rule would prove it.
+    if outcome.verdict == Verdict::Unproved {
+        let rule = outcome.proving_rule.as_deref();
+        let more = match &outcome.tried {
+            Some(tried) => Some(explain::evidence(
+                tried,
+                rule,
+                outcome.orientation.is_some(),
+            )),
+            None => rule.map(str::to_string),
+        };
+        if let Some(more) = more {
+            outcome.reason = Some(match outcome.reason.take() {
+                Some(r) => format!("{r}. {}", capitalized(&more)),
+                None => more,
+            });
+        }
+    }
     outcome
+}
+
+/// `text` with its first letter in upper case, to start a sentence.
+fn capitalized(text: &str) -> String {
+    let mut chars = text.chars();
+    chars.next().map_or_else(String::new, |first| {
+        first.to_uppercase().chain(chars).collect()
+    })
 }
 
 /// The multiplier a rule names, lowered; `None` for rules that have none.
@@ -202,7 +257,7 @@ fn by_multiplier(setup: &mut Setup<'_>, step: &Step, premises: &[&Step], rule: &
     // The premise in normal form, after substitution when asked.
     let premise = match premise_normal(setup, premises, rule, &mut conditions) {
         Ok(Ok(p)) => p,
-        Ok(Err(outcome)) => return outcome,
+        Ok(Err(outcome)) => return searched(setup, outcome, step, premises, None),
         Err(e) => return lower_failed(e),
     };
     let conclusion = match setup.normal_cached(&step.relation) {
@@ -215,7 +270,7 @@ fn by_multiplier(setup: &mut Setup<'_>, step: &Step, premises: &[&Step], rule: &
     let (multiplier, multiplier_text) = match &rule.kind {
         RuleKind::Solve(v) => match solve_multiplier(setup, step, &premise, &v.value) {
             Ok(Ok(m)) => m,
-            Ok(Err(outcome)) => return outcome,
+            Ok(Err(outcome)) => return searched(setup, outcome, step, premises, Some(&premise)),
             Err(e) => return lower_failed(e),
         },
         _ => match rule_multiplier(setup, rule, &mut conditions) {
@@ -225,22 +280,58 @@ fn by_multiplier(setup: &mut Setup<'_>, step: &Step, premises: &[&Step], rule: &
     };
     let mut outcome = decide(setup, &premise, &conclusion, &multiplier, &multiplier_text);
     outcome.conditions = condition_reports(setup, &conditions);
-    if outcome.verdict != Verdict::Certified {
-        let search_premises = premises_for_search(setup, premises);
-        outcome.counterexample = counterexample::search(setup, &search_premises, &conclusion, step);
-        if outcome.counterexample.is_some() {
-            outcome.verdict = Verdict::Refuted;
+    // Explaining costs more than deciding: only when the reasons will be
+    // read (not when re-checking under weakened signs for a verdict).
+    if outcome.verdict != Verdict::Certified && setup.search_counterexamples {
+        if outcome.identity_fails {
+            let name = format!("({})", step.id.value);
+            if let Some(r) = explain::residual(setup, &name, &premise, &conclusion, &multiplier) {
+                outcome.reason = Some(format!("the rule does not give this relation: {r}"));
+            }
+        }
+        if let Some(search_premises) = premises_for_search(setup, premises) {
+            outcome.search(setup, &search_premises, &conclusion, step);
+        }
+        if outcome.verdict != Verdict::Refuted {
+            let substituted = matches!(rule.kind, RuleKind::Substitute(_));
+            outcome.proving_rule =
+                explain::proving_rule(setup, Some(&premise), &conclusion, substituted);
         }
     }
     outcome
 }
 
+/// A step whose rule does not apply (`outcome` says why) is still searched
+/// for a counterexample: a wrong step is refuted whatever rule it names.
+fn searched(
+    setup: &mut Setup<'_>,
+    mut outcome: Outcome,
+    step: &Step,
+    premises: &[&Step],
+    premise: Option<&Normal>,
+) -> Outcome {
+    if !setup.search_counterexamples {
+        return outcome;
+    }
+    let Ok((conclusion, _)) = setup.normal_cached(&step.relation) else {
+        return outcome;
+    };
+    if let Some(search_premises) = premises_for_search(setup, premises) {
+        outcome.search(setup, &search_premises, &conclusion, step);
+    }
+    if outcome.verdict != Verdict::Refuted {
+        outcome.proving_rule = explain::proving_rule(setup, premise, &conclusion, false);
+    }
+    outcome
+}
+
 /// The premises as the counterexample search needs them: every premise's
-/// own normal form (definitions included, so substituted symbols get values).
-fn premises_for_search(setup: &mut Setup<'_>, premises: &[&Step]) -> Vec<Normal> {
+/// own normal form, in order (definitions included, so substituted symbols
+/// get values); `None` if one cannot be lowered.
+fn premises_for_search(setup: &mut Setup<'_>, premises: &[&Step]) -> Option<Vec<Normal>> {
     premises
         .iter()
-        .filter_map(|p| setup.normal(&p.relation).ok())
+        .map(|p| setup.normal(&p.relation).ok())
         .collect()
 }
 
@@ -386,10 +477,12 @@ fn decide(
         }
     }
     let Some(k) = orientation else {
-        return Outcome::unproved(
+        let mut o = Outcome::unproved(
             "the rule does not give this relation: after the rule, the two sides differ \
              from the step's by more than a rearrangement",
         );
+        o.identity_fails = true;
+        return o;
     };
     let km = if k == 1 { m.clone() } else { setup.cx.neg(m) };
     let sign = setup.cx.sign(&km);
@@ -454,15 +547,48 @@ fn decide(
                 o.orientation = Some(k);
                 return o;
             } else if sign.within(SignSet::NONPOS) {
-                let mut o = Outcome::unproved(format!(
-                    "the multiplier {} is {} here: the relation must be reversed",
-                    if k == 1 {
-                        m_text.to_string()
+                let m_sign = setup.cx.sign(m);
+                let reason = if k == -1 && m_sign.within(SignSet::NONNEG) {
+                    // The step reversed the relation itself: the multiplier
+                    // is not what is wrong.
+                    if m_text == "1" {
+                        "the step reverses the relation of the premise (as lhs − rhs, the step \
+                         is −1 times the premise), but this rule never reverses a relation: \
+                         the step must keep the premise's relation"
+                            .to_string()
                     } else {
-                        format!("−({m_text})")
-                    },
-                    sign
-                ));
+                        let because = setup.because(m);
+                        let simple = m_text.chars().all(|c| c.is_alphanumeric() || c == '_');
+                        format!(
+                            "the step reverses the relation of the premise (as lhs − rhs, the \
+                             step is −{} times the premise), but the multiplier {m_text} is \
+                             {}{}, which keeps the direction: the step must keep the premise's \
+                             relation",
+                            if simple {
+                                m_text.to_string()
+                            } else {
+                                format!("({m_text})")
+                            },
+                            m_sign,
+                            if because.is_empty() {
+                                String::new()
+                            } else {
+                                format!(" because {}", because.join(", "))
+                            }
+                        )
+                    }
+                } else {
+                    format!(
+                        "the multiplier {} is {} here: the relation must be reversed",
+                        if k == 1 {
+                            m_text.to_string()
+                        } else {
+                            format!("−({m_text})")
+                        },
+                        sign
+                    )
+                };
+                let mut o = Outcome::unproved(reason);
                 o.certificate = outcome.certificate;
                 o.orientation = Some(k);
                 return o;
@@ -538,11 +664,7 @@ fn square_roots(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outc
         _ => {
             let mut o = Outcome::unproved("the premise is not of the form c·(x² − y) ⋈ 0");
             o.conditions = outcome.conditions;
-            o.counterexample =
-                counterexample::search(setup, std::slice::from_ref(&premise), &conclusion, step);
-            if o.counterexample.is_some() {
-                o.verdict = Verdict::Refuted;
-            }
+            o.search(setup, std::slice::from_ref(&premise), &conclusion, step);
             return o;
         }
     };
@@ -560,10 +682,7 @@ fn square_roots(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outc
     if let Some(reason) = failure {
         let mut o = Outcome::unproved(reason);
         o.conditions = outcome.conditions;
-        o.counterexample = counterexample::search(setup, &[premise], &conclusion, step);
-        if o.counterexample.is_some() {
-            o.verdict = Verdict::Refuted;
-        }
+        o.search(setup, &[premise], &conclusion, step);
         return o;
     }
     outcome.orientation = Some(1);
@@ -662,10 +781,7 @@ fn square_roots_of_equation(setup: &mut Setup<'_>, step: &Step, premise_step: &S
         _ => {
             let mut o = Outcome::unproved("the premise is not a nonzero multiple of x² − y = 0");
             o.conditions = conditions;
-            o.counterexample = counterexample::search(setup, &[premise], &conclusion, step);
-            if o.counterexample.is_some() {
-                o.verdict = Verdict::Refuted;
-            }
+            o.search(setup, &[premise], &conclusion, step);
             return o;
         }
     };
@@ -674,10 +790,7 @@ fn square_roots_of_equation(setup: &mut Setup<'_>, step: &Step, premise_step: &S
             "{x} may be negative, so x² = y gives |x| = √y, not x = √y: write abs({x})"
         ));
         o.conditions = conditions;
-        o.counterexample = counterexample::search(setup, &[premise], &conclusion, step);
-        if o.counterexample.is_some() {
-            o.verdict = Verdict::Refuted;
-        }
+        o.search(setup, &[premise], &conclusion, step);
         return o;
     }
     let mut o = Outcome::new(Verdict::Certified);
@@ -742,13 +855,49 @@ fn identity(setup: &mut Setup<'_>, step: &Step) -> Outcome {
         });
         o
     } else {
-        let mut o = Outcome::unproved("lhs − rhs does not reduce to 0");
-        o.counterexample = counterexample::search(setup, &[], &n, step);
-        if o.counterexample.is_some() {
-            o.verdict = Verdict::Refuted;
-        }
+        let mut o = Outcome::unproved(identity_failure(setup, step, &n));
+        o.search(setup, &[], &n, step);
         o
     };
     outcome.conditions = condition_reports(setup, &conditions);
     outcome
+}
+
+/// Why `identity` failed, with what was tried: for an equation what
+/// `lhs − rhs` reduces to; for an inequality the sign found for it.
+fn identity_failure(setup: &Setup<'_>, step: &Step, n: &Normal) -> String {
+    if n.kind == Kind::Eq {
+        return format!(
+            "lhs − rhs does not reduce to 0: with √u·√u = u and |u|·|u| = u² it reduces to {}",
+            explain::typeset(setup, &n.d)
+        );
+    }
+    // The normal form of `>` and `≥` is rhs − lhs; speak of lhs − rhs.
+    let flip = matches!(step.relation.op.value, RelOp::Gt | RelOp::Ge);
+    let (found, needed) = {
+        let sign = setup.cx.sign(&n.d);
+        let needed = n.kind.true_signs();
+        if flip {
+            (sign.neg(), needed.neg())
+        } else {
+            (sign, needed)
+        }
+    };
+    let lhs_minus_rhs = if flip {
+        setup.cx.neg(&n.d)
+    } else {
+        n.d.clone()
+    };
+    format!(
+        "`identity` on an inequality needs lhs − rhs {} certified from the declared signs \
+         and `assume` facts; lhs − rhs = {} was found {} (tried: the signs of its terms from \
+         their factors' signs, the `assume` facts, the terms of one sign against the rest, \
+         and each square root against the other terms by squaring)",
+        needed.relation(),
+        explain::typeset(setup, &lhs_minus_rhs),
+        match found.relation() {
+            "of unknown sign" => "to have no certified sign".to_string(),
+            r => format!("only {r}"),
+        }
+    )
 }
