@@ -68,7 +68,7 @@ fn the_report_is_complete_and_self_contained() {
     let steps = read(out.join("report.json"));
     let json: serde_json::Value = serde_json::from_str(&steps).expect("report.json parses");
     let n_steps = json["verify"]["steps"].as_array().expect("steps").len();
-    assert!(html.matches("<math display=\"block\">").count() >= n_steps);
+    assert!(html.matches("<math display=\"block\"").count() >= n_steps);
     // Every reference resolves to a file beside the page.
     for target in references(&html) {
         let path: PathBuf = out.join(&target);

@@ -10,9 +10,12 @@
 //! scene file reaches the page escaped. The module does no I/O: the command
 //! line reads templates and writes files.
 
-use crate::check::{Report, Verdict};
+mod math_font;
+pub mod views;
+
+use crate::check::Report;
 use crate::mutate::MutationReport;
-use crate::render::mathml::MathMl;
+use crate::render::quantity::{number_html, scientific_html};
 use crate::syntax::ast::Derivation;
 use serde::Serialize;
 use std::collections::HashMap;
@@ -134,48 +137,20 @@ pub enum RenderError {
     Template(String),
 }
 
-/// Per-step presentation data that is not part of the JSON report.
-#[derive(Serialize)]
-struct StepView {
-    mathml: String,
-    verdict_class: &'static str,
-}
-
 /// Render the page.
 pub fn render(
     page: &Page,
     derivation: &Derivation,
     templates: &Templates,
 ) -> Result<String, RenderError> {
-    let names: HashMap<String, String> = derivation
-        .symbols
-        .iter()
-        .map(|s| (s.name.value.clone(), crate::check::setup::display_name(s)))
-        .collect();
-    let math = MathMl::new(&names);
-    let views: Vec<StepView> = derivation
-        .steps
-        .iter()
-        .zip(&page.verify.steps)
-        .map(|(s, r)| StepView {
-            mathml: math.relation(&s.relation),
-            verdict_class: match r.verdict {
-                Verdict::Certified => "certified",
-                Verdict::Refuted => "refuted",
-                Verdict::Unproved => "unproved",
-                Verdict::Given => "given",
-            },
-        })
-        .collect();
-    let limit_math: Vec<String> = derivation
-        .limits
-        .iter()
-        .map(|l| math.inline(&l.expected))
-        .collect();
+    let typeset = views::typeset(page, derivation);
     let (certified, refuted, unproved, given) = crate::render::verdict_counts(&page.verify);
     let mut context = tera::Context::new();
     context.insert("page", page);
-    context.insert("views", &views);
+    // `views`, `limit_math` and `expansions` as templates before
+    // `typeset` knew them.
+    context.insert("views", &typeset.steps);
+    let limit_math: Vec<&str> = typeset.limits.iter().map(|l| l.expected.as_str()).collect();
     context.insert("limit_math", &limit_math);
     let expansions: Vec<String> = page
         .verify
@@ -187,6 +162,8 @@ pub fn render(
         })
         .collect();
     context.insert("expansions", &expansions);
+    context.insert("typeset", &typeset);
+    context.insert("math_font", &math_font::font_face());
     context.insert(
         "counts",
         &HashMap::from([
@@ -212,7 +189,7 @@ pub fn render(
 
 /// The scenes with numbers formatted for people.
 fn scene_views(scenes: &[crate::scene::SceneReport]) -> Vec<serde_json::Value> {
-    let sci = |x: f64| format!("{x:.3e}");
+    let sci = |x: f64| scientific_html(x, 3);
     scenes
         .iter()
         .map(|r| {
@@ -223,7 +200,7 @@ fn scene_views(scenes: &[crate::scene::SceneReport]) -> Vec<serde_json::Value> {
                 .map(|c| {
                     serde_json::json!({
                         "name": c.candidate.arithmetic.to_string(),
-                        "bound": format!("{:.1e}", c.candidate.error_bound),
+                        "bound": scientific_html(c.candidate.error_bound, 1),
                         "sufficient": c.candidate.sufficient,
                         "chosen": c.chosen,
                         "ns": c.ns_per_eval.map_or("–".to_string(), |n| format!("{n:.1}")),
@@ -248,7 +225,7 @@ fn scene_views(scenes: &[crate::scene::SceneReport]) -> Vec<serde_json::Value> {
                         .collect();
                     Some(serde_json::json!({
                         "h": sci(p.h),
-                        "dt": n.dt_text,
+                        "dt": number_html(&n.dt_text),
                         "z": sci(n.z),
                         "regime": n.regime,
                         "capillary": sci(n.capillary_only.relative_difference),
@@ -263,7 +240,7 @@ fn scene_views(scenes: &[crate::scene::SceneReport]) -> Vec<serde_json::Value> {
                 "fluid": r.scene.fluid.label,
                 "source": r.scene.fluid.source,
                 "dimensions": r.nu + 1,
-                "tolerance": format!("{:e}", r.scene.tolerance),
+                "tolerance": scientific_html(r.scene.tolerance, 1),
                 "no_limit": r.no_limit,
                 "chosen": r.arithmetic.chosen,
                 "reason": r.arithmetic.reason,
@@ -280,7 +257,7 @@ fn trade_rows(rows: &[TradeRow]) -> Vec<HashMap<&'static str, String>> {
     let ulp = |x: Option<f64>| match x {
         None => "–".to_string(),
         Some(0.0) => "0".to_string(),
-        Some(v) if v >= 1e4 => format!("{v:.2e}"),
+        Some(v) if v >= 1e4 => scientific_html(v, 2),
         Some(v) => format!("{v:.3}"),
     };
     rows.iter()
