@@ -310,7 +310,20 @@ fn the_report_reads_in_a_real_browser_on_a_desktop_a_phone_and_paper() {
     std::fs::write(checks.join("report.pdf"), &pdf).expect("write");
     assert!(pdf.starts_with(b"%PDF-"), "a PDF");
     let text = String::from_utf8_lossy(&pdf);
-    assert!(text.contains("/Outlines"), "the PDF has bookmarks");
+    let outline = text
+        .split("/Type /Outlines")
+        .nth(1)
+        .expect("the PDF has bookmarks (an outline)");
+    let entries: usize = outline
+        .split("/Count ")
+        .nth(1)
+        .and_then(|c| c.split(|ch: char| !ch.is_ascii_digit()).next())
+        .and_then(|c| c.parse().ok())
+        .expect("the outline counts its entries");
+    assert!(
+        entries >= 8 + 25,
+        "the bookmarks list the sections and the steps: {entries} entries"
+    );
     assert!(
         text.matches("/Type /Page").count() + text.matches("/Type/Page").count() > 5,
         "the PDF has pages"

@@ -183,7 +183,7 @@ pub fn binary64_extremes(sweep: &[SweepPoint]) -> Captioned {
         "Error in binary64 ulps of the exact bound (MPFR at {REFERENCE_BITS} bits) of the note's \
          formula evaluated as written (f64-naive) and of the stable binary64 evaluation (f64), \
          at {} points whose exact Δt spans {} … {} s. The parameters are one base set scaled \
-         together (H·s^1/2, ρ·s^1/4, η·s^1/4, σ/s^1/4), which multiplies Δt by s and keeps Z \
+         together (H·s¹ᐟ², ρ·s¹ᐟ⁴, η·s¹ᐟ⁴, σ/s¹ᐟ⁴), which multiplies Δt by s and keeps Z \
          fixed. f64-naive fails at {} points: ∞ or NaN (crosses, drawn at the ceiling {} ulp) \
          once b² or c overflow, and wrong by up to a factor when c and b² underflow. f64 stays \
          within {} ulp everywhere{}. Dotted lines: Δt = √(largest binary64) and √(smallest \

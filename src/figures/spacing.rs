@@ -80,7 +80,7 @@ pub fn dt_against_spacing(fluids: &[&Fluid], scheme: &Scheme, h_range: (f64, f64
     let caption = format!(
         "The bound (1.9) against the particle spacing H for {} (A = {}, B = {}, C = {}, {} \
          dimensions, fluid data from the built-in table). Large H is the capillary regime, \
-         Δt ≈ √(ABρH³/(σν)) ∝ H^(3/2); small H the viscous regime, Δt ≈ ABCηH/(σν) ∝ H; \
+         Δt ≈ √(ABρH³/(σν)) ∝ H³ᐟ²; small H the viscous regime, Δt ≈ ABCηH/(σν) ∝ H; \
          the triangles show the two slopes. Open circles mark the regime change Z = 1 where it \
          falls inside {} … {} m; it lies at H = {}.",
         fluids

@@ -91,9 +91,9 @@ pub fn universal_curve(fluids: &[&Fluid], scheme: &Scheme, h_range: (f64, f64)) 
         "Every parameter set of the bound (1.9) collapses onto one curve: with the regime \
          number Z = b/(2√c) = (C/2)·√(AB/ν)·Oh_H, where Oh_H = η/√(ρσH), the bound is \
          Δt/√c = Z + √(Z²+1). The black line is the crate's binary64 evaluation of (1.9) at \
-         c = 1; dashed lines are the asymptotes 1 (capillary regime, Δt ∝ H^(3/2)) and 2Z \
+         c = 1; dashed lines are the asymptotes 1 (capillary regime, Δt ∝ H³ᐟ²) and 2Z \
          (viscous regime, Δt ∝ H). Markers: {} at nine spacings H from {} to {} m with \
-         A = {}, B = {}, C = {} in {} dimensions; small H lies to the right (Z ∝ H^(−1/2)).",
+         A = {}, B = {}, C = {} in {} dimensions; small H lies to the right (Z ∝ H⁻¹ᐟ²).",
         fluids
             .iter()
             .map(|f| f.label)

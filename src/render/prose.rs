@@ -17,6 +17,7 @@
 
 use super::layout::{Node, Sign};
 use super::mathml::{escape, MathMl};
+use super::quantity::number_html;
 use crate::syntax::ast::Expr;
 use std::collections::{HashMap, HashSet};
 
@@ -263,9 +264,18 @@ impl<'a> Prose<'a> {
                     let (start, stop) = (i + start, i + stop);
                     let phrase = &tokens[start..stop];
                     let everything = start == 0 && stop == tokens.len();
-                    let typeset = (whole && everything || interesting(phrase))
-                        .then(|| self.phrase(phrase))
-                        .flatten();
+                    let typeset = if let [number] = phrase {
+                        // A number in scientific notation reads 1 × 10⁻⁹.
+                        (number.kind == Kind::Number && number.raw.contains(['e', 'E']))
+                            .then(|| number_html(number.raw))
+                    } else {
+                        None
+                    };
+                    let typeset = typeset.or_else(|| {
+                        (whole && everything || interesting(phrase))
+                            .then(|| self.phrase(phrase))
+                            .flatten()
+                    });
                     for t in &tokens[i..start] {
                         out.push_str(&escape(t.raw));
                     }
@@ -325,11 +335,11 @@ impl<'a> Prose<'a> {
             return None;
         }
         // A phrase starts after a space, punctuation or the start.
-        if i > 0
-            && !matches!(tokens[i - 1].kind, Kind::Space)
-            && !(tokens[i - 1].kind == Kind::Text
-                && !tokens[i - 1].raw.chars().all(is_identifier_char))
-        {
+        let after_break = |t: &Token<'_>| {
+            t.kind == Kind::Space
+                || (t.kind == Kind::Text && !t.raw.chars().all(is_identifier_char))
+        };
+        if i > 0 && !after_break(&tokens[i - 1]) {
             return None;
         }
         let mut end = first;
@@ -680,6 +690,14 @@ mod tests {
         );
         let h = prose.formula("-1/5400");
         assert!(h.contains("<mfrac><mn>1</mn><mn>5400</mn></mfrac>"), "{h}");
+    }
+
+    #[test]
+    fn numbers_in_scientific_notation_get_powers_of_ten() {
+        assert_eq!(
+            html("from 1e-9 to 2.5e3 m"),
+            "from 1 × 10<sup>−9</sup> to 2.5 × 10<sup>3</sup> m"
+        );
     }
 
     #[test]

@@ -293,7 +293,7 @@ impl StepView {
         StepView {
             mathml: math.relation(relation),
             verdict_class: verdict_class(report.verdict),
-            rule: linked(prose, &report.rule, ids),
+            rule: rule(prose, &report.rule, ids),
             premises: report
                 .premises
                 .iter()
@@ -313,6 +313,21 @@ impl StepView {
             dimension,
         }
     }
+}
+
+/// A rule: `solve for V`, `substitute κ, V` name symbols, typeset even
+/// when they are single letters; other rules are prose.
+fn rule(prose: &Prose<'_>, rule: &str, ids: &[&str]) -> String {
+    for verb in ["solve for ", "substitute "] {
+        if let Some(names) = rule.strip_prefix(verb) {
+            let names: Vec<&str> = names.split(", ").collect();
+            if names.iter().all(|n| prose.node(n).is_some()) {
+                let typeset: Vec<String> = names.iter().map(|n| prose.formula(n)).collect();
+                return format!("{verb}{}", typeset.join(", "));
+            }
+        }
+    }
+    linked(prose, rule, ids)
 }
 
 /// Facts (`σ > 0`), each a formula, joined by commas.
