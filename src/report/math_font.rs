@@ -56,6 +56,6 @@ mod tests {
     #[test]
     fn the_font_is_a_woff2_file() {
         assert_eq!(&LATIN_MODERN_MATH[..4], b"wOF2");
-        assert!(font_face().contains("data:font/woff2;base64,d09GMg"));
+        assert!(font_face().contains("data:font/woff2;base64,d09GM"));
     }
 }
