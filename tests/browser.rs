@@ -84,6 +84,27 @@ fn ink_height(png_bytes: &[u8]) -> usize {
     }
 }
 
+/// Screenshots of the whole page, 2400 px at a time, as `NAME-01.png`, ….
+fn save_pages(b: &mut Browser, dir: &Path, name: &str, width: f64, height: f64) {
+    const SLICE: f64 = 2400.0;
+    for old in std::fs::read_dir(dir).expect("checks dir").flatten() {
+        let file = old.file_name().to_string_lossy().to_string();
+        if file.starts_with(&format!("{name}-")) && file.ends_with(".png") {
+            let _ = std::fs::remove_file(old.path());
+        }
+    }
+    let mut y = 0.0;
+    let mut n = 1;
+    while y < height {
+        let shot = b
+            .screenshot((0.0, y, width, SLICE.min(height - y)))
+            .expect("a screenshot");
+        std::fs::write(dir.join(format!("{name}-{n:02}.png")), shot).expect("write");
+        y += SLICE;
+        n += 1;
+    }
+}
+
 fn make_report(out: &Path) {
     let o = Command::new(env!("CARGO_BIN_EXE_dtcheck"))
         .args(["report", "--out"])
@@ -244,18 +265,12 @@ fn the_report_reads_in_a_real_browser_on_a_desktop_a_phone_and_paper() {
         g("letter")
     );
 
-    let full = b
-        .evaluate("({ w: document.documentElement.scrollWidth, h: document.documentElement.scrollHeight })")
-        .expect("size");
-    let top = b
-        .screenshot((
-            0.0,
-            0.0,
-            1366.0,
-            2400.0_f64.min(full["h"].as_f64().unwrap_or(2400.0)),
-        ))
-        .expect("desktop screenshot");
-    std::fs::write(checks.join("desktop-1366.png"), top).expect("write");
+    let height = b
+        .evaluate("document.documentElement.scrollHeight")
+        .expect("height")
+        .as_f64()
+        .expect("a number");
+    save_pages(&mut b, &checks, "desktop-1366", 1366.0, height);
 
     // Phone: nothing sticks out; wide formulas and tables scroll in place.
     b.viewport(360, 740, true).expect("viewport");
@@ -275,14 +290,7 @@ fn the_report_reads_in_a_real_browser_on_a_desktop_a_phone_and_paper() {
         .expect("height")
         .as_f64()
         .expect("a number");
-    for (name, y) in [("phone-360-top.png", 0.0), ("phone-360-steps.png", 2400.0)] {
-        if y < height {
-            let shot = b
-                .screenshot((0.0, y, 360.0, 2400.0_f64.min(height - y)))
-                .expect("phone screenshot");
-            std::fs::write(checks.join(name), shot).expect("write");
-        }
-    }
+    save_pages(&mut b, &checks, "phone-360", 360.0, height);
 
     // Paper: laid out at the width of the A4 text column, every display
     // formula fits it; the PDF has bookmarks.

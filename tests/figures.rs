@@ -7,8 +7,9 @@
 use dtcheck::criterion::Params;
 use dtcheck::figures::{
     binary64_extremes, binary64_sweep, dt_against_spacing, dt_against_viscosity, log_space,
-    published_comparison, render_png, render_svg, speed_accuracy, universal_curve, universal_ratio,
-    Axis, Captioned, Figure, FigureError, Style, TradePoint, PALETTE, TRADE_FLOOR,
+    published_comparison, render_png, render_png_with, render_svg, render_svg_with, speed_accuracy,
+    universal_curve, universal_ratio, Axis, Captioned, Figure, FigureError, Options, Style,
+    TradePoint, PALETTE, TRADE_FLOOR,
 };
 use dtcheck::physics::{fluid, Criterion, Fluid, Scheme};
 
@@ -148,6 +149,80 @@ fn every_figure_renders_to_svg_with_its_labels() {
             std::fs::write(format!("{dir}/{name}.svg"), &svg).unwrap();
             std::fs::write(format!("{dir}/{name}.txt"), &c.caption).unwrap();
         }
+    }
+}
+
+/// The numbers of every `points="…"` list of an SVG.
+fn polyline_coordinates(svg: &str) -> Vec<f64> {
+    svg.split("points=\"")
+        .skip(1)
+        .filter_map(|s| s.split('"').next())
+        .flat_map(|p| p.split([' ', ',']).filter_map(|n| n.parse::<f64>().ok()))
+        .collect()
+}
+
+#[test]
+fn svg_coordinates_have_sub_pixel_resolution() {
+    for (name, c) in all_figures() {
+        let svg = render_svg(&c.figure).unwrap();
+        // Shown at 800 × 500, drawn in tenths of a pixel.
+        assert!(
+            svg.starts_with("<svg width=\"800\" height=\"500\" viewBox=\"0 0 8000 5000\""),
+            "{name}: {}",
+            &svg[..80]
+        );
+        let coordinates = polyline_coordinates(&svg);
+        assert!(coordinates.len() > 100, "{name}");
+        // A curve's vertices fall between whole pixels (multiples of 10).
+        let between = coordinates.iter().filter(|v| *v % 10.0 != 0.0).count();
+        assert!(
+            between * 2 > coordinates.len(),
+            "{name}: only {between} of {} coordinates are off the pixel grid",
+            coordinates.len()
+        );
+    }
+}
+
+#[test]
+fn svg_text_names_the_font_png_text_is_drawn_with() {
+    for (name, c) in all_figures() {
+        let svg = render_svg(&c.figure).unwrap();
+        let families: std::collections::BTreeSet<&str> = svg
+            .split("font-family=\"")
+            .skip(1)
+            .filter_map(|s| s.split('"').next())
+            .collect();
+        assert_eq!(
+            families.into_iter().collect::<Vec<_>>(),
+            ["DejaVu Sans, sans-serif"],
+            "{name}"
+        );
+    }
+}
+
+#[test]
+fn a_figure_for_a_page_leaves_its_title_to_the_caption() {
+    for (name, c) in all_figures() {
+        let untitled = Options { title: false };
+        let svg = render_svg_with(&c.figure, untitled).unwrap();
+        assert!(
+            !svg.contains(&escaped(&c.figure.title)),
+            "{name}: the title is drawn"
+        );
+        for label in axis_and_legend_strings(&c.figure)
+            .iter()
+            .filter(|l| **l != c.figure.title)
+        {
+            assert!(svg.contains(&escaped(label)), "{name}: {label:?} missing");
+        }
+        let titled = render_svg(&c.figure).unwrap();
+        assert!(titled.contains(&escaped(&c.figure.title)), "{name}");
+        // The PNG without a title differs from the one with it.
+        assert_ne!(
+            render_png_with(&c.figure, untitled).unwrap(),
+            render_png(&c.figure).unwrap(),
+            "{name}"
+        );
     }
 }
 

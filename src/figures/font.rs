@@ -3,8 +3,9 @@
 //! DejaVu Sans is compiled into the binary, so PNG text looks the same on
 //! every machine and needs no system font lookup. Text is measured here
 //! with the font's own advances and kerning, for SVG and PNG alike, so
-//! margins and legend boxes fit in both. SVG keeps text as `<text>` in the
-//! generic `sans-serif` family (selectable, searchable, scalable); PNG text
+//! margins and legend boxes fit in both. SVG keeps text as `<text>` in
+//! DejaVu Sans, falling back to `sans-serif` (selectable, searchable,
+//! scalable); PNG text
 //! is rasterised here with ab_glyph, glyph by glyph at its exact outline
 //! bounds. (plotters' own `ab_glyph` text drawing ignores each glyph's
 //! left side bearing, which spaces letters unevenly.)
@@ -15,8 +16,9 @@ use std::sync::OnceLock;
 /// The font file (licence in `assets/fonts/DejaVuSans-LICENSE.txt`).
 static DEJAVU_SANS: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
-/// The family SVG text names.
-pub(crate) const FAMILY: &str = "sans-serif";
+/// The family SVG text names: the font PNG text is drawn with, then the
+/// generic family where it is not installed.
+pub(crate) const FAMILY: &str = "DejaVu Sans, sans-serif";
 
 fn font() -> Option<&'static FontRef<'static>> {
     static FONT: OnceLock<Option<FontRef<'static>>> = OnceLock::new();

@@ -28,7 +28,7 @@ pub use figure::{
     Series, Shape, Style, GREY, PALETTE, SHAPES,
 };
 pub use published::published_comparison;
-pub use render::{render_png, render_svg};
+pub use render::{render_png, render_png_with, render_svg, render_svg_with, Options};
 pub use scenes::{scenes_against_spacing, ScenePoints};
 pub use spacing::dt_against_spacing;
 pub use trade::{speed_accuracy, TradePoint, TRADE_FLOOR};

@@ -5,8 +5,16 @@
 //! axes get decade labels 10ⁿ, lines are clipped to the plot area and
 //! dashed here, so SVG and PNG come out the same and nothing depends on a
 //! heuristic that was tuned for other data. Sizes are given for a logical
-//! canvas of 800 × 500 and multiplied by the output's scale: SVG at 1×,
-//! PNG at 2× (1600 × 1000 pixels, 192 dpi recorded in the file).
+//! canvas of 800 × 500 and multiplied by the output's scale: PNG at 2×
+//! (1600 × 1000 pixels, 192 dpi recorded in the file); SVG at 10× inside a
+//! `viewBox` shown at 800 × 500, so that its coordinates have a tenth of a
+//! pixel of resolution (plotters writes whole units) and lines do not
+//! stair-step.
+//!
+//! The title is drawn for a standalone figure; a figure placed in a page
+//! under a numbered caption leaves it out ([`Options::title`]). The legend
+//! goes in the corner of the plot that covers the least data, the figure's
+//! own corner first.
 
 use super::figure::{Align, Annotation, Corner, Figure, Line, Marker, Rgb, Shape, Style};
 use super::font::{available, measure, rasterise, HAnchor, TextJob, VAnchor, FAMILY};
@@ -23,27 +31,64 @@ const WIDTH: u32 = 800;
 const HEIGHT: u32 = 500;
 /// Scale of PNG output: pixels per logical unit.
 const PNG_SCALE: u32 = 2;
+/// Scale of SVG coordinates: units per logical pixel.
+const SVG_SCALE: u32 = 10;
 
-/// Renders `figure` as a standalone SVG document (800 × 500).
+/// How a figure is rendered.
+#[derive(Clone, Copy, Debug)]
+pub struct Options {
+    /// Draw the title above the plot (for a figure that stands alone; a
+    /// page shows it in the caption instead).
+    pub title: bool,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options { title: true }
+    }
+}
+
+/// Renders `figure` as a standalone SVG document (800 × 500), titled.
 pub fn render_svg(figure: &Figure) -> Result<String, FigureError> {
+    render_svg_with(figure, Options::default())
+}
+
+/// Renders `figure` as an SVG document (800 × 500).
+pub fn render_svg_with(figure: &Figure, options: Options) -> Result<String, FigureError> {
     if !available() {
         return Err(FigureError::Font);
     }
     let mut out = String::new();
+    let (w, h) = (WIDTH * SVG_SCALE, HEIGHT * SVG_SCALE);
     {
-        let root = SVGBackend::with_string(&mut out, (WIDTH, HEIGHT)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut out, (w, h)).into_drawing_area();
         let canvas = Canvas {
             root: &root,
             deferred: None,
         };
-        draw(&canvas, figure, 1.0)?;
+        draw(&canvas, figure, f64::from(SVG_SCALE), options)?;
         root.present().map_err(drawing)?;
     }
-    Ok(out)
+    // Shown at 800 × 500; the coordinates stay in tenths of a pixel.
+    let scaled = format!("<svg width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\"");
+    let shown = format!("<svg width=\"{WIDTH}\" height=\"{HEIGHT}\" viewBox=\"0 0 {w} {h}\"");
+    if !out.starts_with(&scaled) {
+        return Err(FigureError::Drawing(format!(
+            "unexpected SVG header: {}",
+            out.chars().take(80).collect::<String>()
+        )));
+    }
+    Ok(out.replacen(&scaled, &shown, 1))
+}
+
+/// Renders `figure` as a PNG image of 1600 × 1000 pixels, encoded in
+/// memory, titled.
+pub fn render_png(figure: &Figure) -> Result<Vec<u8>, FigureError> {
+    render_png_with(figure, Options::default())
 }
 
 /// Renders `figure` as a PNG image of 1600 × 1000 pixels, encoded in memory.
-pub fn render_png(figure: &Figure) -> Result<Vec<u8>, FigureError> {
+pub fn render_png_with(figure: &Figure, options: Options) -> Result<Vec<u8>, FigureError> {
     if !available() {
         return Err(FigureError::Font);
     }
@@ -56,7 +101,7 @@ pub fn render_png(figure: &Figure) -> Result<Vec<u8>, FigureError> {
             root: &root,
             deferred: Some(&texts),
         };
-        draw(&canvas, figure, f64::from(PNG_SCALE))?;
+        draw(&canvas, figure, f64::from(PNG_SCALE), options)?;
         root.present().map_err(drawing)?;
     }
     // Text goes on last, over everything plotters drew, as in the SVG.
@@ -204,7 +249,12 @@ fn place_text<DB: DrawingBackend>(
         .map_err(drawing)
 }
 
-fn draw<DB: DrawingBackend>(c: &Canvas<DB>, fig: &Figure, k: f64) -> Result<(), FigureError> {
+fn draw<DB: DrawingBackend>(
+    c: &Canvas<DB>,
+    fig: &Figure,
+    k: f64,
+    options: Options,
+) -> Result<Drawn, FigureError> {
     c.root.fill(&WHITE).map_err(drawing)?;
     let fonts = Fonts {
         title: 17.0 * k,
@@ -233,15 +283,58 @@ fn draw<DB: DrawingBackend>(c: &Canvas<DB>, fig: &Figure, k: f64) -> Result<(), 
     let (_, title_h) = text_size("Hg", fonts.title);
     let (w, h) = c.root.dim_in_pixel();
     let (w, h) = (f64::from(w), f64::from(h));
-    let area = Rect {
+    let top = if options.title {
+        12.0 * k + title_h + 16.0 * k
+    } else {
+        // Room for the top tick label's upper half.
+        14.0 * k
+    };
+    let mut area = Rect {
         x0: 12.0 * k + label_h + 12.0 * k + ytick_w + 8.0 * k,
-        y0: 12.0 * k + title_h + 16.0 * k,
+        y0: top,
         x1: w - 28.0 * k,
         y1: h - (10.0 * k + tick_h + 10.0 * k + label_h + 12.0 * k),
     };
+    // The legend goes in a corner of the plot where it covers no data; if
+    // every corner would, beside the plot (which narrows to make room), or
+    // below it in two columns when it is too wide for that.
+    let legend = legend_size(fig, &fonts, k, 1).map(|size| {
+        let frame = Frame {
+            x: x.clone(),
+            y: y.clone(),
+            area,
+        };
+        let data = data_samples(fig, &frame);
+        let inside = legend_box(fig.legend, &area, size, 10.0 * k, &data, 3.0 * k);
+        if covered(&inside, &data, 3.0 * k) == 0 {
+            return (inside, 1);
+        }
+        if size.0 <= 0.3 * w {
+            let x0 = area.x1 - size.0;
+            area.x1 = x0 - 14.0 * k;
+            let beside = Rect {
+                x0,
+                y0: area.y0,
+                x1: x0 + size.0,
+                y1: area.y0 + size.1,
+            };
+            return (beside, 1);
+        }
+        let (bw, bh) = legend_size(fig, &fonts, k, 2).unwrap_or(size);
+        area.y1 -= bh + 10.0 * k;
+        let x0 = (w - bw) / 2.0;
+        let y0 = h - 8.0 * k - bh;
+        let below = Rect {
+            x0,
+            y0,
+            x1: x0 + bw,
+            y1: y0 + bh,
+        };
+        (below, 2)
+    });
     let frame = Frame { x, y, area };
 
-    draw_axes(c, &frame, fig, &fonts, k, ytick_w)?;
+    draw_axes(c, &frame, fig, &fonts, k, ytick_w, options)?;
     let mut obstacles = Vec::new();
     for s in &fig.series {
         let mut pts: Vec<Option<(f64, f64)>> = s.points.iter().map(|p| frame.pixel(*p)).collect();
@@ -269,10 +362,24 @@ fn draw<DB: DrawingBackend>(c: &Canvas<DB>, fig: &Figure, k: f64) -> Result<(), 
             }
         }
     }
-    let legend = draw_legend(c, fig, &frame, &fonts, k)?;
+    let data = data_samples(fig, &frame);
+    let legend = match legend {
+        Some((b, columns)) => Some(draw_legend(c, fig, &fonts, k, b, columns)?),
+        None => None,
+    };
+    let legend_covers = legend.map_or(0, |b| covered(&b, &data, 3.0 * k));
     obstacles.extend(legend);
     draw_annotations(c, fig, &frame, &fonts, k, obstacles)?;
-    Ok(())
+    Ok(Drawn { legend_covers })
+}
+
+/// The data samples within `margin` of `b`.
+fn covered(b: &Rect, data: &[(f64, f64)], margin: f64) -> usize {
+    data.iter()
+        .filter(|&&(x, y)| {
+            x >= b.x0 - margin && x <= b.x1 + margin && y >= b.y0 - margin && y <= b.y1 + margin
+        })
+        .count()
 }
 
 fn draw_axes<DB: DrawingBackend>(
@@ -282,6 +389,7 @@ fn draw_axes<DB: DrawingBackend>(
     fonts: &Fonts,
     k: f64,
     ytick_w: f64,
+    options: Options,
 ) -> Result<(), FigureError> {
     let a = f.area;
     let grid = RGBColor(225, 225, 225).stroke_width(k.round() as u32);
@@ -329,12 +437,7 @@ fn draw_axes<DB: DrawingBackend>(
         let py = f.py(*v);
         line((a.x0, py), (a.x0 + 4.0 * k, py), axis)?;
     }
-    c.root
-        .draw(&Rectangle::new(
-            [ipt((a.x0, a.y0)), ipt((a.x1, a.y1))],
-            axis,
-        ))
-        .map_err(drawing)?;
+    outline(c, &a, axis)?;
 
     let (w, _) = c.root.dim_in_pixel();
     let (_, tick_h) = text_size("10⁰", fonts.tick);
@@ -356,6 +459,9 @@ fn draw_axes<DB: DrawingBackend>(
         Pos::new(HPos::Center, VPos::Top),
         true,
     )?;
+    if !options.title {
+        return Ok(());
+    }
     draw_text(
         c,
         &fig.title,
@@ -364,6 +470,57 @@ fn draw_axes<DB: DrawingBackend>(
         BLACK,
         Pos::new(HPos::Center, VPos::Top),
     )
+}
+
+/// Points along every series as drawn (its markers, and its lines sampled
+/// every few pixels), inside the plot area: what a legend must not cover.
+fn data_samples(fig: &Figure, f: &Frame) -> Vec<(f64, f64)> {
+    let step = (f.area.x1 - f.area.x0) / 200.0;
+    let mut out = Vec::new();
+    for s in &fig.series {
+        let pts: Vec<Option<(f64, f64)>> = s.points.iter().map(|p| f.pixel(*p)).collect();
+        if s.style.marker.is_some() {
+            out.extend(pts.iter().flatten().copied());
+        }
+        if s.style.line == Line::None {
+            continue;
+        }
+        for pair in pts.windows(2) {
+            let (Some(p), Some(q)) = (pair[0], pair[1]) else {
+                continue;
+            };
+            let Some((a, b)) = clip(p, q, &f.area) else {
+                continue;
+            };
+            let len = ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
+            let n = (len / step).ceil().max(1.0) as usize;
+            for i in 0..=n {
+                let t = i as f64 / n as f64;
+                out.push((a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1)));
+            }
+        }
+    }
+    out.retain(|&(x, y)| x >= f.area.x0 && x <= f.area.x1 && y >= f.area.y0 && y <= f.area.y1);
+    out
+}
+
+/// The outline of `r` as a closed path: plotters' SVG rectangles ignore
+/// the stroke width.
+fn outline<DB: DrawingBackend>(
+    c: &Canvas<DB>,
+    r: &Rect,
+    style: ShapeStyle,
+) -> Result<(), FigureError> {
+    let corners = [
+        (r.x0, r.y0),
+        (r.x1, r.y0),
+        (r.x1, r.y1),
+        (r.x0, r.y1),
+        (r.x0, r.y0),
+    ];
+    c.root
+        .draw(&PathElement::new(corners.map(ipt).to_vec(), style))
+        .map_err(drawing)
 }
 
 /// Liang–Barsky: the part of segment p–q inside `r`.
@@ -585,58 +742,66 @@ fn draw_marker<DB: DrawingBackend>(
 }
 
 /// Draws the legend and returns its box (for label placement).
+/// The legend's rows: the labelled series.
+fn legend_entries(fig: &Figure) -> Vec<&super::figure::Series> {
+    fig.series.iter().filter(|s| !s.label.is_empty()).collect()
+}
+
+/// Width and height of the legend box in `columns` columns (filled one
+/// after the other), if there is a legend.
+fn legend_size(fig: &Figure, fonts: &Fonts, k: f64, columns: usize) -> Option<(f64, f64)> {
+    let entries = legend_entries(fig);
+    if entries.is_empty() {
+        return None;
+    }
+    let (column_w, row_h, pad) = legend_metrics(&entries, fonts, k);
+    let rows = entries.len().div_ceil(columns);
+    Some((
+        pad + column_w * columns as f64 + pad,
+        pad + row_h * rows as f64 + pad - 6.0 * k,
+    ))
+}
+
+/// A legend column's width, a row's height and the box padding.
+fn legend_metrics(entries: &[&super::figure::Series], fonts: &Fonts, k: f64) -> (f64, f64, f64) {
+    let (sample, pad) = (34.0 * k, 8.0 * k);
+    let (_, row_h) = text_size("Hg", fonts.small);
+    let mut text_w: f64 = 0.0;
+    for s in entries {
+        text_w = text_w.max(text_size(&s.label, fonts.small).0);
+    }
+    (sample + 8.0 * k + text_w + 12.0 * k, row_h + 6.0 * k, pad)
+}
+
+/// Draws the legend in box `b` and returns the box (for label placement).
 fn draw_legend<DB: DrawingBackend>(
     c: &Canvas<DB>,
     fig: &Figure,
-    f: &Frame,
     fonts: &Fonts,
     k: f64,
-) -> Result<Option<Rect>, FigureError> {
-    let entries: Vec<_> = fig.series.iter().filter(|s| !s.label.is_empty()).collect();
-    if entries.is_empty() {
-        return Ok(None);
-    }
+    b: Rect,
+    columns: usize,
+) -> Result<Rect, FigureError> {
+    let entries = legend_entries(fig);
+    let (column_w, row_h, pad) = legend_metrics(&entries, fonts, k);
     let sample = 34.0 * k;
-    let pad = 8.0 * k;
-    let (_, row_h) = text_size("Hg", fonts.small);
-    let row_h = row_h + 6.0 * k;
-    let mut text_w: f64 = 0.0;
-    for s in &entries {
-        text_w = text_w.max(text_size(&s.label, fonts.small).0);
-    }
-    let bw = pad + sample + 8.0 * k + text_w + pad;
-    let bh = pad + row_h * entries.len() as f64 + pad - 6.0 * k;
-    let inset = 10.0 * k;
-    let a = f.area;
-    let (x0, y0) = match fig.legend {
-        Corner::UpperLeft => (a.x0 + inset, a.y0 + inset),
-        Corner::UpperCenter => ((a.x0 + a.x1 - bw) / 2.0, a.y0 + inset),
-        Corner::UpperRight => (a.x1 - inset - bw, a.y0 + inset),
-        Corner::LowerLeft => (a.x0 + inset, a.y1 - inset - bh),
-        Corner::LowerCenter => ((a.x0 + a.x1 - bw) / 2.0, a.y1 - inset - bh),
-        Corner::LowerRight => (a.x1 - inset - bw, a.y1 - inset - bh),
-    };
-    let b = Rect {
-        x0,
-        y0,
-        x1: x0 + bw,
-        y1: y0 + bh,
-    };
+    let rows = entries.len().div_ceil(columns.max(1));
     c.root
         .draw(&Rectangle::new(
             [ipt((b.x0, b.y0)), ipt((b.x1, b.y1))],
             WHITE.mix(0.92).filled(),
         ))
         .map_err(drawing)?;
-    c.root
-        .draw(&Rectangle::new(
-            [ipt((b.x0, b.y0)), ipt((b.x1, b.y1))],
-            RGBColor(170, 170, 170).stroke_width(k.round() as u32),
-        ))
-        .map_err(drawing)?;
+    outline(
+        c,
+        &b,
+        RGBColor(170, 170, 170).stroke_width(k.round() as u32),
+    )?;
     for (i, s) in entries.iter().enumerate() {
-        let cy = b.y0 + pad + row_h * i as f64 + (row_h - 6.0 * k) / 2.0;
-        let (sx0, sx1) = (b.x0 + pad, b.x0 + pad + sample);
+        let (column, row) = (i / rows, i % rows);
+        let cy = b.y0 + pad + row_h * row as f64 + (row_h - 6.0 * k) / 2.0;
+        let sx0 = b.x0 + pad + column_w * column as f64;
+        let sx1 = sx0 + sample;
         if s.style.line != Line::None {
             let pts = [Some((sx0, cy)), Some((sx1, cy))];
             draw_polyline(c, &pts, &s.style, &b, k)?;
@@ -653,7 +818,81 @@ fn draw_legend<DB: DrawingBackend>(
             Pos::new(HPos::Left, VPos::Center),
         )?;
     }
-    Ok(Some(b))
+    Ok(b)
+}
+
+/// The legend's box: in the figure's corner if that covers no data,
+/// otherwise in the corner (then the edge middle) that covers the fewest
+/// data samples, within `margin` of the box.
+fn legend_box(
+    preferred: Corner,
+    a: &Rect,
+    (bw, bh): (f64, f64),
+    inset: f64,
+    data: &[(f64, f64)],
+    margin: f64,
+) -> Rect {
+    let at = |corner: Corner| {
+        let (x0, y0) = match corner {
+            Corner::UpperLeft => (a.x0 + inset, a.y0 + inset),
+            Corner::UpperCenter => ((a.x0 + a.x1 - bw) / 2.0, a.y0 + inset),
+            Corner::UpperRight => (a.x1 - inset - bw, a.y0 + inset),
+            Corner::LowerLeft => (a.x0 + inset, a.y1 - inset - bh),
+            Corner::LowerCenter => ((a.x0 + a.x1 - bw) / 2.0, a.y1 - inset - bh),
+            Corner::LowerRight => (a.x1 - inset - bw, a.y1 - inset - bh),
+        };
+        Rect {
+            x0,
+            y0,
+            x1: x0 + bw,
+            y1: y0 + bh,
+        }
+    };
+    let covered = |b: &Rect| covered(b, data, margin);
+    let order = [
+        preferred,
+        Corner::UpperLeft,
+        Corner::UpperRight,
+        Corner::LowerRight,
+        Corner::LowerLeft,
+        Corner::UpperCenter,
+        Corner::LowerCenter,
+    ];
+    let mut best = at(preferred);
+    let mut best_covered = covered(&best);
+    for corner in order {
+        if best_covered == 0 {
+            break;
+        }
+        let b = at(corner);
+        let n = covered(&b);
+        if n < best_covered {
+            best = b;
+            best_covered = n;
+        }
+    }
+    best
+}
+
+/// What drawing a figure decided, for tests: how many data samples lie
+/// under the legend (0 when it is off the data).
+#[derive(Clone, Copy, Debug, Default)]
+struct Drawn {
+    /// Data samples within a few pixels of the legend box.
+    #[cfg_attr(not(test), allow(dead_code))]
+    legend_covers: usize,
+}
+
+/// Lays `figure` out (drawing it into an SVG that is thrown away).
+#[cfg(test)]
+fn layout(figure: &Figure, options: Options) -> Result<Drawn, FigureError> {
+    let mut out = String::new();
+    let root = SVGBackend::with_string(&mut out, (WIDTH, HEIGHT)).into_drawing_area();
+    let canvas = Canvas {
+        root: &root,
+        deferred: None,
+    };
+    draw(&canvas, figure, 1.0, options)
 }
 
 fn draw_annotations<DB: DrawingBackend>(
@@ -787,6 +1026,56 @@ mod tests {
         let (a, b) = clip((-5.0, 5.0), (5.0, 5.0), &r).unwrap();
         assert_eq!((a, b), ((0.0, 5.0), (5.0, 5.0)));
         assert!(clip((-5.0, -5.0), (-1.0, 20.0), &r).is_none());
+    }
+
+    #[test]
+    fn legends_are_placed_off_the_data() {
+        use crate::figures as f;
+        use crate::physics::{fluid, Scheme};
+        let known = |n: &str| fluid(n).expect("a built-in fluid");
+        let scheme = Scheme::default();
+        let four = [
+            known("water"),
+            known("glycerol"),
+            known("mercury"),
+            known("liquid-steel"),
+        ];
+        let base = scheme.params(known("glycerol"), 1e-2).expect("valid");
+        let figures = [
+            (
+                "universal",
+                f::universal_curve(&four, &scheme, (1e-9, 1e-1)),
+            ),
+            (
+                "spacing",
+                f::dt_against_spacing(&four, &scheme, (1e-9, 1e-1)),
+            ),
+            (
+                "viscosity",
+                f::dt_against_viscosity(known("water"), &scheme, 1e-4, (1e-6, 1e3)),
+            ),
+            (
+                "extremes",
+                f::binary64_extremes(&f::binary64_sweep(&base, 1e-300, 1e300, 121)),
+            ),
+            (
+                "published",
+                f::published_comparison(
+                    &[known("water"), known("glycerol")],
+                    &scheme,
+                    (1e-6, 1e-2),
+                ),
+            ),
+        ];
+        for (name, c) in figures {
+            for title in [true, false] {
+                let drawn = layout(&c.figure, Options { title }).expect("renders");
+                assert_eq!(
+                    drawn.legend_covers, 0,
+                    "{name} (title {title}): the legend covers data"
+                );
+            }
+        }
     }
 
     #[test]

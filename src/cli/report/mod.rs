@@ -50,6 +50,10 @@ pub struct ReportArgs {
     /// Seed of the numeric cross-check and of the speed/accuracy sample.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Draw each figure's title into its SVG and PNG, for figures used on
+    /// their own (the page shows titles in its numbered captions).
+    #[arg(long)]
+    pub titles: bool,
 }
 
 /// What the run produced, before anything is written.
@@ -189,7 +193,7 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
             .collect()
     });
     let (figures, files_figures) = timed(&mut timings, "figures (SVG and PNG)", || {
-        figures(&trade, args.bench_points as usize, &scenes)
+        figures(&trade, args.bench_points as usize, &scenes, args.titles)
     })?;
     bar.inc(1);
     let certified = verify.all_certified();
@@ -249,6 +253,7 @@ fn figures(
     trade: &[TradeRow],
     bench_points: usize,
     scenes: &[SceneReport],
+    titles: bool,
 ) -> Result<(Vec<FigureRef>, Vec<OutputFile>), CliError> {
     use dtcheck::figures as f;
     use dtcheck::physics::{fluid, Scheme};
@@ -352,7 +357,13 @@ fn figures(
         let handles: Vec<_> = built
             .iter()
             .map(|(_, c)| {
-                scope.spawn(move || Ok((f::render_svg(&c.figure)?, f::render_png(&c.figure)?)))
+                let options = f::Options { title: titles };
+                scope.spawn(move || {
+                    Ok((
+                        f::render_svg_with(&c.figure, options)?,
+                        f::render_png_with(&c.figure, options)?,
+                    ))
+                })
             })
             .collect();
         handles
