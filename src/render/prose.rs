@@ -17,7 +17,7 @@
 
 use super::layout::{Node, Sign};
 use super::mathml::{escape, MathMl};
-use super::quantity::number_html;
+use super::quantity::{number_html, units_html};
 use crate::syntax::ast::Expr;
 use std::collections::{HashMap, HashSet};
 
@@ -254,6 +254,65 @@ impl<'a> Prose<'a> {
     }
 
     fn typeset(&self, text: &str, whole: bool) -> String {
+        if !whole {
+            if let Some(out) = self.typeset_marked(text) {
+                return out;
+            }
+        }
+        self.typeset_plain(text, whole)
+    }
+
+    /// Text with `` `quoted` `` parts or unit lists (`m s^-1`) in it: each
+    /// quoted part as a formula when it is one (else as code), each unit
+    /// list as units; `None` when the text has neither.
+    fn typeset_marked(&self, text: &str) -> Option<String> {
+        let quoted = text.matches('`').count() >= 2;
+        let units = unit_lists(text);
+        if !quoted && units.is_empty() {
+            return None;
+        }
+        let mut out = String::new();
+        let mut plain = String::new();
+        let mut rest = text;
+        let mut offset = 0;
+        let mut flush = |plain: &mut String, out: &mut String| {
+            if !plain.is_empty() {
+                out.push_str(&self.typeset_plain(plain, false));
+                plain.clear();
+            }
+        };
+        while let Some(c) = rest.chars().next() {
+            if let Some(&(_, end)) = units.iter().find(|(start, _)| *start == offset) {
+                flush(&mut plain, &mut out);
+                out.push_str(&units_html(&text[offset..end]));
+                rest = &text[end..];
+                offset = end;
+                continue;
+            }
+            if c == '`' {
+                if let Some(close) = rest[1..].find('`') {
+                    flush(&mut plain, &mut out);
+                    let inner = &rest[1..1 + close];
+                    let formula = self.typeset_plain(inner, true);
+                    if formula.starts_with("<math") && formula.ends_with("</math>") {
+                        out.push_str(&formula);
+                    } else {
+                        out.push_str(&format!("<code>{}</code>", escape(inner)));
+                    }
+                    rest = &rest[close + 2..];
+                    offset += close + 2;
+                    continue;
+                }
+            }
+            plain.push(c);
+            rest = &rest[c.len_utf8()..];
+            offset += c.len_utf8();
+        }
+        flush(&mut plain, &mut out);
+        Some(out)
+    }
+
+    fn typeset_plain(&self, text: &str, whole: bool) -> String {
         let tokens = self.tokens(text);
         let mut out = String::new();
         let mut i = 0;
@@ -566,6 +625,63 @@ impl<'a> Prose<'a> {
     }
 }
 
+/// The byte ranges of the SI unit lists in `text` that have an exponent
+/// (`m s^-1`, `kg m^-3`): factors `UNIT` or `UNIT^INT` separated by single
+/// spaces, standing alone.
+fn unit_lists(text: &str) -> Vec<(usize, usize)> {
+    const UNITS: [&str; 7] = ["kg", "mol", "cd", "m", "s", "A", "K"];
+    // The length of a unit factor at `at`, and whether it has an exponent.
+    let factor = |at: usize| -> Option<(usize, bool)> {
+        let rest = &text[at..];
+        let unit = UNITS.iter().find(|u| rest.starts_with(**u))?;
+        let mut len = unit.len();
+        let mut powered = false;
+        if let Some(e) = rest[len..].strip_prefix('^') {
+            let sign = usize::from(e.starts_with(['-', '+']));
+            let digits = e[sign..].chars().take_while(char::is_ascii_digit).count();
+            if digits == 0 {
+                return None;
+            }
+            len += 1 + sign + digits;
+            powered = true;
+        }
+        let free_after = rest[len..]
+            .chars()
+            .next()
+            .is_none_or(|c| !c.is_alphanumeric() && c != '^');
+        free_after.then_some((len, powered))
+    };
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < text.len() {
+        let free_before = text[..i]
+            .chars()
+            .next_back()
+            .is_none_or(|c| !c.is_alphanumeric());
+        if free_before {
+            if let Some((len, powered)) = factor(i) {
+                let (start, mut end, mut any_power) = (i, i + len, powered);
+                while text[end..].starts_with(' ') {
+                    match factor(end + 1) {
+                        Some((len, powered)) => {
+                            end += 1 + len;
+                            any_power |= powered;
+                        }
+                        None => break,
+                    }
+                }
+                if any_power {
+                    out.push((start, end));
+                    i = end;
+                    continue;
+                }
+            }
+        }
+        i += text[i..].chars().next().map_or(1, char::len_utf8);
+    }
+    out
+}
+
 /// Whether a phrase is worth typesetting: it has an operator, a function,
 /// a relation, or a symbol with a typeset name of its own.
 fn interesting(phrase: &[Token<'_>]) -> bool {
@@ -698,6 +814,23 @@ mod tests {
             html("from 1e-9 to 2.5e3 m"),
             "from 1 × 10<sup>−9</sup> to 2.5 × 10<sup>3</sup> m"
         );
+    }
+
+    #[test]
+    fn quoted_formulas_and_unit_lists_are_typeset() {
+        let h = html("terms of a sum: `sigma` has dimension kg s^-2 but `A*D` has dimension m");
+        assert!(
+            h.contains(
+                "<math alttext=\"sigma\"><mi>σ</mi></math> has dimension kg·s<sup>−2</sup> but"
+            ),
+            "{h}"
+        );
+        assert!(h.contains("<math alttext=\"A*D\">"), "{h}");
+        assert!(h.ends_with("has dimension m"), "{h}");
+        let code = html("where `error 4` asks for more");
+        assert_eq!(code, "where <code>error 4</code> asks for more");
+        // A word that merely starts like a unit is not one.
+        assert_eq!(html("most s^2x"), "most s^2x");
     }
 
     #[test]

@@ -90,6 +90,8 @@ pub struct LimitView {
 /// A surviving mutant's row.
 #[derive(Serialize)]
 pub struct SurvivorView {
+    /// What was changed.
+    pub change: String,
     /// The mutated relation, a formula.
     pub mutated: String,
     /// Why it survives.
@@ -444,6 +446,7 @@ pub fn typeset(page: &super::Page, derivation: &Derivation) -> Typeset {
         m.survivors
             .iter()
             .map(|s| SurvivorView {
+                change: prose.html(&s.change),
                 mutated: prose.display_relation(&s.mutated),
                 why: linked(&prose, &s.why, &ids),
             })

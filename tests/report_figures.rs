@@ -1,0 +1,79 @@
+//! The report's figures: in the page each figure has a numbered caption
+//! that carries its title, so the images leave the title out; `--titles`
+//! draws it into the SVG and PNG for figures used on their own.
+
+use std::path::Path;
+use std::process::Command;
+
+fn report(out: &Path, extra: &[&str]) {
+    let o = Command::new(env!("CARGO_BIN_EXE_dtcheck"))
+        .args(["report", "--out"])
+        .arg(out)
+        .args(["--bench-points", "512", "--mutants", "24"])
+        .args(extra)
+        .output()
+        .expect("the binary runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+fn read(path: impl AsRef<Path>) -> String {
+    std::fs::read_to_string(path.as_ref()).expect("readable")
+}
+
+/// Each figure of `report.json`: (SVG path, title).
+fn figures(out: &Path) -> Vec<(String, String)> {
+    let json: serde_json::Value =
+        serde_json::from_str(&read(out.join("report.json"))).expect("json");
+    json["figures"]
+        .as_array()
+        .expect("figures")
+        .iter()
+        .map(|f| {
+            (
+                f["svg"].as_str().expect("svg").to_string(),
+                f["title"].as_str().expect("title").to_string(),
+            )
+        })
+        .collect()
+}
+
+fn svg_text(title: &str) -> String {
+    title
+        .replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('\'', "&apos;")
+}
+
+#[test]
+fn figures_in_the_page_are_numbered_and_captioned_and_drawn_without_titles() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("out");
+    report(&out, &[]);
+    let html = read(out.join("index.html"));
+    let figures = figures(&out);
+    assert!(figures.len() >= 10);
+    for (i, (svg, title)) in figures.iter().enumerate() {
+        let image = read(out.join(svg));
+        assert!(!image.contains(&svg_text(title)), "{svg} draws its title");
+        let caption = format!("<strong>Figure {}.</strong></a> <strong>", i + 1);
+        assert!(
+            html.contains(&caption),
+            "figure {} has no numbered caption",
+            i + 1
+        );
+    }
+}
+
+#[test]
+fn titles_puts_the_titles_into_the_images() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("out");
+    report(&out, &["--titles"]);
+    for (svg, title) in figures(&out) {
+        assert!(
+            read(out.join(&svg)).contains(&svg_text(&title)),
+            "{svg} lacks its title"
+        );
+    }
+}
