@@ -275,7 +275,7 @@ impl<'a> Prose<'a> {
         let mut plain = String::new();
         let mut rest = text;
         let mut offset = 0;
-        let mut flush = |plain: &mut String, out: &mut String| {
+        let flush = |plain: &mut String, out: &mut String| {
             if !plain.is_empty() {
                 out.push_str(&self.typeset_plain(plain, false));
                 plain.clear();
