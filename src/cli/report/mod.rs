@@ -147,8 +147,9 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
         max_mutants: args.mutants as usize,
         ..MutateOptions::default()
     };
-    // The mutation self-test is the slowest part; it runs beside the rest.
-    let (verify, mutation, trade, mutation_ms) = std::thread::scope(|scope| {
+    // The mutation self-test is the slowest part; it runs beside the rest,
+    // figures included.
+    let (verify, mutation, trade, mutation_ms, scenes, drawn) = std::thread::scope(|scope| {
         let mutation = scope.spawn(|| {
             let start = Instant::now();
             let m = mutate(&derivation, &mutate_options);
@@ -175,9 +176,20 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
                 note: r.note,
             })
             .collect();
+        let scenes: Vec<SceneReport> = timed(&mut timings, "scenes", || {
+            scenes
+                .iter()
+                .map(|s| evaluate(s, EvalOptions::default()))
+                .collect()
+        });
+        let drawn = timed(&mut timings, "figures (SVG and PNG)", || {
+            figures(&trade, args.bench_points as usize, &scenes, args.titles)
+        });
+        bar.inc(1);
         let (m, ms) = mutation.join().expect("the mutation self-test panicked");
-        (verify, m, trade, ms)
+        (verify, m, trade, ms, scenes, drawn)
     });
+    let (figures, files_figures) = drawn?;
     timings.push(Timing {
         part: format!(
             "mutation self-test ({} mutants, beside the above)",
@@ -185,16 +197,6 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
         ),
         ms: mutation_ms,
     });
-    bar.inc(1);
-    let scenes: Vec<SceneReport> = timed(&mut timings, "scenes", || {
-        scenes
-            .iter()
-            .map(|s| evaluate(s, EvalOptions::default()))
-            .collect()
-    });
-    let (figures, files_figures) = timed(&mut timings, "figures (SVG and PNG)", || {
-        figures(&trade, args.bench_points as usize, &scenes, args.titles)
-    })?;
     bar.inc(1);
     let certified = verify.all_certified();
     // The page shows tallies and survivors; where each caught mutant was
