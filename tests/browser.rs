@@ -272,6 +272,20 @@ fn the_report_reads_in_a_real_browser_on_a_desktop_a_phone_and_paper() {
         .expect("a number");
     save_pages(&mut b, &checks, "desktop-1366", 1366.0, height);
 
+    // Dark mode, for a person to look at.
+    b.call(
+        "Emulation.setEmulatedMedia",
+        json!({ "features": [{ "name": "prefers-color-scheme", "value": "dark" }] }),
+    )
+    .expect("dark mode");
+    let dark = b.screenshot((0.0, 0.0, 1366.0, 1600.0)).expect("dark screenshot");
+    std::fs::write(checks.join("dark-1366.png"), dark).expect("write");
+    b.call(
+        "Emulation.setEmulatedMedia",
+        json!({ "features": [{ "name": "prefers-color-scheme", "value": "light" }] }),
+    )
+    .expect("light mode");
+
     // Phone: nothing sticks out; wide formulas and tables scroll in place.
     b.viewport(360, 740, true).expect("viewport");
     b.open(&url).expect("the page loads");
