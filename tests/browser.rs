@@ -137,9 +137,11 @@ const TOO_WIDE: &str = r#"(() => {
   const column = { left: 0, right: document.documentElement.clientWidth, width: document.documentElement.clientWidth };
   const out = [];
   if (document.documentElement.scrollWidth > column.width + 0.5) {
-    const wide = Array.from(document.querySelectorAll('main > *, main > * > *, main > * > * > *'))
-      .filter(e => e.getBoundingClientRect().right > column.right + 0.5)
-      .map(e => e.tagName.toLowerCase() + (e.id ? '#' + e.id : '') + '.' + e.className + ' in #' + (e.closest('[id]') || {}).id + ' ' + Math.round(e.getBoundingClientRect().right));
+    // The innermost elements that stick out: those with no child that does.
+    const out_of = e => e.getBoundingClientRect().right > column.right + 0.5;
+    const wide = Array.from(document.querySelectorAll('main *'))
+      .filter(e => out_of(e) && !Array.from(e.children).some(out_of))
+      .map(e => e.tagName.toLowerCase() + '.' + e.className + ' in #' + (e.closest('[id]') || {}).id + ' ' + Math.round(e.getBoundingClientRect().right));
     out.push('the page is ' + document.documentElement.scrollWidth + ' px wide: ' + wide.slice(0, 8).join(', '));
   }
   for (const m of document.querySelectorAll('math[display="block"]')) {
@@ -278,7 +280,9 @@ fn the_report_reads_in_a_real_browser_on_a_desktop_a_phone_and_paper() {
         json!({ "features": [{ "name": "prefers-color-scheme", "value": "dark" }] }),
     )
     .expect("dark mode");
-    let dark = b.screenshot((0.0, 0.0, 1366.0, 1600.0)).expect("dark screenshot");
+    let dark = b
+        .screenshot((0.0, 0.0, 1366.0, 1600.0))
+        .expect("dark screenshot");
     std::fs::write(checks.join("dark-1366.png"), dark).expect("write");
     b.call(
         "Emulation.setEmulatedMedia",

@@ -58,6 +58,34 @@ pub fn number_html(text: &str) -> String {
     )
 }
 
+/// `text` as HTML with every number in scientific notation (`1.2e-15`,
+/// standing alone) written as a power of ten.
+pub fn numbers_in_text_html(text: &str) -> String {
+    let mut out = String::new();
+    for (i, word) in text.split(' ').enumerate() {
+        if i > 0 {
+            out.push(' ');
+        }
+        // Punctuation after a number stays after it.
+        let end = word.trim_end_matches([',', ';', ':', '.', ')']).len();
+        let (core, tail) = word.split_at(end);
+        let (lead, core) = core
+            .strip_prefix('(')
+            .map_or(("", core), |rest| ("(", rest));
+        let scientific = core.contains(['e', 'E'])
+            && core.starts_with(|c: char| c.is_ascii_digit() || c == '-')
+            && number_html(core) != escape(core);
+        if scientific {
+            out.push_str(lead);
+            out.push_str(&number_html(core));
+            out.push_str(&escape(tail));
+        } else {
+            out.push_str(&escape(word));
+        }
+    }
+    out
+}
+
 /// `x` in scientific notation with `digits` decimals, as HTML.
 pub fn scientific_html(x: f64, digits: usize) -> String {
     if !x.is_finite() {
@@ -78,6 +106,18 @@ mod tests {
         );
         assert_eq!(units_html("m s^2"), "m·s<sup>2</sup>");
         assert_eq!(units_html("1"), "1");
+    }
+
+    #[test]
+    fn numbers_in_a_sentence_get_powers_of_ten() {
+        assert_eq!(
+            numbers_in_text_html("bound 1.2e-15 meets the tolerance 1e-6."),
+            "bound 1.2 × 10<sup>−15</sup> meets the tolerance 1 × 10<sup>−6</sup>."
+        );
+        assert_eq!(
+            numbers_in_text_html("see e-mail <x>"),
+            "see e-mail &lt;x&gt;"
+        );
     }
 
     #[test]

@@ -15,7 +15,7 @@ pub mod views;
 
 use crate::check::Report;
 use crate::mutate::MutationReport;
-use crate::render::quantity::{number_html, scientific_html};
+use crate::render::quantity::{number_html, numbers_in_text_html, scientific_html};
 use crate::syntax::ast::Derivation;
 use serde::Serialize;
 use std::collections::HashMap;
@@ -231,7 +231,7 @@ fn scene_views(scenes: &[crate::scene::SceneReport]) -> Vec<serde_json::Value> {
                         "capillary": sci(n.capillary_only.relative_difference),
                         "viscous": sci(n.viscous_only.relative_difference),
                         "sufficient": n.sufficient_formula,
-                        "published": published.join("; "),
+                        "published": published,
                     }))
                 })
                 .collect();
@@ -241,9 +241,9 @@ fn scene_views(scenes: &[crate::scene::SceneReport]) -> Vec<serde_json::Value> {
                 "source": r.scene.fluid.source,
                 "dimensions": r.nu + 1,
                 "tolerance": scientific_html(r.scene.tolerance, 1),
-                "no_limit": r.no_limit,
+                "no_limit": r.no_limit.as_deref().map(numbers_in_text_html),
                 "chosen": r.arithmetic.chosen,
-                "reason": r.arithmetic.reason,
+                "reason": numbers_in_text_html(&r.arithmetic.reason),
                 "candidates": candidates,
                 "gv": r.equivalent_gv.map(|g| format!("c₁ = {:.4}, c₂ = {:.4}", g.c1, g.c2)),
                 "rows": rows,
