@@ -833,6 +833,28 @@ mod tests {
         assert_eq!(html("most s^2x"), "most s^2x");
     }
 
+    proptest::proptest! {
+        #[test]
+        fn any_text_is_typeset_without_panicking_and_escaped(
+            text in "[a-z A-Z0-9_*/^+()=<>.,`'\"&≠≤≥·−…σΔ∂/-]{0,60}"
+        ) {
+            let out = html(&text);
+            // Every tag in the output is one the typesetter writes.
+            for tag in out.split('<').skip(1) {
+                let name: String = tag
+                    .trim_start_matches('/')
+                    .chars()
+                    .take_while(|c| c.is_ascii_alphanumeric())
+                    .collect();
+                proptest::prop_assert!(
+                    name.starts_with('m') || ["code", "sup", "semantics", "annotation"].contains(&name.as_str()),
+                    "unexpected tag {name:?} in {out:?}"
+                );
+            }
+            let _ = Prose::new(&MathMl::new(&names()), &names()).formula(&text);
+        }
+    }
+
     #[test]
     fn what_does_not_parse_stays_text() {
         let h = html("see sigma*(nu");
