@@ -273,6 +273,11 @@ fn the_report_reads_in_a_real_browser_on_a_desktop_a_phone_and_paper() {
         .as_f64()
         .expect("a number");
     save_pages(&mut b, &checks, "desktop-1366", 1366.0, height);
+    // What a reader sees on opening (1.9), the contents beside it.
+    b.evaluate("document.getElementById('step-1.9').scrollIntoView({ block: 'center' })")
+        .expect("scroll");
+    let seen = b.viewport_screenshot().expect("viewport screenshot");
+    std::fs::write(checks.join("desktop-1366-at-1.9.png"), seen).expect("write");
 
     // Dark mode, for a person to look at.
     b.call(

@@ -268,6 +268,12 @@ impl Browser {
         base64(r["data"].as_str().ok_or("no screenshot data")?)
     }
 
+    /// A PNG of what the viewport shows now.
+    pub fn viewport_screenshot(&mut self) -> Result<Vec<u8>, String> {
+        let r = self.call("Page.captureScreenshot", json!({ "format": "png" }))?;
+        base64(r["data"].as_str().ok_or("no screenshot data")?)
+    }
+
     /// The page printed to PDF on A4 with the page's own `@page` rules,
     /// bookmarks made from its headings.
     pub fn pdf(&mut self) -> Result<Vec<u8>, String> {
