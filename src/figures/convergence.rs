@@ -65,7 +65,7 @@ pub fn approach_at_precisions(
 ) -> Captioned {
     let mut fig = Figure::new(
         format!("Approach to the limit as {limit}: |{correction}| at several precisions"),
-        Axis::log("viscosity η (Pa s)"),
+        Axis::log("viscosity η (Pa·s)"),
         Axis::log(format!("|{correction}| (s)")),
     );
     let exact: Vec<(f64, f64)> = points
@@ -117,7 +117,7 @@ pub fn correction_precision(
 ) -> Captioned {
     let mut fig = Figure::new(
         format!("The correction {correction} as {limit}, at several precisions"),
-        Axis::log("viscosity η (Pa s)"),
+        Axis::log("viscosity η (Pa·s)"),
         Axis::log(format!("relative error of {correction}")).with_range(FLOOR, CEILING * 1e5),
     );
     let names: Vec<String> = points

@@ -336,7 +336,12 @@ fn draw<DB: DrawingBackend>(
 
     draw_axes(c, &frame, fig, &fonts, k, ytick_w, options)?;
     let mut obstacles = Vec::new();
-    for s in &fig.series {
+    // Dashed and dotted lines (asymptotes, references) go beneath the
+    // solid curves and the markers they are compared with; the legend keeps
+    // the figure's order.
+    let mut order: Vec<&super::figure::Series> = fig.series.iter().collect();
+    order.sort_by_key(|s| !matches!(s.style.line, Line::Dashed | Line::Dotted));
+    for s in order {
         let mut pts: Vec<Option<(f64, f64)>> = s.points.iter().map(|p| frame.pixel(*p)).collect();
         if s.style.line != Line::None {
             draw_polyline(c, &pts, &s.style, &area, k)?;

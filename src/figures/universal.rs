@@ -79,7 +79,7 @@ pub fn universal_curve(fluids: &[&Fluid], scheme: &Scheme, h_range: (f64, f64)) 
     }
     fig.annotations.push(Annotation::Text {
         at: (3e-3, 1.8),
-        text: "capillary: Δt ≈ √c ∝ H^(3/2)".into(),
+        text: "capillary: Δt ≈ √c ∝ H³ᐟ²".into(),
         align: Align::Left,
     });
     fig.annotations.push(Annotation::Text {

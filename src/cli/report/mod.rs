@@ -222,7 +222,7 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
             limits: format!(
                 "convergence tables: MPFR at {} bits with every other symbol at 1; figures: \
                  f64-naive, f64, dd, mpfr:128 and mpfr:256 against MPFR at 1024 bits, water-like \
-                 scene with η from 1e-50 to 1e34 Pa s",
+                 scene with η from 1e-50 to 1e34 Pa·s",
                 options.precision
             ),
         },
