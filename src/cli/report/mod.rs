@@ -50,6 +50,10 @@ pub struct ReportArgs {
     /// Seed of the numeric cross-check and of the speed/accuracy sample.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Draw each figure's title into its SVG and PNG, for figures used on
+    /// their own (the page shows titles in its numbered captions).
+    #[arg(long)]
+    pub titles: bool,
 }
 
 /// What the run produced, before anything is written.
@@ -143,8 +147,9 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
         max_mutants: args.mutants as usize,
         ..MutateOptions::default()
     };
-    // The mutation self-test is the slowest part; it runs beside the rest.
-    let (verify, mutation, trade, mutation_ms) = std::thread::scope(|scope| {
+    // The mutation self-test is the slowest part; it runs beside the rest,
+    // figures included.
+    let (verify, mutation, trade, mutation_ms, scenes, drawn) = std::thread::scope(|scope| {
         let mutation = scope.spawn(|| {
             let start = Instant::now();
             let m = mutate(&derivation, &mutate_options);
@@ -171,9 +176,20 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
                 note: r.note,
             })
             .collect();
+        let scenes: Vec<SceneReport> = timed(&mut timings, "scenes", || {
+            scenes
+                .iter()
+                .map(|s| evaluate(s, EvalOptions::default()))
+                .collect()
+        });
+        let drawn = timed(&mut timings, "figures (SVG and PNG)", || {
+            figures(&trade, args.bench_points as usize, &scenes, args.titles)
+        });
+        bar.inc(1);
         let (m, ms) = mutation.join().expect("the mutation self-test panicked");
-        (verify, m, trade, ms)
+        (verify, m, trade, ms, scenes, drawn)
     });
+    let (figures, files_figures) = drawn?;
     timings.push(Timing {
         part: format!(
             "mutation self-test ({} mutants, beside the above)",
@@ -181,16 +197,6 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
         ),
         ms: mutation_ms,
     });
-    bar.inc(1);
-    let scenes: Vec<SceneReport> = timed(&mut timings, "scenes", || {
-        scenes
-            .iter()
-            .map(|s| evaluate(s, EvalOptions::default()))
-            .collect()
-    });
-    let (figures, files_figures) = timed(&mut timings, "figures (SVG and PNG)", || {
-        figures(&trade, args.bench_points as usize, &scenes)
-    })?;
     bar.inc(1);
     let certified = verify.all_certified();
     // The page shows tallies and survivors; where each caught mutant was
@@ -216,7 +222,7 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
             limits: format!(
                 "convergence tables: MPFR at {} bits with every other symbol at 1; figures: \
                  f64-naive, f64, dd, mpfr:128 and mpfr:256 against MPFR at 1024 bits, water-like \
-                 scene with η from 1e-50 to 1e34 Pa s",
+                 scene with η from 1e-50 to 1e34 Pa·s",
                 options.precision
             ),
         },
@@ -249,6 +255,7 @@ fn figures(
     trade: &[TradeRow],
     bench_points: usize,
     scenes: &[SceneReport],
+    titles: bool,
 ) -> Result<(Vec<FigureRef>, Vec<OutputFile>), CliError> {
     use dtcheck::figures as f;
     use dtcheck::physics::{fluid, Scheme};
@@ -352,7 +359,13 @@ fn figures(
         let handles: Vec<_> = built
             .iter()
             .map(|(_, c)| {
-                scope.spawn(move || Ok((f::render_svg(&c.figure)?, f::render_png(&c.figure)?)))
+                let options = f::Options { title: titles };
+                scope.spawn(move || {
+                    Ok((
+                        f::render_svg_with(&c.figure, options)?,
+                        f::render_png_with(&c.figure, options)?,
+                    ))
+                })
             })
             .collect();
         handles
