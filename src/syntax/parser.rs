@@ -70,7 +70,8 @@ use std::collections::HashSet;
 
 /// Deepest nesting of parentheses, calls and unary minus.
 pub(crate) const MAX_NESTING: usize = 64;
-/// Highest expression tree (operators nested inside one another).
+/// Highest expression tree, counting its leaves: a sum or product of n terms
+/// is n high, so a 256-term sum is accepted and a 257-term one refused.
 pub(crate) const MAX_HEIGHT: u32 = 256;
 /// Largest absolute value of an exponent.
 pub(crate) const MAX_POWER: i64 = 64;
@@ -151,7 +152,8 @@ struct Recover;
 
 type PResult<T> = Result<T, Recover>;
 
-/// An expression with the height of its tree.
+/// An expression with the height of its tree, a symbol or number counting
+/// 1: a sum or product of n terms is n high, as derivation/README.md says.
 type Measured = (Expr, u32);
 
 struct Parser<'a> {
@@ -1051,11 +1053,15 @@ impl<'a> Parser<'a> {
                     "too-deep",
                     span,
                     format!(
-                        "expression too large: its operations nest more than {MAX_HEIGHT} deep"
+                        "expression too large: its operations nest more than {MAX_HEIGHT} deep \
+                         (a sum or product of n terms counts n)"
                     ),
                 )
                 .with_label("too many operations in one expression")
-                .with_hint("split the relation over several steps"),
+                .with_hint(format!(
+                    "at most {MAX_HEIGHT} terms in one sum or product; split the relation over \
+                     several steps"
+                )),
             );
             return Err(Recover);
         }
@@ -1198,7 +1204,7 @@ impl<'a> Parser<'a> {
                         kind: ExprKind::Number(n.clone()),
                         span: token.span,
                     },
-                    0,
+                    1,
                 ))
             }
             TokenKind::Ident(name) if name == "sqrt" || name == "abs" => {
@@ -1237,7 +1243,7 @@ impl<'a> Parser<'a> {
                         kind: ExprKind::Symbol(name.clone()),
                         span: token.span,
                     },
-                    0,
+                    1,
                 ))
             }
             TokenKind::LParen => {
