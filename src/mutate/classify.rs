@@ -113,13 +113,40 @@ pub fn used_steps(derivation: &Derivation) -> HashSet<String> {
         .collect()
 }
 
+/// What a survivor's class and reason need from the check of its mutant,
+/// so the full report can be dropped as soon as the mutant is judged.
+#[derive(Clone, Debug)]
+pub struct Aftermath {
+    /// The mutated step's own verdict on the mutant.
+    pub own: Option<Verdict>,
+    /// The steps that use the mutated one as a premise, each as
+    /// `id (rule, verdict)`.
+    pub users: Vec<String>,
+}
+
+impl Aftermath {
+    /// Read from the check of the derivation with step `step` mutated.
+    pub fn of(derivation: &Derivation, step: usize, mutated: &Report) -> Aftermath {
+        let id = &derivation.steps[step].id.value;
+        Aftermath {
+            own: mutated.steps.get(step).map(|r| r.verdict),
+            users: mutated
+                .steps
+                .iter()
+                .filter(|r| r.premises.iter().any(|p| p == id))
+                .map(|r| format!("{} ({}, {})", r.id, r.rule, verdict_word(r.verdict)))
+                .collect(),
+        }
+    }
+}
+
 /// The class of a survivor and the one-line reason.
 pub fn survivor_class(
     derivation: &Derivation,
     used: &HashSet<String>,
     step: usize,
     equivalent: Option<String>,
-    mutated: &Report,
+    aftermath: &Aftermath,
 ) -> (SurvivorClass, String) {
     if let Some(why) = equivalent {
         return (SurvivorClass::Equivalent, why);
@@ -137,14 +164,7 @@ pub fn survivor_class(
         );
     }
     // Say what accepted the change, so a reader can see which check is weak.
-    let users: Vec<String> = mutated
-        .steps
-        .iter()
-        .filter(|r| r.premises.iter().any(|p| p == id))
-        .map(|r| format!("{} ({}, {})", r.id, r.rule, verdict_word(r.verdict)))
-        .collect();
-    let verdict = mutated.steps.get(step).map(|r| r.verdict);
-    let own = match verdict {
+    let own = match aftermath.own {
         Some(Verdict::Given) | None => format!("step {id} is given and"),
         Some(Verdict::Certified) => format!("step {id} is still certified from its premises, and"),
         Some(v) => format!(
@@ -153,13 +173,13 @@ pub fn survivor_class(
             verdict_word(v)
         ),
     };
-    let why = if users.is_empty() {
+    let why = if aftermath.users.is_empty() {
         format!("{own} no step uses it; the relation is not equivalent to the original")
     } else {
         format!(
             "{own} the steps using it flag nothing new: {}; the relation is not equivalent to the \
              original",
-            users.join("; ")
+            aftermath.users.join("; ")
         )
     };
     (SurvivorClass::Missed, why)

@@ -49,6 +49,14 @@ impl Operator {
         Operator::PlusOne,
     ];
 
+    /// The operator's position in [`Operator::ALL`].
+    pub fn index(self) -> usize {
+        Operator::ALL
+            .iter()
+            .position(|o| *o == self)
+            .unwrap_or_default()
+    }
+
     /// The operator's name in reports.
     pub fn name(self) -> &'static str {
         match self {
@@ -88,70 +96,28 @@ impl Mutant {
 
 /// Every mutant of every step, in the documented order.
 pub fn generate(derivation: &Derivation) -> Vec<Mutant> {
+    (0..derivation.steps.len())
+        .flat_map(|i| mutants_of_step(derivation, i))
+        .collect()
+}
+
+/// The mutants of step `i`, operators in [`Operator::ALL`] order and places
+/// in pre-order: one step's share of [`generate`], so that a run can hold
+/// the mutants of one step at a time.
+pub fn mutants_of_step(derivation: &Derivation, i: usize) -> Vec<Mutant> {
+    let step = &derivation.steps[i];
     let mut out = Vec::new();
-    for (i, step) in derivation.steps.iter().enumerate() {
-        for op in Operator::ALL {
-            for (relation, change) in mutate_relation(&step.relation, op) {
-                out.push(Mutant {
-                    step: i,
-                    operator: op,
-                    change,
-                    relation,
-                });
-            }
+    for op in Operator::ALL {
+        for (relation, change) in mutate_relation(&step.relation, op) {
+            out.push(Mutant {
+                step: i,
+                operator: op,
+                change,
+                relation,
+            });
         }
     }
     out
-}
-
-/// At most `cap` of `mutants`, spread evenly over steps and, within a
-/// step, over operators.
-///
-/// Steps take turns giving up a mutant, and each step takes its operators in
-/// turn, so a cap never silences a whole step or operator while others keep
-/// many; the mutants kept stay in generation order.
-pub fn select(mutants: Vec<Mutant>, cap: usize) -> Vec<Mutant> {
-    if mutants.len() <= cap {
-        return mutants;
-    }
-    // For each step, its mutants' indices interleaved across operators.
-    let mut steps: Vec<(usize, Vec<usize>)> = Vec::new();
-    let mut start = 0;
-    while start < mutants.len() {
-        let step = mutants[start].step;
-        let end = mutants[start..]
-            .iter()
-            .position(|m| m.step != step)
-            .map_or(mutants.len(), |n| start + n);
-        let mut by_op: Vec<Vec<usize>> = Vec::new();
-        for op in Operator::ALL {
-            by_op.push(
-                (start..end)
-                    .filter(|&i| mutants[i].operator == op)
-                    .collect(),
-            );
-        }
-        steps.push((step, interleave(&by_op)));
-        start = end;
-    }
-    let lists: Vec<Vec<usize>> = steps.into_iter().map(|(_, l)| l).collect();
-    let mut keep = vec![false; mutants.len()];
-    for i in interleave(&lists).into_iter().take(cap) {
-        keep[i] = true;
-    }
-    mutants
-        .into_iter()
-        .zip(keep)
-        .filter_map(|(m, k)| k.then_some(m))
-        .collect()
-}
-
-/// The first element of every list, then every second one, and so on.
-fn interleave(lists: &[Vec<usize>]) -> Vec<usize> {
-    let longest = lists.iter().map(Vec::len).max().unwrap_or(0);
-    (0..longest)
-        .flat_map(|round| lists.iter().filter_map(move |l| l.get(round).copied()))
-        .collect()
 }
 
 /// The mutants of one relation under one operator, with their descriptions.

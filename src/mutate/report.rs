@@ -6,6 +6,7 @@
 //! data so the text and JSON renderers never redo any reasoning.
 
 use super::operator::Operator;
+use super::sample::SampleInfo;
 use crate::check::Verdict;
 use serde::Serialize;
 
@@ -132,6 +133,8 @@ pub struct MutationReport {
     pub generated: usize,
     /// Mutants checked.
     pub mutants: usize,
+    /// What the checked mutants cover, and the seed they were drawn with.
+    pub sample: SampleInfo,
     /// Flagged by the checker.
     pub caught: usize,
     /// Survivors equivalent to the original.
@@ -158,5 +161,11 @@ impl MutationReport {
     /// score reaches [`PASS_SCORE`].
     pub fn passed(&self) -> bool {
         self.baseline_certified && self.score >= PASS_SCORE
+    }
+
+    /// What was checked: `"400 of 1584 mutants, sampled across 19 steps and
+    /// 8 operators, seed 1"`.
+    pub fn sampled(&self) -> String {
+        self.sample.describe(self.mutants, self.generated)
     }
 }

@@ -1,5 +1,6 @@
-//! The mutation report as plain text: a summary line, a table per operator
-//! and per step, then every survivor, misses first.
+//! The mutation report as plain text: a summary line (the score, with what
+//! was sampled), a table per operator and per step, then every survivor,
+//! misses first.
 
 use super::report::{MutationReport, SurvivorClass, Tally, PASS_SCORE};
 use std::fmt::Write;
@@ -12,16 +13,15 @@ pub fn render(report: &MutationReport) -> String {
     }
     let _ = writeln!(
         out,
-        "{} mutants ({} generated), {} caught, {} equivalent, {} unconstrained, {} missed: \
-         score {:.1}% (pass at {:.0}%)",
-        report.mutants,
-        report.generated,
+        "score {:.1}% (pass at {:.0}%) on {}: {} caught, {} equivalent, {} unconstrained, {} \
+         missed",
+        report.score * 100.0,
+        PASS_SCORE * 100.0,
+        report.sampled(),
         report.caught,
         report.equivalent,
         report.unconstrained,
         report.missed,
-        report.score * 100.0,
-        PASS_SCORE * 100.0
     );
     if !report.baseline_certified {
         let _ = writeln!(
