@@ -29,17 +29,26 @@ pub struct BenchArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
-    /// Number of sample points (each with a representable exact bound); at
-    /// least 512, one timing chunk.
-    #[arg(long, default_value_t = 100_000)]
-    pub points: usize,
+    /// Number of sample points, each with a representable exact bound: 512
+    /// (one timing chunk) to 1000000 (about 40 s and 1 GB of memory).
+    #[arg(long, default_value_t = 100_000, value_parser = clap::value_parser!(u64).range(MIN_POINTS..=MAX_POINTS))]
+    pub points: u64,
     /// Seed of the sample.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Precision of the reference, in bits (at least 2048).
-    #[arg(long, default_value_t = 2048)]
+    /// Precision of the reference, in bits: 2048 to 16384, and at most
+    /// 2048000000 / --points (the reference then holds 256 MB).
+    #[arg(long, default_value_t = 2048, value_parser = clap::value_parser!(u64).range(2048..=16384))]
     pub reference_bits: u64,
 }
+
+/// Fewest sample points: one timing chunk.
+const MIN_POINTS: u64 = CHUNK as u64;
+/// Most sample points: about 40 s and 1 GB on a 2-core machine.
+const MAX_POINTS: u64 = 1_000_000;
+/// Most reference bits over the whole sample (`--points` × `--reference-bits`),
+/// so that the reference values take at most 256 MB.
+const MAX_REFERENCE_BITS_TOTAL: u64 = 2_048_000_000;
 
 /// One line of the result.
 #[derive(Debug, serde::Serialize)]
@@ -60,15 +69,28 @@ const BUDGET_NS: f64 = 2.5e9;
 
 /// Runs `dtcheck bench`.
 pub fn run(args: BenchArgs) -> Result<(), CliError> {
-    if args.reference_bits < 2048 {
+    if args.points.saturating_mul(args.reference_bits) > MAX_REFERENCE_BITS_TOTAL {
         return Err(CliError::usage(
-            format!("--reference-bits {} is below 2048", args.reference_bits),
-            None,
+            format!(
+                "--points {} with --reference-bits {} would hold {} MB of reference values; at \
+                 most {} MB are allowed",
+                args.points,
+                args.reference_bits,
+                args.points * args.reference_bits / 8_000_000,
+                MAX_REFERENCE_BITS_TOTAL / 8_000_000
+            ),
+            Some(format!(
+                "keep --points × --reference-bits at most {MAX_REFERENCE_BITS_TOTAL}: at {} bits, \
+                 at most {} points",
+                args.reference_bits,
+                MAX_REFERENCE_BITS_TOTAL / args.reference_bits
+            )),
         ));
     }
     let reference_precision =
         Precision::new(args.reference_bits).map_err(|e| CliError::usage(e.to_string(), None))?;
-    let n = args.points.max(CHUNK);
+    // Both bounds were checked by clap, so the count fits any usize.
+    let n = args.points as usize;
     let (rows, sample, reference) = measure_all(n, args.seed, reference_precision, true);
 
     let mut out = std::io::stdout().lock();

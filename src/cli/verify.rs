@@ -20,8 +20,9 @@ pub struct VerifyArgs {
     /// Output format (`json`: schema in docs/verify-json.md).
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
-    /// Precision of the numeric cross-check, in bits (53 to 65536).
-    #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(53..=65536))]
+    /// Precision of the numeric cross-check, in bits (53 to 8192; the note
+    /// takes about 6 s with 10000 points at 8192 bits).
+    #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(53..=8192))]
     pub precision: u32,
     /// Random points per step in the numeric cross-check (1 to 10000).
     #[arg(long, default_value_t = 24, value_parser = clap::value_parser!(u64).range(1..=10000))]
