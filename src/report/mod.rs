@@ -7,8 +7,13 @@
 //! `reports/templates/`, or a user's copy). Equations are MathML made from
 //! the checked syntax trees ([`crate::render::mathml`]); all other text goes
 //! through tera's autoescaping, so whatever a user wrote in a derivation or a
-//! scene file reaches the page escaped. The module does no I/O: the command
-//! line reads templates and writes files.
+//! scene file reaches the page escaped. Rendering is bounded in time, page
+//! size and memory, and a template may use only the tags whose effect ends
+//! with a loop iteration ([`guard`]). The module does no I/O (but for
+//! reading the process's own memory use while rendering): the command line
+//! reads templates and writes files.
+
+pub mod guard;
 
 use crate::check::{Report, Verdict};
 use crate::mutate::MutationReport;
@@ -132,6 +137,27 @@ pub enum RenderError {
     /// The template does not parse or fails while rendering.
     #[error("the report template is invalid: {0}")]
     Template(String),
+    /// The template uses a construct that could make rendering unbounded.
+    #[error("the report template {template}, line {line}: {message}")]
+    Refused {
+        /// The template's name (`index.html`).
+        template: String,
+        /// The line of the refused tag.
+        line: usize,
+        /// What is refused and what to write instead.
+        message: String,
+    },
+    /// Rendering went beyond one of the [`guard::Limits`] and was stopped.
+    #[error(
+        "the report template {template} was stopped: {what}; a template's loops must stay \
+         within the size of the report's data"
+    )]
+    Exhausted {
+        /// The template's name (`index.html`).
+        template: String,
+        /// Which limit, in words.
+        what: String,
+    },
 }
 
 /// Per-step presentation data that is not part of the JSON report.
@@ -203,11 +229,11 @@ pub fn render(
         context.insert("mutation_score", &format!("{:.1} %", 100.0 * m.score));
     }
     context.insert("style", &templates.style);
+    guard::screen("index.html", &templates.index)?;
     let mut tera = tera::Tera::new();
     tera.add_raw_template("index.html", &templates.index)
         .map_err(|e| RenderError::Template(error_chain(&e)))?;
-    tera.render("index.html", &context)
-        .map_err(|e| RenderError::Template(error_chain(&e)))
+    guard::render(tera, "index.html", context, guard::Limits::default())
 }
 
 /// The scenes with numbers formatted for people.
