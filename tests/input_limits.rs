@@ -57,3 +57,17 @@ fn a_product_of_257_factors_is_refused_like_a_sum() {
     assert_eq!(refused.status.code(), Some(2), "{}", stderr(&refused));
     assert!(stderr(&refused).contains("expression too large"));
 }
+
+#[test]
+fn a_file_over_256_kib_is_refused_with_its_size() {
+    let mut source = sum_step(2);
+    source.push_str(&"#".repeat((256 << 10) - source.len()));
+    let ok = verify(&source);
+    assert_eq!(ok.status.code(), Some(0), "{}", stderr(&ok));
+    source.push('#');
+    let refused = verify(&source);
+    assert_eq!(refused.status.code(), Some(2));
+    let message = stderr(&refused);
+    assert!(message.contains("262145 bytes"), "{message}");
+    assert!(message.contains("262144"), "{message}");
+}

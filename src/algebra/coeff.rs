@@ -144,6 +144,21 @@ impl Coeff {
         Some(self.mul(&other.recip()?))
     }
 
+    /// What an operation on it costs, for the work limit of the algebra: 1
+    /// for a small value; for a big one of `w` 64-bit words, `16 + w + w²/4`:
+    /// the allocations every GMP operation makes, and the gcd that keeps a
+    /// rational in lowest terms, which grows with the square of its size at
+    /// the sizes met here.
+    pub fn words(&self) -> u64 {
+        match self {
+            Coeff::Small(..) => 1,
+            Coeff::Big(q) => {
+                let w = u64::from(q.numer().significant_bits() + q.denom().significant_bits()) / 64;
+                16 + w + w * w / 4
+            }
+        }
+    }
+
     /// The numerator and denominator as GMP integers.
     pub fn parts(&self) -> (Integer, Integer) {
         match self {

@@ -83,6 +83,37 @@ const MAX_DEGREE: u64 = 512;
 /// Largest number of terms a product may have before expansion is refused.
 const TERM_BUDGET: usize = 50_000;
 
+/// The work a context may do before every operation refuses with
+/// [`TooLarge`], unless the caller sets another limit
+/// ([`Context::set_work_limit`]); the checker sets one per step.
+pub const DEFAULT_WORK_LIMIT: u64 = 1_000_000;
+
+/// The work done by exact algebra, in words touched: a product of
+/// polynomials costs `a.len()·b.weight() + b.len()·a.weight()` (see
+/// [`Poly::weight`]), a sum the weights of both, an exact division a
+/// product per round, a sign query the weight of every polynomial it looks
+/// at, an exact interval product the words of both. On the machines this
+/// was measured on, 10⁶ units took 4 to 20 ms and at most a few MB.
+///
+/// Once the limit is passed every operation that charges fails with
+/// [`TooLarge`], and a sign query answers "any sign": both can only make a
+/// step unproved, never certified, so the limit bounds the time and memory
+/// of a check without changing what it may conclude.
+#[derive(Clone, Debug)]
+struct Work {
+    used: std::cell::Cell<u64>,
+    limit: std::cell::Cell<u64>,
+}
+
+impl Default for Work {
+    fn default() -> Self {
+        Work {
+            used: std::cell::Cell::new(0),
+            limit: std::cell::Cell::new(DEFAULT_WORK_LIMIT),
+        }
+    }
+}
+
 /// Variables, their meaning and their signs.
 #[derive(Clone, Debug, Default)]
 pub struct Context {
@@ -96,6 +127,8 @@ pub struct Context {
     atom_signs: std::cell::RefCell<HashMap<Var, (SignSet, Consulted)>>,
     /// The symbols whose signs were read since [`Context::take_consulted`].
     consulted: std::cell::Cell<Consulted>,
+    /// The work done since the limit was set, and the limit.
+    work: Work,
 }
 
 /// A set of symbols whose signs were read, as a bit mask: bit `v` for
@@ -127,6 +160,42 @@ impl Context {
     /// An empty context.
     pub fn new() -> Self {
         Context::default()
+    }
+
+    // ----- the work limit ----------------------------------------------
+
+    /// Allow `limit` units of work from now on (see [`Work`]), forgetting
+    /// what was done before.
+    pub fn set_work_limit(&self, limit: u64) {
+        self.work.used.set(0);
+        self.work.limit.set(limit);
+    }
+
+    /// The work done since the limit was last set.
+    pub fn work_used(&self) -> u64 {
+        self.work.used.get()
+    }
+
+    /// Whether the work limit was passed since it was last set: a failure
+    /// since then may be the limit's, not the mathematics'.
+    pub fn work_exhausted(&self) -> bool {
+        self.work.used.get() > self.work.limit.get()
+    }
+
+    /// Account for `units` of work; [`TooLarge`] once past the limit.
+    pub fn charge(&self, units: u64) -> Result<(), TooLarge> {
+        let used = self.work.used.get().saturating_add(units);
+        self.work.used.set(used);
+        if used > self.work.limit.get() {
+            Err(TooLarge)
+        } else {
+            Ok(())
+        }
+    }
+
+    /// The work left before the limit.
+    fn work_left(&self) -> u64 {
+        self.work.limit.get().saturating_sub(self.work.used.get())
     }
 
     /// Declare a symbol with the signs it may take; returns its variable.
@@ -195,12 +264,34 @@ impl Context {
     /// left out: what that assumption contributes to a certificate. It
     /// copies the context, so it is for reports, not for the search.
     pub fn sign_without_assumption(&self, r: &RatFun, i: usize) -> SignSet {
+        // The copy and the work done in it count against this context.
+        let copy: u64 = self
+            .kinds
+            .iter()
+            .map(|k| match k {
+                VarKind::Symbol { .. } => 4,
+                VarKind::Sqrt { radicand: p } | VarKind::Abs { inner: p } => p.weight(),
+            })
+            .sum::<u64>()
+            + self
+                .assumptions
+                .iter()
+                .map(|(p, _)| p.weight())
+                .sum::<u64>();
+        if self.charge(copy).is_err() {
+            return SignSet::ALL;
+        }
         let mut without = self.clone();
         if i < without.assumptions.len() {
             without.assumptions.remove(i);
         }
         without.atom_signs.borrow_mut().clear();
-        without.sign(r)
+        let sign = without.sign(r);
+        let _ = self.charge(without.work_used().saturating_sub(self.work_used()));
+        if self.work_exhausted() {
+            return SignSet::ALL;
+        }
+        sign
     }
 
     /// What variable `v` stands for.
@@ -261,6 +352,7 @@ impl Context {
                 if k % 2 == 1 {
                     term = term.mul_monomial(&Monomial::var(a, 1));
                 }
+                self.charge(term.weight())?;
                 out.add_assign(&term);
             }
             p = out;
@@ -278,7 +370,33 @@ impl Context {
         if a.len().saturating_mul(b.len()) > TERM_BUDGET {
             return Err(TooLarge);
         }
+        let (la, lb) = (a.len() as u64, b.len() as u64);
+        self.charge(la.saturating_mul(b.weight()) + lb.saturating_mul(a.weight()))?;
         Ok(a.mul(b))
+    }
+
+    /// `a + b`, charged.
+    fn add_poly(&self, a: &Poly, b: &Poly) -> Result<Poly, TooLarge> {
+        self.charge(a.weight() + b.weight())?;
+        Ok(a.add(b))
+    }
+
+    /// [`Poly::div_exact`], charged; [`TooLarge`] when the division needs
+    /// more than the work left.
+    fn div_exact(&self, a: &Poly, d: &Poly) -> Result<Option<Poly>, TooLarge> {
+        let left = self.work_left();
+        let mut work = left;
+        match a.div_exact_within(d, &mut work) {
+            Ok(quotient) => {
+                self.charge(left - work)?;
+                Ok(quotient)
+            }
+            Err(_) => {
+                // The division stopped at the limit: the limit is spent.
+                let _ = self.charge(left.saturating_add(1));
+                Err(TooLarge)
+            }
+        }
     }
 
     /// `a · b`, reduced.
@@ -290,29 +408,30 @@ impl Context {
     pub fn add(&self, a: &RatFun, b: &RatFun) -> Result<RatFun, TooLarge> {
         if a.den == b.den {
             return self.normalize(RatFun {
-                num: a.num.add(&b.num),
+                num: self.add_poly(&a.num, &b.num)?,
                 den: a.den.clone(),
             });
         }
         // Use the larger denominator when one divides the other, to keep
         // expressions such as x/(2y) + z/y small.
-        if let Some(q) = b.den.div_exact(&a.den) {
-            let num = self.mul_reduced(&a.num, &q)?.add(&b.num);
+        if let Some(q) = self.div_exact(&b.den, &a.den)? {
+            let num = self.add_poly(&self.mul_reduced(&a.num, &q)?, &b.num)?;
             return self.normalize(RatFun {
                 num,
                 den: b.den.clone(),
             });
         }
-        if let Some(q) = a.den.div_exact(&b.den) {
-            let num = a.num.add(&self.mul_reduced(&b.num, &q)?);
+        if let Some(q) = self.div_exact(&a.den, &b.den)? {
+            let num = self.add_poly(&a.num, &self.mul_reduced(&b.num, &q)?)?;
             return self.normalize(RatFun {
                 num,
                 den: a.den.clone(),
             });
         }
-        let num = self
-            .mul_reduced(&a.num, &b.den)?
-            .add(&self.mul_reduced(&b.num, &a.den)?);
+        let num = self.add_poly(
+            &self.mul_reduced(&a.num, &b.den)?,
+            &self.mul_reduced(&b.num, &a.den)?,
+        )?;
         let den = self.mul_reduced(&a.den, &b.den)?;
         self.normalize(RatFun { num, den })
     }
@@ -378,6 +497,7 @@ impl Context {
     pub fn equal(&self, a: &RatFun, b: &RatFun) -> Result<bool, TooLarge> {
         let lhs = self.mul_reduced(&a.num, &b.den)?;
         let rhs = self.mul_reduced(&b.num, &a.den)?;
+        self.charge(lhs.weight() + rhs.weight())?;
         Ok(lhs.sub(&rhs).is_zero())
     }
 
@@ -426,7 +546,7 @@ impl Context {
             _ => false,
         };
         if may_divide {
-            if let Some(q) = num.div_exact(&den) {
+            if let Some(q) = self.div_exact(&num, &den)? {
                 return Ok(RatFun::poly(q));
             }
         }
@@ -536,7 +656,10 @@ impl Context {
             .scale(content.recip().unwrap_or(Coeff::ONE));
         // content = p/q ⇒ √content = √(p·q)/q = k·√f / q with p·q = k²·f.
         let (p, q) = content.parts();
-        let (k, f) = square_part(&(p * &q));
+        let pq = Integer::from(&p * &q);
+        // Trial division by the odd numbers below 10⁴, each a pass over pq.
+        self.charge(5_000 * (u64::from(pq.significant_bits()) / 64 + 1))?;
+        let (k, f) = square_part(&pq);
         let mut outside = Poly::constant(Rational::from((k, q)));
         let mut inside = rest.scale(Rational::from(f));
         for &(v, e) in m.factors() {
@@ -584,7 +707,11 @@ impl Context {
         let s = self.atom_sign(v);
         let used = self.take_consulted();
         self.note_consulted(outer.union(used));
-        self.atom_signs.borrow_mut().insert(v, (s, used));
+        // A sign found short of work may be weaker than the atom's; it must
+        // not stand in for the real one once more work is allowed.
+        if !self.work_exhausted() {
+            self.atom_signs.borrow_mut().insert(v, (s, used));
+        }
         s
     }
 
@@ -625,6 +752,12 @@ impl Context {
     fn sign_poly_depth(&self, p: &Poly, depth: u32) -> SignSet {
         if p.is_zero() {
             return SignSet::ZERO;
+        }
+        // Past the work limit nothing is known: "any sign" is always true.
+        // Matching the assumptions costs a normal form of `p` as well.
+        let looks = if self.assumptions.is_empty() { 1 } else { 3 };
+        if self.charge(looks * p.weight()).is_err() {
+            return SignSet::ALL;
         }
         let mut best = p.terms().fold(SignSet::ZERO, |acc, (m, c)| {
             acc.add(self.monomial_sign(m, c))

@@ -40,6 +40,16 @@ impl Interval {
         }
     }
 
+    /// What an operation on it costs, for the work limit: for `w` 64-bit
+    /// words, `16 + w + w²/4`, as for a big coefficient
+    /// ([`super::coeff::Coeff::words`]).
+    fn words(&self) -> u64 {
+        let bits =
+            |q: &Rational| u64::from(q.numer().significant_bits() + q.denom().significant_bits());
+        let w = (bits(&self.lo) + bits(&self.hi)) / 64;
+        16 + w + w * w / 4
+    }
+
     fn mul(&self, o: &Interval) -> Interval {
         let products = [
             Rational::from(&self.lo * &o.lo),
@@ -166,8 +176,9 @@ impl<'a> PointEvaluator<'a> {
         value
     }
 
-    /// An enclosure of `p` at the point (`None` if a symbol has no value or
-    /// an atom is undefined there).
+    /// An enclosure of `p` at the point (`None` if a symbol has no value,
+    /// an atom is undefined there, or the context's work limit is reached:
+    /// exact rationals grow with every product).
     pub fn poly(&mut self, p: &Poly) -> Option<Interval> {
         let mut sum = Interval::point(Rational::new());
         for (m, c) in p.terms() {
@@ -175,9 +186,12 @@ impl<'a> PointEvaluator<'a> {
             for &(v, e) in m.factors() {
                 let x = self.var(v)?;
                 for _ in 0..e {
+                    // Four products of rationals, and their comparisons.
+                    self.cx.charge(4 * (term.words() + x.words())).ok()?;
                     term = term.mul(&x);
                 }
             }
+            self.cx.charge(2 * (term.words() + sum.words())).ok()?;
             sum = sum.add(&term);
         }
         Some(sum)

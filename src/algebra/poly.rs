@@ -161,6 +161,10 @@ impl PartialOrd for Monomial {
     }
 }
 
+/// A bounded computation ran out of the work it was given.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct OutOfWork;
+
 /// A polynomial: monomials with nonzero rational coefficients.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, Default)]
 pub struct Poly {
@@ -205,6 +209,18 @@ impl Poly {
     /// Number of terms.
     pub fn len(&self) -> usize {
         self.terms.len()
+    }
+
+    /// What it costs to touch every term once: per term 4 (the map entry
+    /// and the monomial's allocation), one per variable of the monomial and
+    /// the coefficient's [`Coeff::words`]. A product of `a` and `b` costs
+    /// about `a.len()·b.weight() + b.len()·a.weight()`, which is what the
+    /// work limit of the algebra charges.
+    pub fn weight(&self) -> u64 {
+        self.terms
+            .iter()
+            .map(|(m, c)| 4 + c.words() + m.0.len() as u64)
+            .sum()
     }
 
     /// Whether there are no terms (the zero polynomial).
@@ -356,19 +372,35 @@ impl Poly {
 
     /// Exact quotient `self / d`, or `None` if `d` does not divide `self`.
     pub fn div_exact(&self, d: &Poly) -> Option<Poly> {
-        let (dm, dc) = d.leading()?;
+        let mut unlimited = u64::MAX;
+        self.div_exact_within(d, &mut unlimited).ok().flatten()
+    }
+
+    /// [`Poly::div_exact`] that spends at most `work` (in the units of
+    /// [`Poly::weight`]), taking off what it used; [`OutOfWork`] when that
+    /// was not enough to decide.
+    pub fn div_exact_within(&self, d: &Poly, work: &mut u64) -> Result<Option<Poly>, OutOfWork> {
+        let Some((dm, dc)) = d.leading() else {
+            return Ok(None);
+        };
+        let (d_len, d_weight) = (d.len() as u64, d.weight());
         let mut rest = self.clone();
         let mut quotient = Poly::zero();
         while let Some((rm, rc)) = rest.leading() {
-            let qm = rm.div(dm)?;
-            let qc = rc.div(dc)?;
+            let (Some(qm), Some(qc)) = (rm.div(dm), rc.div(dc)) else {
+                return Ok(None);
+            };
+            // Each round subtracts `qc·qm·d` from what is left: a product of
+            // `qc` and `qm` with every term of `d`.
+            let round = d_weight + d_len * (qc.words() + qm.0.len() as u64);
+            *work = work.checked_sub(round).ok_or(OutOfWork)?;
             // rest -= qc · qm · d, in place.
             for (n, b) in &d.terms {
                 rest.add_term(n.mul(&qm), qc.mul(b).neg());
             }
             quotient.add_term(qm, qc);
         }
-        Some(quotient)
+        Ok(Some(quotient))
     }
 
     /// The highest power of `x` that occurs.

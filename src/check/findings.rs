@@ -10,7 +10,7 @@
 //! the derivation gives no bound at all in that case, and the finding says so.
 
 use super::report::{Finding, FindingKind, StepReport, Verdict};
-use super::setup::{display_name, Kind, Setup};
+use super::setup::{display_name, Kind, Setup, WorkBudget};
 use super::step::{check_step, Outcome};
 use crate::algebra::context::{Consulted, RatFun};
 use crate::algebra::poly::Poly;
@@ -37,13 +37,17 @@ pub fn weakened_symbols(derivation: &Derivation) -> Vec<usize> {
 /// stated domain does not give, if any.
 ///
 /// `base` is the setup the steps were checked in: its lowered relations are
-/// reused where no weakened sign could have shaped them.
+/// reused where no weakened sign could have shaped them. The re-checks may
+/// do the exact-algebra work `budget` allows; a step whose re-check reaches
+/// the limit is listed as needing the condition, with that reason, since it
+/// could not be shown not to.
 pub fn unstated_condition(
     base: &Setup<'_>,
     derivation: &Derivation,
     decl: &SymbolDecl,
     steps: &[Outcome],
     consulted: &[Consulted],
+    budget: WorkBudget,
 ) -> Option<Finding> {
     {
         let stated = decl.stated.as_ref()?;
@@ -53,6 +57,7 @@ pub fn unstated_condition(
         }
         let mut setup = base.clone();
         setup.search_counterexamples = false;
+        setup.work = budget;
         let var = setup.vars[&decl.name.value];
         let weak = SignSet::of_class(stated.value.sign);
         setup.cx.set_symbol_sign(var, weak);
@@ -70,7 +75,14 @@ pub fn unstated_condition(
                 continue;
             }
             let weakened = check_step(&mut setup, s);
-            if weakened.verdict != Verdict::Certified {
+            if weakened.too_large {
+                needing.push(s.id.value.clone());
+                reasons.push(format!(
+                    "{}: the re-check with only the stated domain is too large to do exactly, \
+                     so the step may need it",
+                    s.id.value
+                ));
+            } else if weakened.verdict != Verdict::Certified {
                 needing.push(s.id.value.clone());
                 if let Some(r) = weakened.reason {
                     reasons.push(format!("{}: {}", s.id.value, r));
@@ -108,7 +120,16 @@ pub fn unstated_condition(
             message.push_str(&format!(" (without it: {})", reasons.join("; ")));
         }
         if weak.may_be_zero() && !assumed_set.may_be_zero() {
-            if let Some(text) = boundary_case(derivation, &needing[0], &decl.name.value, &name) {
+            // With the declared signs, and the work the search has left.
+            let mut at_zero = base.clone();
+            at_zero.cx.set_work_limit(setup.work.allowance());
+            if let Some(text) = boundary_case(
+                &mut at_zero,
+                derivation,
+                &needing[0],
+                &decl.name.value,
+                &name,
+            ) {
                 message.push_str(". ");
                 message.push_str(&text);
             }
@@ -161,6 +182,7 @@ fn mentions(derivation: &Derivation, step: &crate::syntax::ast::Step, name: &str
 /// What happens when `symbol` is zero: the premise of `step_id`, evaluated
 /// there, may hold for every value of the other symbols.
 fn boundary_case(
+    setup: &mut Setup<'_>,
     derivation: &Derivation,
     step_id: &str,
     symbol: &str,
@@ -172,7 +194,6 @@ fn boundary_case(
     };
     let first = &premises.first()?.value;
     let premise = derivation.steps.iter().find(|s| s.id.value == *first)?;
-    let mut setup = Setup::new(derivation);
     let var = setup.vars[symbol];
     let n = setup.normal(&premise.relation).ok()?;
     let zero = Poly::zero();
@@ -185,6 +206,9 @@ fn boundary_case(
         den,
     };
     let sign = setup.cx.sign(&at_zero);
+    if setup.cx.work_exhausted() {
+        return None;
+    }
     let always = sign.within(n.kind.true_signs());
     let never = sign.intersect(n.kind.true_signs()) == SignSet::EMPTY;
     (always || never)

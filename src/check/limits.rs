@@ -92,8 +92,32 @@ fn side_word(s: Side) -> &'static str {
     }
 }
 
-/// Check one declared limit.
+/// Check one declared limit, within the allowance `setup.work` gives it
+/// (and take what it used off that budget): a limit whose expansion reaches
+/// the work limit is not certified, "too large to expand exactly".
 pub fn check_limit(setup: &mut Setup<'_>, l: &LimitDecl, options: &Options) -> LimitReport {
+    let allowance = setup.work.allowance();
+    setup.cx.set_work_limit(allowance);
+    let mut report = check_limit_within(setup, l, options);
+    if setup.cx.work_exhausted() && !report.certified {
+        report.reason = Some(format!(
+            "too large to expand exactly: the series need more than {}",
+            if allowance == 0 {
+                "the work left for the limits (see \"Limits on input\" in derivation/README.md)"
+                    .to_string()
+            } else {
+                format!(
+                    "the work limit of {allowance} units for one limit (see \"Limits on \
+                     input\" in derivation/README.md)"
+                )
+            }
+        ));
+    }
+    setup.work.spend(setup.cx.work_used());
+    report
+}
+
+fn check_limit_within(setup: &mut Setup<'_>, l: &LimitDecl, options: &Options) -> LimitReport {
     let point = match l.point.value {
         LimitPoint::Zero => Point::Zero,
         LimitPoint::Infinity => Point::Infinity,

@@ -20,7 +20,7 @@ use crate::algebra::dimension::{dimension_of, is_zero_literal, same, Dimension, 
 use crate::syntax::ast::{Derivation, Justification, RuleKind, Step};
 use crate::syntax::span::Span;
 pub use report::*;
-use setup::{display_name, domain_words, Setup};
+use setup::{display_name, domain_words, Setup, WorkBudget, FINDINGS_WORK, LIMITS_WORK, STEP_WORK};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{mpsc, Mutex, OnceLock};
 
@@ -102,6 +102,14 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
     // The exact verdicts, and the symbols whose signs each one read.
     let outcomes_cell: OnceLock<(Vec<step::Outcome>, Vec<Consulted>)> = OnceLock::new();
     let next = AtomicUsize::new(0);
+    // The unstated-condition search shares one budget evenly, so that what
+    // each symbol may do depends on the derivation only.
+    let unstated_tasks = tasks
+        .iter()
+        .filter(|t| matches!(t, Task::Unstated(_)))
+        .count()
+        .max(1) as u64;
+    let unstated_budget = WorkBudget::new(STEP_WORK, FINDINGS_WORK / unstated_tasks);
     let run = |own: &mut Setup<'_>,
                (outcomes, consulted): &(Vec<step::Outcome>, Vec<Consulted>)| {
         let mut done = Vec::new();
@@ -117,6 +125,7 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
                         &derivation.symbols[k],
                         outcomes,
                         consulted,
+                        unstated_budget,
                     )),
                     Task::Numeric(k) => TaskResult::Numeric(numeric::cross_check(
                         derivation,
@@ -139,6 +148,7 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
                     let limits: Vec<LimitReport> = if h == 0 && options.limits {
                         let mut own = Setup::new(derivation);
                         own.search_counterexamples = options.counterexamples;
+                        own.work = WorkBudget::new(STEP_WORK, LIMITS_WORK);
                         derivation
                             .limits
                             .iter()

@@ -33,6 +33,61 @@ impl Kind {
     }
 }
 
+/// Work a step's exact check may do, its counterexample search included, in
+/// the units of the algebra's work limit (tens of ms; the note's largest
+/// step needs 14000); a step that needs more is unproved, "too large to
+/// check exactly". The limits are documented in derivation/README.md,
+/// "Limits on input".
+pub const STEP_WORK: u64 = crate::algebra::context::DEFAULT_WORK_LIMIT;
+
+/// Work all the exact step checks of one derivation may do together; once
+/// it is spent, the remaining steps are not checked (unproved, too large).
+pub const TOTAL_WORK: u64 = 10 * STEP_WORK;
+
+/// Work all the declared limits may do together, each at most
+/// [`STEP_WORK`].
+pub const LIMITS_WORK: u64 = 2 * STEP_WORK;
+
+/// Work the unstated-condition search may do, shared evenly among the
+/// symbols it examines, each step's re-check at most [`STEP_WORK`].
+pub const FINDINGS_WORK: u64 = 2 * STEP_WORK;
+
+/// The exact-algebra work a sequence of checks may still do: each check at
+/// most `per_step`, all together at most what is `left`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct WorkBudget {
+    /// The most one check may use.
+    pub per_step: u64,
+    /// What all checks from now on may use together.
+    pub left: u64,
+}
+
+impl WorkBudget {
+    /// A budget of `total` in all, `per_step` at most for each check.
+    pub fn new(per_step: u64, total: u64) -> Self {
+        WorkBudget {
+            per_step,
+            left: total,
+        }
+    }
+
+    /// What the next check may use.
+    pub fn allowance(&self) -> u64 {
+        self.per_step.min(self.left)
+    }
+
+    /// Take off what a check used (at most its allowance).
+    pub fn spend(&mut self, used: u64) {
+        self.left = self.left.saturating_sub(used.min(self.allowance()));
+    }
+}
+
+impl Default for WorkBudget {
+    fn default() -> Self {
+        WorkBudget::new(STEP_WORK, TOTAL_WORK)
+    }
+}
+
 /// A relation as `d ⋈ 0` with `d = lhs − rhs` (or `rhs − lhs` for `>`, `≥`).
 #[derive(Clone, Debug)]
 pub struct Normal {
@@ -79,6 +134,10 @@ pub struct Setup<'d> {
     /// The `assume` facts as normal forms, with their names, in the order
     /// the context holds them.
     pub assumed: Vec<(String, Normal)>,
+    /// The exact-algebra work the step checks made with this setup may
+    /// still do ([`crate::check::step::check_step`] takes each step's
+    /// allowance from it).
+    pub work: WorkBudget,
 }
 
 impl<'d> Setup<'d> {
@@ -112,6 +171,7 @@ impl<'d> Setup<'d> {
             search_counterexamples: true,
             normals: HashMap::new(),
             assumed: Vec::new(),
+            work: WorkBudget::default(),
         };
         for a in &derivation.assumptions {
             if let Ok(n) = setup.normal(&a.relation) {
@@ -161,6 +221,11 @@ impl<'d> Setup<'d> {
         let consulted = self.cx.take_consulted();
         self.cx.note_consulted(outer.union(consulted));
         let n = n?;
+        // A form lowered past the work limit may have signs left unknown
+        // that more work would find: it must not stand in for the real one.
+        if self.cx.work_exhausted() {
+            return Ok((n, conditions));
+        }
         self.normals.insert(
             r.span,
             CachedNormal {

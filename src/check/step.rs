@@ -42,6 +42,9 @@ pub struct Outcome {
     pub orientation: Option<i8>,
     /// For `take square roots`: whether the dropped side was certified.
     pub dropped_side_certified: Option<bool>,
+    /// Whether the step is unproved because its check reached the work
+    /// limit (its reason then says so), not because the algebra fails.
+    pub too_large: bool,
 }
 
 impl Outcome {
@@ -56,6 +59,7 @@ impl Outcome {
             notes: Vec::new(),
             orientation: None,
             dropped_side_certified: None,
+            too_large: false,
         }
     }
 
@@ -93,7 +97,9 @@ fn lower_failed(e: LowerError) -> Outcome {
     match e {
         LowerError::UnknownSymbol(s, _) => Outcome::unproved(format!("unknown symbol `{s}`")),
         LowerError::TooLarge(_) => {
-            Outcome::unproved("the expressions grow too large to expand exactly")
+            let mut o = Outcome::unproved("the expressions grow too large to expand exactly");
+            o.too_large = true;
+            o
         }
     }
 }
@@ -125,8 +131,46 @@ fn condition_reports(setup: &Setup<'_>, conditions: &[Condition]) -> Vec<Conditi
     out
 }
 
-/// Check one derived step exactly.
+/// The reason of a step whose check reached the work limit.
+pub fn too_large_reason(allowance: u64) -> String {
+    if allowance == 0 {
+        "too large to check exactly: the derivation's work limit was spent by the steps \
+         before this one (see \"Limits on input\" in derivation/README.md)"
+            .to_string()
+    } else {
+        format!(
+            "too large to check exactly: the exact algebra needs more than the work limit of \
+             {allowance} units for one step (see \"Limits on input\" in derivation/README.md); \
+             split the step or simplify its expressions"
+        )
+    }
+}
+
+/// Check one derived step exactly, within the allowance `setup.work` gives
+/// it (and take what it used off that budget).
+///
+/// A step whose check reaches the limit is unproved with
+/// [`too_large_reason`], whatever else failed on the way: past the limit
+/// every operation refuses and every sign is unknown, which can make a step
+/// fail but never certify it. A counterexample found is a proof and stands.
 pub fn check_step(setup: &mut Setup<'_>, step: &Step) -> Outcome {
+    if matches!(step.justification, Justification::Given { .. }) {
+        return Outcome::new(Verdict::Given);
+    }
+    let allowance = setup.work.allowance();
+    setup.cx.set_work_limit(allowance);
+    let mut outcome = check_step_within(setup, step);
+    let exhausted = setup.cx.work_exhausted();
+    setup.work.spend(setup.cx.work_used());
+    if exhausted && outcome.verdict == Verdict::Unproved {
+        outcome.reason = Some(too_large_reason(allowance));
+        outcome.too_large = true;
+        outcome.implication = None;
+    }
+    outcome
+}
+
+fn check_step_within(setup: &mut Setup<'_>, step: &Step) -> Outcome {
     let Justification::Derived { premises, rule } = &step.justification else {
         return Outcome::new(Verdict::Given);
     };

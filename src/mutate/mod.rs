@@ -20,7 +20,7 @@ pub mod report;
 pub mod sample;
 pub mod text;
 
-use crate::check::setup::Setup;
+use crate::check::setup::{Setup, STEP_WORK};
 use crate::check::{check, Options, Report};
 use crate::syntax::ast::Derivation;
 use classify::Aftermath;
@@ -220,6 +220,9 @@ impl Run<'_> {
             // a bug, and it must not pass for a caught or missed mutant.
             let (caught_at, aftermath) = judged.expect("a mutant check panicked");
             let original = &derivation.steps[m.step].relation;
+            // Each judgement gets the same allowance, so that it does not
+            // depend on what was judged before it.
+            self.setup.cx.set_work_limit(STEP_WORK);
             let equivalent = classify::equivalence(&mut self.setup, original, &m.relation);
             self.tallies
                 .add(derivation, &self.used, m, caught_at, equivalent, &aftermath);

@@ -42,8 +42,10 @@ mod resolve;
 use diagnostic::Diagnostic;
 use span::Span;
 
-/// Largest source text accepted, in bytes (1 MiB).
-pub const MAX_SOURCE_LEN: usize = 1 << 20;
+/// Largest source text accepted, in bytes (256 KiB): with the work limits
+/// of the checker ([`crate::check::setup::TOTAL_WORK`]) this bounds what a
+/// check of any file costs (about 1 s and 200 MB at most).
+pub const MAX_SOURCE_LEN: usize = 256 << 10;
 
 /// Parse a derivation file and resolve its names.
 ///

@@ -318,8 +318,9 @@ fn hints_for_words_in_expressions() {
 fn premises_may_refer_forward_and_long_chains_are_fine() {
     let forward = format!("{PRELUDE}step 1 a = b from 2 by rearrange\nstep 2 b = a given\n");
     assert_eq!(errors(&forward), Vec::<&str>::new());
-    // 20000 steps, each resting on the next; the last rests on the first.
-    let n = 20_000;
+    // 5000 steps (most of the largest file), each resting on the next; the
+    // last rests on the first.
+    let n = 5_000;
     let mut src = String::from(PRELUDE);
     for i in 0..n {
         src.push_str(&format!(
@@ -332,7 +333,7 @@ fn premises_may_refer_forward_and_long_chains_are_fine() {
     assert_eq!(e[0].code, "premise-cycle");
     assert_eq!(e[0].related.len(), 8);
     assert!(
-        e[0].message.ends_with("(20000 steps in all)"),
+        e[0].message.ends_with("(5000 steps in all)"),
         "{}",
         e[0].message
     );
