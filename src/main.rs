@@ -40,6 +40,10 @@ enum Command {
     /// Evaluate the time-step bound (1.9) for one parameter set or a CSV file.
     Eval(cli::eval::EvalArgs),
     /// Time every arithmetic and measure its error against MPFR.
+    #[command(
+        after_help = "Exit status: 0 measured, 1 an output error, 2 usage (an option \
+        outside its range)."
+    )]
     Bench(cli::bench::BenchArgs),
     /// Show the approach to eta -> 0 and eta -> inf at several precisions.
     Limits(cli::limits::LimitsArgs),

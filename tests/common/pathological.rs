@@ -90,6 +90,16 @@ pub fn cases() -> Vec<(&'static str, String)> {
             }),
         ),
         (
+            "a limit to error order 64 of nested roots: 2 steps",
+            format!(
+                "{}step s1 d = sqrt(a + b*sqrt(a + c*sqrt(a + b))) + sqrt(b + a*c)/(a + b + c) \
+                 given\nstep s2 d = d by identity\n\
+                 limit \"l\" rhs of s1 as a -> 0: sqrt(b*sqrt(c*sqrt(b))) + sqrt(b)/(b + c) \
+                 order 64 error 64\n",
+                prelude()
+            ),
+        ),
+        (
             "200 limits of order 64 of nested roots",
             format!(
                 "{}step s0 h = {} given\n{}",
