@@ -15,7 +15,7 @@
 
 use super::counterexample::{find_point, point_values};
 use super::report::{Finding, FindingKind, InputsReport, InputsStatus};
-use super::setup::{Normal, Setup};
+use super::setup::{Normal, Setup, STEP_WORK};
 use crate::algebra::lower::Condition;
 use crate::algebra::sign::SignSet;
 use crate::syntax::ast::{Justification, RelOp, Relation};
@@ -73,11 +73,21 @@ pub(super) fn check_inputs(setup: &mut Setup<'_>) -> (InputsReport, Option<Findi
         };
         return (report, None);
     }
+    // This check has a step's worth of exact work of its own, whatever the
+    // verdicts before it spent.
+    setup.cx.set_work_limit(STEP_WORK);
     let mut normals: Vec<Normal> = Vec::new();
     let mut given_names: Vec<String> = Vec::new();
     let mut conditions: Vec<Condition> = Vec::new();
     let mut symbols = Vec::new();
+    // A relation given twice constrains the point once.
+    let mut seen: Vec<String> = Vec::new();
     for input in &inputs {
+        let text = input.relation.to_string();
+        if seen.contains(&text) {
+            continue;
+        }
+        seen.push(text);
         input.relation.collect_symbols(&mut symbols);
         let Ok((normal, cs)) = setup.normal_cached(input.relation) else {
             return not_shown(
@@ -97,6 +107,14 @@ pub(super) fn check_inputs(setup: &mut Setup<'_>) -> (InputsReport, Option<Findi
         conditions.extend(cs);
     }
     let found = find_point(setup, &normals, &conditions, SEED, |_| true);
+    if found.point.is_none() && setup.cx.work_exhausted() {
+        return not_shown(
+            names,
+            "the search for a point where every input holds reached the work limit of exact \
+             arithmetic"
+                .into(),
+        );
+    }
     match found.point {
         Some(point) => {
             let witness = point_values(setup, &point, &symbols);
