@@ -7,12 +7,14 @@
 //! and the declared limits ([`limits`]). Nothing here knows the note: the
 //! same code certifies any derivation written in the format.
 
+pub mod claims;
 mod consistency;
 pub mod counterexample;
 pub mod findings;
 pub mod limits;
 pub mod numeric;
 pub mod report;
+mod rules;
 pub mod setup;
 pub mod step;
 

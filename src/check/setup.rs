@@ -20,6 +20,8 @@ pub enum Kind {
     Lt,
     /// `d ≤ 0`
     Le,
+    /// `d ≠ 0`
+    Ne,
 }
 
 impl Kind {
@@ -29,6 +31,7 @@ impl Kind {
             Kind::Eq => SignSet::ZERO,
             Kind::Lt => SignSet::NEG,
             Kind::Le => SignSet::NONPOS,
+            Kind::Ne => SignSet::NONZERO,
         }
     }
 }
@@ -252,6 +255,7 @@ pub fn normal_with(l: &mut Lowerer<'_>, r: &Relation) -> Result<Normal, LowerErr
         RelOp::Le => (lhs, rhs, Kind::Le),
         RelOp::Gt => (rhs, lhs, Kind::Lt),
         RelOp::Ge => (rhs, lhs, Kind::Le),
+        RelOp::Ne => (lhs, rhs, Kind::Ne),
     };
     let d = l
         .context()

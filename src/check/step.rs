@@ -11,7 +11,9 @@
 //! reversible when `m ≠ 0`. `take square roots` and `identity` have their own
 //! shapes, described where they are checked.
 
+use super::claims::Claims;
 use super::counterexample;
+use super::rules;
 use super::report::{Certificate, ConditionReport, Counterexample, Implication, SignFact, Verdict};
 use super::setup::{normal_with, Kind, Normal, Setup};
 use crate::algebra::context::RatFun;
@@ -42,10 +44,13 @@ pub struct Outcome {
     pub orientation: Option<i8>,
     /// For `take square roots`: whether the dropped side was certified.
     pub dropped_side_certified: Option<bool>,
+    /// For the rules of [`super::rules`]: what the numeric cross-check
+    /// tests instead of `d_S = k·m·d_P` (`None`: that identity).
+    pub claims: Option<Claims>,
 }
 
 impl Outcome {
-    fn new(verdict: Verdict) -> Self {
+    pub(super) fn new(verdict: Verdict) -> Self {
         Outcome {
             verdict,
             implication: None,
@@ -56,10 +61,11 @@ impl Outcome {
             notes: Vec::new(),
             orientation: None,
             dropped_side_certified: None,
+            claims: None,
         }
     }
 
-    fn unproved(reason: impl Into<String>) -> Self {
+    pub(super) fn unproved(reason: impl Into<String>) -> Self {
         let mut o = Outcome::new(Verdict::Unproved);
         o.reason = Some(reason.into());
         o
@@ -86,10 +92,15 @@ pub fn rule_words(rule: &Rule) -> String {
         RuleKind::Solve(v) => format!("solve for {}", v.value),
         RuleKind::TakeSquareRoots => "take square roots".into(),
         RuleKind::Identity => "identity".into(),
+        RuleKind::SplitAbs => "split abs".into(),
+        RuleKind::SquareBothSides => "square both sides".into(),
+        RuleKind::RaiseToPower(n) => format!("raise to power {}", n.value),
+        RuleKind::Transitivity => "transitivity".into(),
+        RuleKind::Weaken => "weaken".into(),
     }
 }
 
-fn lower_failed(e: LowerError) -> Outcome {
+pub(super) fn lower_failed(e: LowerError) -> Outcome {
     match e {
         LowerError::UnknownSymbol(s, _) => Outcome::unproved(format!("unknown symbol `{s}`")),
         LowerError::TooLarge(_) => {
@@ -98,7 +109,10 @@ fn lower_failed(e: LowerError) -> Outcome {
     }
 }
 
-fn condition_reports(setup: &Setup<'_>, conditions: &[Condition]) -> Vec<ConditionReport> {
+pub(super) fn condition_reports(
+    setup: &Setup<'_>,
+    conditions: &[Condition],
+) -> Vec<ConditionReport> {
     let mut out: Vec<ConditionReport> = Vec::new();
     for c in conditions {
         // A number that meets the requirement needs no certificate worth
@@ -137,9 +151,20 @@ pub fn check_step(setup: &mut Setup<'_>, step: &Step) -> Outcome {
     if premise_steps.len() != premises.len() {
         return Outcome::unproved("a premise is missing");
     }
+    if let Some(refused) = rules::unequal::refuse_unsupported(step, &premise_steps, rule) {
+        return refused;
+    }
     let mut outcome = match &rule.kind {
+        RuleKind::TakeSquareRoots if !rules::roots::is_classic(step) => {
+            rules::roots::check(setup, step, premise_steps[0])
+        }
         RuleKind::TakeSquareRoots => square_roots(setup, step, premise_steps[0]),
         RuleKind::Identity => identity(setup, step),
+        RuleKind::SplitAbs => rules::abs::split(setup, step, premise_steps[0]),
+        RuleKind::SquareBothSides => rules::power::check(setup, step, premise_steps[0], 2),
+        RuleKind::RaiseToPower(n) => rules::power::check(setup, step, premise_steps[0], n.value),
+        RuleKind::Transitivity => rules::chain::check(setup, step, &premise_steps),
+        RuleKind::Weaken => rules::weaken::check(setup, step, premise_steps[0]),
         _ => by_multiplier(setup, step, &premise_steps, rule),
     };
     if outcome.verdict == Verdict::Certified {
@@ -223,7 +248,38 @@ fn by_multiplier(setup: &mut Setup<'_>, step: &Step, premises: &[&Step], rule: &
             Err(e) => return lower_failed(e),
         },
     };
-    let mut outcome = decide(setup, &premise, &conclusion, &multiplier, &multiplier_text);
+    let mut outcome = if premise.kind == Kind::Ne || conclusion.kind == Kind::Ne {
+        let written = (!matches!(rule.kind, RuleKind::Substitute(_)))
+            .then(|| &premises[0].relation);
+        rules::unequal::decide(
+            setup,
+            &premise,
+            &conclusion,
+            &multiplier,
+            &multiplier_text,
+            step,
+            written,
+        )
+    } else {
+        decide(setup, &premise, &conclusion, &multiplier, &multiplier_text)
+    };
+    if outcome.verdict != Verdict::Certified
+        && matches!(rule.kind, RuleKind::Rearrange | RuleKind::CompleteSquare)
+    {
+        if let Some(cancelled) = rules::factor::cancel(setup, step, premises[0], &premise, &conclusion)
+        {
+            outcome = cancelled;
+        }
+    }
+    if let RuleKind::Substitute(names) = &rule.kind {
+        let names: Vec<String> = names.iter().map(|n| n.value.clone()).collect();
+        if outcome.verdict == Verdict::Certified
+            && rules::square_substitute::was_used(setup, premises, &names)
+        {
+            let k = outcome.orientation.unwrap_or(1);
+            outcome.claims = Some(rules::square_substitute::claims(step, premises, &names, k));
+        }
+    }
     outcome.conditions = condition_reports(setup, &conditions);
     if outcome.verdict != Verdict::Certified {
         let search_premises = premises_for_search(setup, premises);
@@ -272,6 +328,13 @@ fn premise_normal(
             }
             let n = setup.normal(&def.relation)?;
             if n.d.den.contains(var) || n.d.num.degree_in(var) != 1 {
+                // `X^2 = …` gives X when the sign of X is certified.
+                if let Some(value) =
+                    rules::square_substitute::value(setup, def, &n, var, &name.value, conditions)?
+                {
+                    found = Some(value);
+                    break;
+                }
                 continue;
             }
             let cs = n.d.num.coefficients_in(var);

@@ -159,7 +159,7 @@ fn mutate_relation(r: &Relation, op: Operator) -> Vec<(Relation, String)> {
     match op {
         Operator::ReverseInequality => {
             let reversed = match r.op.value {
-                RelOp::Eq => return Vec::new(),
+                RelOp::Eq | RelOp::Ne => return Vec::new(),
                 RelOp::Lt => RelOp::Gt,
                 RelOp::Gt => RelOp::Lt,
                 RelOp::Le => RelOp::Ge,

@@ -172,6 +172,7 @@ impl<'a> MathMl<'a> {
             RelOp::Le => "≤",
             RelOp::Gt => "&gt;",
             RelOp::Ge => "≥",
+            RelOp::Ne => "≠",
         };
         format!(
             "<math display=\"block\"><mrow>{}{}{}</mrow></math>",

@@ -130,6 +130,8 @@ pub enum RelOp {
     Gt,
     /// `>=`
     Ge,
+    /// `!=` (also written `≠`)
+    Ne,
 }
 
 /// `lhs OP rhs`
@@ -287,6 +289,16 @@ pub enum RuleKind {
     TakeSquareRoots,
     /// `identity`: the relation holds for all values (no premise).
     Identity,
+    /// `split abs`: from `abs(x) < y` (or `<=`) one side of `-y < x < y`.
+    SplitAbs,
+    /// `square both sides`: `raise to power 2`, written in words.
+    SquareBothSides,
+    /// `raise to power N`: both sides raised to the integer power `N`.
+    RaiseToPower(Spanned<i64>),
+    /// `transitivity`: `a ⋈ b` and `b ⋈ c` give `a ⋈ c`.
+    Transitivity,
+    /// `weaken`: a bound replaced by a weaker one, certified as ⇒.
+    Weaken,
 }
 
 /// The point a limit is taken at.

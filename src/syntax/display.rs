@@ -81,6 +81,7 @@ impl RelOp {
             RelOp::Le => "<=",
             RelOp::Gt => ">",
             RelOp::Ge => ">=",
+            RelOp::Ne => "!=",
         }
     }
 }

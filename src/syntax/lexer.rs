@@ -13,8 +13,13 @@
 //! NUMBER  ::= DIGITS [ "." DIGITS ] [ ("e"|"E") ["+"|"-"] DIGITS ]
 //! IDENT   ::= [A-Za-z_] [A-Za-z0-9_]*
 //! WORD    ::= part { "." part }    part ::= [A-Za-z0-9_]+   (e.g. 1.5.3)
-//! operator ::= + - * / ^ ( ) , : = < <= > >= ->
+//! operator ::= + - * / ^ ( ) , : = < <= > >= != ->
+//!              | "≤" | "≥" | "≠" | "·"             (the same as <= >= != *)
 //! ```
+//!
+//! A UTF-8 byte-order mark (U+FEFF) is skipped at the very start of the
+//! file, where editors put it; anywhere else it is an invisible character
+//! and refused.
 //!
 //! Step ids and decimal numbers overlap (`1.8` is both), so the lexer keeps
 //! the token's text reachable through its span and the parser decides by
@@ -72,6 +77,8 @@ pub(crate) enum TokenKind {
     Gt,
     /// `>=`
     Ge,
+    /// `!=` or `≠`
+    Ne,
     /// `->`
     Arrow,
     /// Something the lexer already reported as an error.
@@ -96,6 +103,9 @@ pub(crate) struct Token {
 /// returned alongside, each bad spot being an [`TokenKind::Invalid`] token.
 /// At most this many control characters are reported, one diagnostic each.
 const MAX_CONTROL_REPORTS: usize = 5;
+
+/// The byte-order mark, accepted as the first character of a file only.
+const BYTE_ORDER_MARK: char = '\u{feff}';
 
 /// A control character other than tab, line feed and carriage return.
 pub(crate) fn is_forbidden_control(c: char) -> bool {
@@ -154,6 +164,10 @@ impl Lexer<'_> {
 
     fn run(&mut self) {
         self.report_control_characters();
+        self.report_stray_byte_order_marks();
+        if self.src.starts_with(BYTE_ORDER_MARK) {
+            self.pos = BYTE_ORDER_MARK.len_utf8();
+        }
         while let Some(c) = self.peek() {
             let start = self.pos;
             match c {
@@ -162,6 +176,8 @@ impl Lexer<'_> {
                     self.line_has_token = false;
                 }
                 c if c.is_whitespace() => self.pos += c.len_utf8(),
+                // Already reported, wherever it is.
+                BYTE_ORDER_MARK => self.pos += c.len_utf8(),
                 '#' => {
                     let rest = &self.src[self.pos..];
                     self.pos += rest.find('\n').unwrap_or(rest.len());
@@ -175,6 +191,7 @@ impl Lexer<'_> {
                         ('<', Some('=')) => Some(TokenKind::Le),
                         ('>', Some('=')) => Some(TokenKind::Ge),
                         ('-', Some('>')) => Some(TokenKind::Arrow),
+                        ('!', Some('=')) => Some(TokenKind::Ne),
                         _ => None,
                     };
                     if let Some(kind) = kind {
@@ -195,6 +212,10 @@ impl Lexer<'_> {
                         '=' => TokenKind::Eq,
                         '<' => TokenKind::Lt,
                         '>' => TokenKind::Gt,
+                        '≤' => TokenKind::Le,
+                        '≥' => TokenKind::Ge,
+                        '≠' => TokenKind::Ne,
+                        '·' => TokenKind::Star,
                         _ => {
                             self.unknown_char(c, start);
                             TokenKind::Invalid
@@ -221,16 +242,15 @@ impl Lexer<'_> {
         )
         .with_label("not part of the derivation language");
         d = match c {
-            '≤' => d.with_hint("write `<=` for ≤"),
-            '≥' => d.with_hint("write `>=` for ≥"),
-            '·' | '×' => d.with_hint("write `*` for multiplication"),
+            '×' => d.with_hint("write `*` (or `·`) for multiplication"),
             '−' => d.with_hint("write the ASCII `-` for minus"),
             '√' => d.with_hint("write `sqrt(x)` for a square root"),
             '[' | ']' | '{' | '}' => d.with_hint("only round parentheses `(` `)` group expressions"),
             c if !c.is_ascii() => d.with_hint(
                 "names are ASCII; declare `symbol sigma \"…\" display \"σ\" …` to show a Greek letter",
             ),
-            _ => d.with_hint("operators are + - * / ^ ( ) , : = < <= > >= ->"),
+            '!' => d.with_hint("write `!=` (or `≠`) for \"not equal\""),
+            _ => d.with_hint("operators are + - * / ^ ( ) , : = < <= > >= != ->"),
         };
         self.report(d);
     }
@@ -255,6 +275,32 @@ impl Lexer<'_> {
                 .with_hint(
                     "a derivation is plain text: remove the character (tabs and line breaks \
                      are the only control characters allowed)",
+                ),
+            );
+        }
+    }
+
+    /// A byte-order mark after the first character is refused wherever it
+    /// is, strings and comments included: it is invisible, so the text
+    /// shown would not be the text read.
+    fn report_stray_byte_order_marks(&mut self) {
+        let stray: Vec<usize> = self
+            .src
+            .char_indices()
+            .filter(|&(at, c)| c == BYTE_ORDER_MARK && at > 0)
+            .map(|(at, _)| at)
+            .collect();
+        for at in stray.into_iter().take(MAX_CONTROL_REPORTS) {
+            self.report(
+                Diagnostic::error(
+                    "byte-order-mark",
+                    Span::new(at, at + BYTE_ORDER_MARK.len_utf8()),
+                    "byte-order mark (U+FEFF) inside the file",
+                )
+                .with_label("invisible character")
+                .with_hint(
+                    "a byte-order mark is allowed only as the file's first character; remove \
+                     this one",
                 ),
             );
         }

@@ -35,10 +35,13 @@
 //!                 | "add" expr | "subtract" expr
 //!                 | "rearrange" | "complete" "the" "square"
 //!                 | "solve" "for" IDENT | "take" "square" "roots"
-//!                 | "identity"
+//!                 | "identity" | "split" "abs" | "square" "both" "sides"
+//!                 | "raise" "to" "power" exponent | "transitivity" | "weaken"
 //! limit         ::= "limit" STRING ( "lhs" | "rhs" ) "of" STEP-ID
 //!                   "as" IDENT "->" ( "0" | "inf" ) ":" expr [ "order" INT ] [ "error" INT ]
-//! relation      ::= expr ( "=" | "<" | "<=" | ">" | ">=" ) expr
+//! relation      ::= expr ( "=" | "<" | "<=" | ">" | ">=" | "!=" ) expr
+//!                   (`≤`, `≥`, `≠` are the same as `<=`, `>=`, `!=`, and `·`
+//!                    is `*`)
 //! expr          ::= term { ( "+" | "-" ) term }
 //! term          ::= unary { ( "*" | "/" ) unary }
 //! unary         ::= "-" unary | power
@@ -93,7 +96,7 @@ const SIGN_WORDS: [&str; 6] = [
     "real",
 ];
 /// The rule names, for suggestions.
-pub(crate) const RULE_WORDS: [&str; 10] = [
+pub(crate) const RULE_WORDS: [&str; 15] = [
     "substitute",
     "multiply",
     "divide",
@@ -104,6 +107,11 @@ pub(crate) const RULE_WORDS: [&str; 10] = [
     "solve",
     "take",
     "identity",
+    "split",
+    "square",
+    "raise",
+    "transitivity",
+    "weaken",
 ];
 
 /// What the parser produced: the tree, the errors, and the names of the
@@ -699,7 +707,8 @@ impl<'a> Parser<'a> {
     fn rule(&mut self) -> PResult<Rule> {
         let token = self.peek().clone();
         let rule_hint = "rules are `substitute X`, `multiply by E`, `divide by E`, `add E`, `subtract E`, \
-                         `rearrange`, `complete the square`, `solve for X`, `take square roots`, `identity`";
+                         `rearrange`, `complete the square`, `solve for X`, `take square roots`, `identity`, \
+                         `split abs`, `square both sides`, `raise to power N`, `transitivity`, `weaken`";
         let TokenKind::Ident(word) = &token.kind else {
             return Err(self.expected("a rule after `by`", Some(rule_hint.into())));
         };
@@ -758,6 +767,31 @@ impl<'a> Parser<'a> {
                 self.keyword("roots", "`roots` after `take square`")?;
                 RuleKind::TakeSquareRoots
             }
+            "split" => {
+                self.advance();
+                self.keyword("abs", "`abs` after `split`")?;
+                RuleKind::SplitAbs
+            }
+            "square" => {
+                self.advance();
+                self.keyword("both", "`both sides` after `square`")?;
+                self.keyword("sides", "`sides` after `square both`")?;
+                RuleKind::SquareBothSides
+            }
+            "raise" => {
+                self.advance();
+                self.keyword("to", "`to power N` after `raise`")?;
+                self.keyword("power", "`power N` after `raise to`")?;
+                RuleKind::RaiseToPower(self.rule_exponent()?)
+            }
+            "transitivity" => {
+                self.advance();
+                RuleKind::Transitivity
+            }
+            "weaken" => {
+                self.advance();
+                RuleKind::Weaken
+            }
             other => {
                 let mut d = Diagnostic::error(
                     "unknown-rule",
@@ -776,6 +810,37 @@ impl<'a> Parser<'a> {
             kind,
             span: token.span.to(self.prev_span()),
         })
+    }
+
+    /// The exponent of `raise to power N`: a nonzero integer, bare or in
+    /// parentheses, within ±[`MAX_POWER`].
+    fn rule_exponent(&mut self) -> PResult<Spanned<i64>> {
+        let what = "an integer exponent after `raise to power`, such as `2` or `-1`";
+        let value = if let Some(open) = self.eat(&TokenKind::LParen) {
+            let value = self.signed_int(what)?;
+            let Some(close) = self.eat(&TokenKind::RParen) else {
+                return Err(self.expected(
+                    "`)` after the exponent",
+                    Some("a parenthesised exponent is a single integer, as in `(-1)`".into()),
+                ));
+            };
+            Spanned::new(value.value, open.span.to(close.span))
+        } else {
+            self.signed_int(what)?
+        };
+        if value.value == 0 {
+            self.error(
+                Diagnostic::error(
+                    "zero-power",
+                    value.span,
+                    "raising both sides to the power 0 makes them both 1",
+                )
+                .with_label("exponent 0")
+                .with_hint("use a nonzero exponent, such as `2` or `-1`"),
+            );
+            return Err(Recover);
+        }
+        Ok(value)
     }
 
     fn limit(&mut self, start: Span) -> PResult<()> {
@@ -1038,6 +1103,7 @@ impl<'a> Parser<'a> {
             TokenKind::Le => RelOp::Le,
             TokenKind::Gt => RelOp::Gt,
             TokenKind::Ge => RelOp::Ge,
+            TokenKind::Ne => RelOp::Ne,
             _ => return None,
         };
         Some(Spanned::new(op, self.advance().span))
@@ -1268,7 +1334,7 @@ impl<'a> Parser<'a> {
         use TokenKind::*;
         match &token.kind {
             Plus | Minus | Star | Slash | Caret | LParen | Comma | Colon | Eq | Lt | Le | Gt
-            | Ge | Arrow => true,
+            | Ge | Ne | Arrow => true,
             Ident(word) => matches!(word.as_str(), "by" | "add" | "subtract"),
             _ => false,
         }
@@ -1282,7 +1348,12 @@ impl<'a> Parser<'a> {
             TokenKind::Star | TokenKind::Slash | TokenKind::Caret => Some(format!(
                 "two operators in a row: an operand is missing before this `{text}`"
             )),
-            TokenKind::Eq | TokenKind::Lt | TokenKind::Le | TokenKind::Gt | TokenKind::Ge => {
+            TokenKind::Eq
+            | TokenKind::Lt
+            | TokenKind::Le
+            | TokenKind::Gt
+            | TokenKind::Ge
+            | TokenKind::Ne => {
                 Some(format!(
                     "a relation compares exactly two expressions: an operand is missing \
                      before this `{text}`, or it is one relation too many"

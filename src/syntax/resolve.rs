@@ -133,7 +133,12 @@ fn collect_uses(derivation: &Derivation) -> Vec<(&str, Span)> {
                 RuleKind::Rearrange
                 | RuleKind::CompleteSquare
                 | RuleKind::TakeSquareRoots
-                | RuleKind::Identity => {}
+                | RuleKind::Identity
+                | RuleKind::SplitAbs
+                | RuleKind::SquareBothSides
+                | RuleKind::RaiseToPower(_)
+                | RuleKind::Transitivity
+                | RuleKind::Weaken => {}
             }
         }
     }
@@ -351,7 +356,8 @@ fn check_steps(derivation: &Derivation, broken: &HashSet<String>, errors: &mut V
     }
 }
 
-/// `substitute` needs at least 2 premises, `identity` none, the others one.
+/// `substitute` needs at least 2 premises, `transitivity` 2, `identity` none,
+/// the others one.
 fn check_arity(
     step: &Step,
     premises: &[super::span::Spanned<String>],
@@ -369,6 +375,11 @@ fn check_arity(
         RuleKind::CompleteSquare => ("complete the square", n == 1, "exactly one premise"),
         RuleKind::Solve(_) => ("solve for", n == 1, "exactly one premise"),
         RuleKind::TakeSquareRoots => ("take square roots", n == 1, "exactly one premise"),
+        RuleKind::SplitAbs => ("split abs", n == 1, "exactly one premise, `abs(x) < y`"),
+        RuleKind::SquareBothSides => ("square both sides", n == 1, "exactly one premise"),
+        RuleKind::RaiseToPower(_) => ("raise to power", n == 1, "exactly one premise"),
+        RuleKind::Transitivity => ("transitivity", n == 2, "exactly two premises, `a ⋈ b` and `b ⋈ c`"),
+        RuleKind::Weaken => ("weaken", n == 1, "exactly one premise, the bound to weaken"),
     };
     if ok {
         return None;
@@ -382,6 +393,9 @@ fn check_arity(
         (RuleKind::Identity, _) => "drop the `from …` part: write `by identity`".to_string(),
         (_, 0) => format!("name the premise: `from ID by {name} …`"),
         (RuleKind::Substitute(_), _) => "write `from TARGET, EQUATION by substitute X`".to_string(),
+        (RuleKind::Transitivity, _) => {
+            "write `from A, B by transitivity` with A: `a < b` and B: `b < c`".to_string()
+        }
         _ => "split the step in two, one premise each".to_string(),
     };
     Some(

@@ -9,6 +9,7 @@
 //! identity fails numerically, or a rejected identity that holds at every
 //! point, is a disagreement, reported as an internal error.
 
+mod claims;
 mod program;
 
 use super::report::{NumericReport, Verdict};
@@ -116,6 +117,7 @@ fn satisfies(machine: &mut Machine, r: &Compiled, env: &[Float], d: &mut Float) 
         RelOp::Eq => d.is_zero(),
         RelOp::Lt | RelOp::Gt => d.is_sign_negative() && !d.is_zero(),
         RelOp::Le | RelOp::Ge => d.is_sign_negative() || d.is_zero(),
+        RelOp::Ne => !d.is_zero(),
     }
 }
 
@@ -394,6 +396,9 @@ pub fn cross_check(
         .map(|(i, d)| (d.name.value.as_str(), i))
         .collect();
     let slot = |name: &str| slots.get(name).copied();
+    if let Some(claims) = &outcome.claims {
+        return claims::cross_check(derivation, step, &premises, outcome, claims, options, &slot);
+    }
     let compiled = CompiledStep::new(step, &premises, rule, &slot)?;
     let assumed: Vec<Compiled> = derivation
         .assumptions
