@@ -7,4 +7,5 @@ pub mod lower;
 pub mod poly;
 pub mod series;
 pub mod sign;
+pub mod squares;
 pub mod text;

@@ -795,6 +795,9 @@ fn identity(setup: &mut Setup<'_>, step: &Step) -> Outcome {
         } else {
             sign
         };
+        if n.kind == Kind::Ne {
+            o.claims = Some(rules::identity::claims(step, &n));
+        }
         o.certificate = Some(Certificate {
             identity: "lhs − rhs has a certified sign".into(),
             multiplier: SignFact {
@@ -805,7 +808,15 @@ fn identity(setup: &mut Setup<'_>, step: &Step) -> Outcome {
         });
         o
     } else {
-        let mut o = Outcome::unproved("lhs − rhs does not reduce to 0");
+        let mut o = if n.kind == Kind::Eq {
+            Outcome::unproved("lhs − rhs does not reduce to 0")
+        } else {
+            rules::identity::inequality(setup, step, &n)
+        };
+        if o.verdict == Verdict::Certified {
+            o.conditions = condition_reports(setup, &conditions);
+            return o;
+        }
         o.counterexample = counterexample::search(setup, &[], &n, step);
         if o.counterexample.is_some() {
             o.verdict = Verdict::Refuted;

@@ -42,8 +42,13 @@ pub fn read_source(file: &Option<PathBuf>) -> Result<(String, String), CliError>
                 source,
             })?;
             let name = path.display().to_string();
+            // A byte-order mark is not part of the text: dropped here, the
+            // columns of line 1 count from the first real character.
             String::from_utf8(bytes)
-                .map(|text| (name.clone(), text))
+                .map(|text| match text.strip_prefix('\u{feff}') {
+                    Some(rest) => (name.clone(), rest.to_string()),
+                    None => (name.clone(), text),
+                })
                 .map_err(|e| not_utf8(&name, e.as_bytes(), e.utf8_error().valid_up_to()))
         }
     }

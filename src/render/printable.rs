@@ -4,12 +4,15 @@
 
 use std::borrow::Cow;
 
-/// A control character other than tab, line feed and carriage return.
+/// A control character other than tab, line feed and carriage return, or
+/// a byte-order mark (invisible: a diagnostic pointing at one would
+/// underline nothing).
 fn is_unprintable(c: char) -> bool {
-    c.is_control() && !matches!(c, '\t' | '\n' | '\r')
+    (c.is_control() && !matches!(c, '\t' | '\n' | '\r')) || c == '\u{feff}'
 }
 
-/// `text` with every control character but tab and line breaks replaced by
+/// `text` with every control character but tab and line breaks (and every
+/// byte-order mark) replaced by
 /// `?`, one per byte, so that byte offsets into the text (the spans of
 /// diagnostics) still point at the same places.
 pub fn printable(text: &str) -> Cow<'_, str> {

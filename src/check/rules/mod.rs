@@ -16,6 +16,7 @@
 pub mod abs;
 pub mod chain;
 pub mod factor;
+pub mod identity;
 pub mod power;
 pub mod roots;
 pub mod square_substitute;
