@@ -350,6 +350,28 @@ impl Context {
         self.mul(a, &self.inv(b)?)
     }
 
+    /// `a / b` with a common polynomial factor of the numerators cancelled
+    /// when one numerator divides the other (`normalize` alone cancels only
+    /// monomials, constants, and a denominator dividing its numerator); the
+    /// caller has certified `b ≠ 0`.
+    pub fn div_cancelling(&self, a: &RatFun, b: &RatFun) -> Result<RatFun, TooLarge> {
+        if let Some(n) = a.num.div_exact(&b.num) {
+            return self.normalize(RatFun {
+                num: self.mul_reduced(&n, &b.den)?,
+                den: a.den.clone(),
+            });
+        }
+        if !a.num.is_zero() {
+            if let Some(n) = b.num.div_exact(&a.num) {
+                return self.normalize(RatFun {
+                    num: b.den.clone(),
+                    den: self.mul_reduced(&n, &a.den)?,
+                });
+            }
+        }
+        self.div(a, b)
+    }
+
     /// `a^n` for any integer `n` (`a ≠ 0` certified by the caller if `n < 0`).
     pub fn pow(&self, a: &RatFun, n: i64) -> Result<RatFun, TooLarge> {
         // Nested powers multiply degrees ((x^64)^64 has degree 4096): refuse
@@ -680,10 +702,35 @@ impl Context {
 
     fn assumed_sign(&self, p: &Poly) -> Option<SignSet> {
         let (q, flip) = normal_form(p)?;
-        self.assumptions
-            .iter()
-            .find(|(a, _)| *a == q)
-            .map(|(_, s)| if flip { s.neg() } else { *s })
+        if let Some((_, s)) = self.assumptions.iter().find(|(a, _)| *a == q) {
+            return Some(if flip { s.neg() } else { *s });
+        }
+        // p = c·a + d for an assumed a and constants c, d: `π > 3` gives
+        // π − 2 > 0 and 6 − 2π < 0.
+        let (p_terms, p_constant) = split_constant(p);
+        let (lead, lead_c) = p_terms.leading()?;
+        let mut best: Option<SignSet> = None;
+        for (a, s) in &self.assumptions {
+            let (a_terms, a_constant) = split_constant(a);
+            let Some((a_lead, a_lead_c)) = a_terms.leading() else {
+                continue;
+            };
+            if a_lead != lead {
+                continue;
+            }
+            let Some(c) = lead_c.div(a_lead_c) else {
+                continue;
+            };
+            if a_terms.scale(c.clone()) != p_terms {
+                continue;
+            }
+            let d = p_constant.sub(&c.mul(&a_constant));
+            let sign = SignSet::of_ordering(c.cmp0())
+                .mul(*s)
+                .add(SignSet::of_ordering(d.cmp0()));
+            best = Some(best.map_or(sign, |b| b.intersect(sign)));
+        }
+        best
     }
 
     /// `a + b·√R`: the sign follows from the signs of `a` and `b`, or, when
@@ -743,6 +790,20 @@ fn is_decided(s: SignSet) -> bool {
         s,
         SignSet::POS | SignSet::NEG | SignSet::ZERO | SignSet::EMPTY
     )
+}
+
+/// `p` without its constant term, and that term.
+fn split_constant(p: &Poly) -> (Poly, Coeff) {
+    let mut rest = Poly::zero();
+    let mut constant = Coeff::ZERO;
+    for (m, c) in p.terms() {
+        if m.is_one() {
+            constant = c.clone();
+        } else {
+            rest.add_term(m.clone(), c.clone());
+        }
+    }
+    (rest, constant)
 }
 
 /// `p` scaled to coprime integer coefficients with a positive leading

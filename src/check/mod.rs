@@ -23,6 +23,7 @@ use crate::algebra::dimension::{dimension_of, is_zero_literal, same, Dimension, 
 use crate::syntax::ast::{Derivation, Expr, Justification, RuleKind, Step};
 use crate::syntax::span::Span;
 pub use report::*;
+pub use rules::weaken::implies;
 use setup::{display_name, domain_words, Setup};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{mpsc, Mutex, OnceLock};

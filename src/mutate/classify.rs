@@ -8,14 +8,17 @@
 //! positive multiple of the old (any nonzero multiple for an equation), the
 //! multiple certified by exact sign reasoning under the declared domains. A
 //! survivor in a given step that no step uses as a premise is
-//! *unconstrained*; anything else is a miss.
+//! *unconstrained*. A survivor is *implied* when it is no wrong step,
+//! decided as `weaken` decides: a derived step made weaker (it still
+//! follows), a given step made stronger (what follows from it still does).
+//! Anything else is a miss.
 
 use super::report::{Catch, SurvivorClass};
 use crate::algebra::sign::SignSet;
 use crate::check::counterexample::rational_text;
 use crate::check::setup::{Kind, Setup};
-use crate::check::{Report, Verdict};
-use crate::syntax::ast::{Derivation, Justification, Relation};
+use crate::check::{implies, Report, Verdict};
+use crate::syntax::ast::{Derivation, Justification, Relation, Step};
 use std::collections::HashSet;
 
 /// Every step where `mutated` flags something `baseline` did not.
@@ -72,7 +75,7 @@ pub fn equivalence(
     }
     // The multiple new/old: a constant, or a function whose sign the
     // assumptions certify.
-    let ratio = cx.normalize(cx.div(&new.d, &old.d).ok()?).ok()?;
+    let ratio = cx.normalize(cx.div_cancelling(&new.d, &old.d).ok()?).ok()?;
     let needed = if old.kind == Kind::Eq {
         SignSet::NONZERO
     } else {
@@ -104,6 +107,20 @@ pub fn equivalence(
     None
 }
 
+/// Why a surviving mutant is no wrong step, if that is certified: a derived
+/// step's changed relation follows from the original (it says less, and
+/// still follows from the premises), or a given step's changed relation
+/// implies the original (a stronger input, from which every derived step
+/// still follows). Decided as the `weaken` rule decides ([`implies`]).
+pub fn implied(setup: &mut Setup<'_>, original: &Step, mutated: &Relation) -> Option<String> {
+    match original.justification {
+        Justification::Given { .. } => implies(setup, mutated, &original.relation)
+            .map(|why| format!("a stronger given: {why}, so what is derived from it still follows")),
+        Justification::Derived { .. } => implies(setup, &original.relation, mutated)
+            .map(|why| format!("a weaker consequence: {why}, a true step")),
+    }
+}
+
 /// The ids of the steps some step names as a premise.
 pub fn used_steps(derivation: &Derivation) -> HashSet<String> {
     derivation
@@ -119,10 +136,14 @@ pub fn survivor_class(
     used: &HashSet<String>,
     step: usize,
     equivalent: Option<String>,
+    implied: Option<String>,
     mutated: &Report,
 ) -> (SurvivorClass, String) {
     if let Some(why) = equivalent {
         return (SurvivorClass::Equivalent, why);
+    }
+    if let Some(why) = implied {
+        return (SurvivorClass::Implied, why);
     }
     let s = &derivation.steps[step];
     let id = &s.id.value;

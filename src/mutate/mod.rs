@@ -135,12 +135,19 @@ pub fn mutate(derivation: &Derivation, options: &MutateOptions) -> MutationRepor
             });
             continue;
         }
-        let (class, why) = classify::survivor_class(derivation, &used, m.step, equivalent, &report);
+        let implied = if equivalent.is_none() {
+            classify::implied(&mut setup, original, &m.relation)
+        } else {
+            None
+        };
+        let (class, why) =
+            classify::survivor_class(derivation, &used, m.step, equivalent, implied, &report);
         for t in tallies {
             t.mutants += 1;
             match class {
                 SurvivorClass::Equivalent => t.equivalent += 1,
                 SurvivorClass::Unconstrained => t.unconstrained += 1,
+                SurvivorClass::Implied => t.implied += 1,
                 SurvivorClass::Missed => t.missed += 1,
             }
         }
@@ -156,13 +163,14 @@ pub fn mutate(derivation: &Derivation, options: &MutateOptions) -> MutationRepor
     }
 
     let count = |c: SurvivorClass| survivors.iter().filter(|s| s.class == c).count();
-    let (equivalent, unconstrained, missed) = (
+    let (equivalent, unconstrained, implied, missed) = (
         count(SurvivorClass::Equivalent),
         count(SurvivorClass::Unconstrained),
+        count(SurvivorClass::Implied),
         count(SurvivorClass::Missed),
     );
     let caught = caught_details.len();
-    let catchable = mutants.len() - equivalent - unconstrained;
+    let catchable = mutants.len() - equivalent - unconstrained - implied;
     MutationReport {
         title: derivation.title.as_ref().map(|t| t.value.clone()),
         baseline_certified: baseline.all_certified(),
@@ -171,6 +179,7 @@ pub fn mutate(derivation: &Derivation, options: &MutateOptions) -> MutationRepor
         caught,
         equivalent,
         unconstrained,
+        implied,
         missed,
         score: if catchable == 0 {
             1.0

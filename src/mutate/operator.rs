@@ -9,7 +9,7 @@
 //! order, then operators in [`Operator::ALL`] order, then places in
 //! pre-order (left-hand side first).
 
-use crate::syntax::ast::{Derivation, Expr, ExprKind, RelOp, Relation};
+use crate::syntax::ast::{Derivation, Expr, ExprKind, Func, RelOp, Relation};
 use crate::syntax::span::Spanned;
 use rug::Rational;
 use serde::Serialize;
@@ -34,11 +34,17 @@ pub enum Operator {
     SwapSymbols,
     /// One occurrence of a symbol `x` replaced by `x + 1`.
     PlusOne,
+    /// `< ↔ ≤`, `> ↔ ≥`: the relation made strict or non-strict (what
+    /// `transitivity`, `weaken`, the powers and `split abs` must get right).
+    Strictness,
+    /// `abs(x) → x`: an absolute value dropped (what `split abs` and
+    /// `take square roots` must notice).
+    DropAbs,
 }
 
 impl Operator {
     /// Every operator, in the order mutants are generated.
-    pub const ALL: [Operator; 8] = [
+    pub const ALL: [Operator; 10] = [
         Operator::FlipSign,
         Operator::Exponent,
         Operator::DropFactor,
@@ -47,6 +53,8 @@ impl Operator {
         Operator::Constant,
         Operator::SwapSymbols,
         Operator::PlusOne,
+        Operator::Strictness,
+        Operator::DropAbs,
     ];
 
     /// The operator's name in reports.
@@ -60,6 +68,8 @@ impl Operator {
             Operator::Constant => "constant",
             Operator::SwapSymbols => "swap-symbols",
             Operator::PlusOne => "plus-one",
+            Operator::Strictness => "strictness",
+            Operator::DropAbs => "drop-abs",
         }
     }
 }
@@ -168,6 +178,19 @@ fn mutate_relation(r: &Relation, op: Operator) -> Vec<(Relation, String)> {
             let mut m = r.clone();
             m.op = Spanned::new(reversed, r.op.span);
             let change = format!("`{}` → `{}`", r.op.value.ascii(), reversed.ascii());
+            vec![(m, change)]
+        }
+        Operator::Strictness => {
+            let changed = match r.op.value {
+                RelOp::Eq | RelOp::Ne => return Vec::new(),
+                RelOp::Lt => RelOp::Le,
+                RelOp::Le => RelOp::Lt,
+                RelOp::Gt => RelOp::Ge,
+                RelOp::Ge => RelOp::Gt,
+            };
+            let mut m = r.clone();
+            m.op = Spanned::new(changed, r.op.span);
+            let change = format!("`{}` → `{}`", r.op.value.ascii(), changed.ascii());
             vec![(m, change)]
         }
         Operator::SwapSymbols => {
@@ -316,6 +339,7 @@ fn local(e: &Expr, op: Operator) -> Vec<Expr> {
             vec![node(ExprKind::Div(boxed(b), boxed(a)))]
         }
         (Operator::Constant, ExprKind::Number(q)) => vec![node(ExprKind::Number(next_constant(q)))],
+        (Operator::DropAbs, ExprKind::Call(f, a)) if f.value == Func::Abs => vec![(**a).clone()],
         (Operator::PlusOne, ExprKind::Symbol(_)) => vec![node(ExprKind::Add(
             Box::new(e.clone()),
             Box::new(node(ExprKind::Number(Rational::from(1)))),

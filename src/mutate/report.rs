@@ -24,6 +24,11 @@ pub enum SurvivorClass {
     /// The mutated step is given and no step uses it: only its dimensions
     /// could contradict it, and they still agree.
     Unconstrained,
+    /// The mutated relation is no wrong step (decided exactly, as `weaken`
+    /// certifies): a derived step made weaker, which still follows from its
+    /// premises, or a given step made stronger, from which everything
+    /// derived still follows.
+    Implied,
     /// A real miss: a different statement the checker accepted.
     Missed,
 }
@@ -34,6 +39,7 @@ impl SurvivorClass {
         match self {
             SurvivorClass::Equivalent => "equivalent",
             SurvivorClass::Unconstrained => "unconstrained",
+            SurvivorClass::Implied => "implied",
             SurvivorClass::Missed => "missed",
         }
     }
@@ -105,6 +111,8 @@ pub struct Tally {
     pub equivalent: usize,
     /// Survivors in unconstrained given steps.
     pub unconstrained: usize,
+    /// Survivors that are weaker consequences (or stronger givens).
+    pub implied: usize,
     /// Real misses.
     pub missed: usize,
 }
@@ -138,9 +146,13 @@ pub struct MutationReport {
     pub equivalent: usize,
     /// Survivors in given steps nothing uses.
     pub unconstrained: usize,
+    /// Survivors that say less than a derived step or more than a given
+    /// one: no wrong step.
+    pub implied: usize,
     /// Real misses.
     pub missed: usize,
-    /// `caught / (mutants − equivalent − unconstrained)`, in [0, 1]; 1 when
+    /// `caught / (mutants − equivalent − unconstrained − implied)`, in
+    /// [0, 1]; 1 when
     /// nothing could have been caught.
     pub score: f64,
     /// Counts per operator, in operator order.

@@ -12,13 +12,14 @@ pub fn render(report: &MutationReport) -> String {
     }
     let _ = writeln!(
         out,
-        "{} mutants ({} generated), {} caught, {} equivalent, {} unconstrained, {} missed: \
-         score {:.1}% (pass at {:.0}%)",
+        "{} mutants ({} generated), {} caught, {} equivalent, {} unconstrained, {} implied, \
+         {} missed: score {:.1}% (pass at {:.0}%)",
         report.mutants,
         report.generated,
         report.caught,
         report.equivalent,
         report.unconstrained,
+        report.implied,
         report.missed,
         report.score * 100.0,
         PASS_SCORE * 100.0
@@ -45,6 +46,7 @@ pub fn render(report: &MutationReport) -> String {
     for class in [
         SurvivorClass::Missed,
         SurvivorClass::Unconstrained,
+        SurvivorClass::Implied,
         SurvivorClass::Equivalent,
     ] {
         let list: Vec<_> = report
@@ -115,14 +117,14 @@ fn table(out: &mut String, heading: &str, rows: &[(&Tally, Option<usize>)]) {
     let here = rows.iter().any(|(_, h)| h.is_some());
     let _ = writeln!(
         out,
-        "{heading:<width$}  mutants  caught  equivalent  unconstrained  missed{}",
+        "{heading:<width$}  mutants  caught  equivalent  unconstrained  implied  missed{}",
         if here { "  caught here" } else { "" }
     );
     for (r, h) in rows {
         let _ = write!(
             out,
-            "{:<width$}  {:>7}  {:>6}  {:>10}  {:>13}  {:>6}",
-            r.name, r.mutants, r.caught, r.equivalent, r.unconstrained, r.missed
+            "{:<width$}  {:>7}  {:>6}  {:>10}  {:>13}  {:>7}  {:>6}",
+            r.name, r.mutants, r.caught, r.equivalent, r.unconstrained, r.implied, r.missed
         );
         match h {
             Some(h) => {

@@ -27,6 +27,14 @@ fn abs_argument(e: &Expr) -> Option<&Expr> {
     }
 }
 
+/// `−y` as text, parenthesised unless `y` is a number or a symbol.
+fn negated(y: &Expr) -> String {
+    match y.kind {
+        ExprKind::Number(_) | ExprKind::Symbol(_) => format!("-{y}"),
+        _ => format!("-({y})"),
+    }
+}
+
 /// Check a `split abs` step.
 pub fn split(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outcome {
     let p = sides(&premise_step.relation);
@@ -104,9 +112,10 @@ pub fn split(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outcome
         });
     let Some((side, _, m, sign)) = found else {
         let reason = format!(
-            "the step is neither side of −y < x < y with x = {x} and y = {y}: the upper side \
-             reads `{x} {op} {y}`, the lower side `-({y}) {op} {x}` (each up to a positive \
+            "the step is neither side of −y {op} x {op} y with x = {x} and y = {y}: the upper \
+             side reads `{x} {op} {y}`, the lower side `{} {op} {x}` (each up to a positive \
              factor)",
+            negated(y),
             op = kind_symbol(p.kind)
         );
         return refuse(setup, &conditions, reason);
@@ -117,7 +126,7 @@ pub fn split(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outcome
             if side == "upper" {
                 format!("{x} <= {y}")
             } else {
-                format!("-({y}) <= {x}")
+                format!("{} <= {x}", negated(y))
             }
         );
         return refuse(setup, &conditions, reason);
@@ -129,7 +138,7 @@ pub fn split(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outcome
         )
     } else {
         (
-            format!("−({y}) {} {x}", kind_symbol(p.kind)),
+            format!("{} {} {x}", negated(y), kind_symbol(p.kind)),
             claims::sub(&claims::neg(y), x),
         )
     };

@@ -110,24 +110,7 @@ pub fn quotient(setup: &Setup<'_>, d: &RatFun, base: &RatFun) -> Option<(RatFun,
         return None;
     }
     let cx = &setup.cx;
-    // d/base = d.num·base.den / (d.den·base.num): cancel a common
-    // polynomial factor of the numerators exactly when one divides the
-    // other (normalisation alone cancels only monomials and constants).
-    let q = if let Some(n) = d.num.div_exact(&base.num) {
-        cx.normalize(RatFun {
-            num: cx.mul_reduced(&n, &base.den).ok()?,
-            den: d.den.clone(),
-        })
-        .ok()?
-    } else if let Some(n) = base.num.div_exact(&d.num) {
-        cx.normalize(RatFun {
-            num: base.den.clone(),
-            den: cx.mul_reduced(&n, &d.den).ok()?,
-        })
-        .ok()?
-    } else {
-        cx.div(d, base).ok()?
-    };
+    let q = cx.div_cancelling(d, base).ok()?;
     let back = cx.mul(&q, base).ok()?;
     if !cx.equal(&back, d).ok()? {
         return None;

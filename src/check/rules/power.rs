@@ -202,11 +202,16 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise_step: &Step, n: i64) ->
     o.implication = Some(implication);
     o.orientation = Some(1);
     o.conditions = condition_reports(setup, &conditions);
+    // The whole multiplier r·q of d_S = r·q·d_P, with the sign found on
+    // the premise's values.
+    let q = difference_quotient(&setup.cx, &a, &b, n);
+    let whole = q.and_then(|q| setup.cx.mul(&r, &q).ok()).unwrap_or(r.clone());
     o.certificate = Some(certificate(
         setup,
         format!(
             "(step) = r · ({shape} as lhs − rhs), and a^{n} − b^{n} = q · (a − b) with q {} \
-             where the premise holds (a = {lo} is {sa}, b = {hi} is {sb}){}",
+             where the premise holds (a = {lo} is {sa}, b = {hi} is {sb}); the multiplier of \
+             the premise is r·q{}",
             sign_q.relation(),
             if reversed {
                 "; the relation is reversed"
@@ -216,8 +221,8 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise_step: &Step, n: i64) ->
             lo = p.lo,
             hi = p.hi,
         ),
-        &r,
-        sign_r,
+        &whole,
+        if p.kind == Kind::Eq { sign_r.mul(sign_q) } else { mu },
     ));
     if implication == Implication::Implies {
         o.notes.push(format!(

@@ -10,7 +10,8 @@
 //! `x < F` with `c = 1/2`). The step claims less than the premise: ⇒.
 
 use super::{
-    certificate, failed_to_lower, kind_symbol, normal, not_certified, text,
+    certificate, failed_to_lower, kind_follows, kind_symbol, normal, not_certified, quotient,
+    text,
 };
 use crate::algebra::context::RatFun;
 use crate::algebra::lower::LowerError;
@@ -19,7 +20,7 @@ use crate::check::claims::{self, Claim, Claims};
 use crate::check::report::{ConditionReport, Implication, Verdict};
 use crate::check::setup::{Kind, Normal, Setup};
 use crate::check::step::{condition_reports, Outcome};
-use crate::syntax::ast::Step;
+use crate::syntax::ast::{Relation, Step};
 use rug::Rational;
 
 /// Most shared terms tried for the constant `c`.
@@ -106,14 +107,15 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outcome
     } else {
         format!("{c}·")
     };
+    let looser = setup.cx.neg(slack);
     let reason = format!(
-        "the step is not a certified weakening of ({}): (step) − {scale}(premise), both as \
-         lhs − rhs, is the slack {} and it is {sign} under the assumptions; `weaken` needs it \
-         certified {} (the new bound must be looser by an amount certified {})",
+        "the step is not a certified weakening of ({}): it loosens the bound by {} \
+         ({scale}premise − step, both as lhs − rhs), which is {} under the assumptions; \
+         `weaken` needs it certified {}",
         premise_step.id.value,
-        text(setup, slack),
-        needed.relation(),
-        if needed == SignSet::NEG { "> 0" } else { "≥ 0" }
+        text(setup, &looser),
+        sign.neg().relation(),
+        needed.neg().relation(),
     );
     not_certified(
         setup,
@@ -176,4 +178,47 @@ fn certified(
         signs: sign,
     }]));
     o
+}
+
+/// Why `to` follows from `from` under the declared domains, when that is
+/// certified the way `weaken` certifies a step: the same relation up to a
+/// positive factor (`<` weakened to `≤` allowed), or one looser by a slack
+/// of certified sign. `None` proves nothing.
+pub fn implies(setup: &mut Setup<'_>, from: &Relation, to: &Relation) -> Option<String> {
+    let a = setup.normal(from).ok()?;
+    let b = setup.normal(to).ok()?;
+    if matches!(b.kind, Kind::Eq | Kind::Ne) || a.kind == Kind::Ne {
+        return None;
+    }
+    if let Some((_, sign)) = quotient(setup, &b.d, &a.d) {
+        if sign == SignSet::POS && kind_follows(a.kind, b.kind) {
+            return Some(format!(
+                "`{to}` says less than `{from}`: the same relation, {} made {}",
+                kind_symbol(a.kind),
+                kind_symbol(b.kind)
+            ));
+        }
+    }
+    let needed = if b.kind == Kind::Lt && a.kind != Kind::Lt {
+        SignSet::NEG
+    } else {
+        SignSet::NONPOS
+    };
+    for c in scales(setup, &b, &a) {
+        let cf = RatFun::constant(c);
+        let slack = setup
+            .cx
+            .mul(&cf, &a.d)
+            .and_then(|ca| setup.cx.sub(&b.d, &ca))
+            .ok()?;
+        let sign = setup.cx.sign(&slack);
+        if sign.within(needed) && sign != SignSet::EMPTY {
+            return Some(format!(
+                "`{to}` follows from `{from}`: it is looser by {} ({} under the assumptions)",
+                text(setup, &setup.cx.neg(&slack)),
+                sign.neg().relation()
+            ));
+        }
+    }
+    None
 }
