@@ -30,27 +30,36 @@ fn nonnegative(setup: &Setup<'_>, target: &Poly) -> Option<(SignSet, SumOfSquare
         };
         return Some((sign, s, Poly::zero()));
     }
-    let mut definite = Poly::zero();
-    let mut rest = Poly::zero();
-    for (m, c) in target.terms() {
-        let term = Poly::monomial(m.clone(), c.clone());
-        if !m.is_one() && setup.cx.sign_poly(&term).within(SignSet::NONNEG) {
-            definite.add_assign(&term);
-        } else {
-            rest.add_assign(&term);
+    // Take out the terms of certified sign the squares cannot use (not
+    // squares themselves) first, then every term of certified sign.
+    for keep_squares in [true, false] {
+        let mut definite = Poly::zero();
+        let mut rest = Poly::zero();
+        for (m, c) in target.terms() {
+            let term = Poly::monomial(m.clone(), c.clone());
+            let square = m.factors().iter().all(|(_, e)| e % 2 == 0);
+            let certified = setup.cx.sign_poly(&term).within(SignSet::NONNEG);
+            if !m.is_one() && certified && !(keep_squares && square) {
+                definite.add_assign(&term);
+            } else {
+                rest.add_assign(&term);
+            }
         }
+        if definite.is_zero() || rest.is_zero() {
+            continue;
+        }
+        let Some(s) = sum_of_squares(&rest) else {
+            continue;
+        };
+        let squares = if s.strict {
+            SignSet::POS
+        } else {
+            SignSet::NONNEG
+        };
+        let sign = setup.cx.sign_poly(&definite).add(squares);
+        return Some((sign, s, definite));
     }
-    if definite.is_zero() || rest.is_zero() {
-        return None;
-    }
-    let s = sum_of_squares(&rest)?;
-    let squares = if s.strict {
-        SignSet::POS
-    } else {
-        SignSet::NONNEG
-    };
-    let sign = setup.cx.sign_poly(&definite).add(squares);
-    Some((sign, s, definite))
+    None
 }
 
 fn squares_text(setup: &Setup<'_>, s: &SumOfSquares) -> String {

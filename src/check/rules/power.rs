@@ -57,6 +57,17 @@ fn difference_quotient(cx: &Context, x: &RatFun, y: &RatFun, n: i64) -> Option<R
 /// with `a`, `b` of the signs given; and whether `q` has one strict sign
 /// whatever the premise.
 fn quotient_sign(a: SignSet, b: SignSet, strict: bool, n: i64) -> (SignSet, bool) {
+    // x^n for odd n > 0 is increasing on all reals: (a^n − b^n)/(a − b) is
+    // > 0 for a ≠ b and n·a^(n−1) ≥ 0 at a = b. (The sign rules alone see
+    // a² + ab + b² only as of unknown sign.)
+    if n > 0 && n % 2 == 1 {
+        let sign = if n == 1 || strict {
+            SignSet::POS
+        } else {
+            SignSet::NONNEG
+        };
+        return (sign, n == 1);
+    }
     let mut cx = Context::new();
     let av = RatFun::poly(Poly::var(cx.add_symbol("a", a)));
     let bv = RatFun::poly(Poly::var(cx.add_symbol("b", b)));
@@ -192,7 +203,10 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise_step: &Step, n: i64) ->
             reason,
         );
     }
-    let implication = if reversible && (p.kind != Kind::Eq || sign_r.within(SignSet::NONZERO)) {
+    // The way back needs the same relation (`a < b` gives `a² ≤ b²`, which
+    // does not give `a < b` back) and a multiplier that cannot vanish.
+    let same_kind = p.kind == conclusion.kind;
+    let implication = if reversible && same_kind && sign_r.within(SignSet::NONZERO) {
         Implication::Equivalent
     } else {
         Implication::Implies
@@ -225,11 +239,21 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise_step: &Step, n: i64) ->
         if p.kind == Kind::Eq { sign_r.mul(sign_q) } else { mu },
     ));
     if implication == Implication::Implies {
-        o.notes.push(format!(
-            "raises both sides of ({}) to the power {n}, which cannot be undone here: x^{n} \
-             is not one-to-one on the values the sides may take ({} {sa}, {} {sb})",
-            premise_step.id.value, p.lo, p.hi
-        ));
+        o.notes.push(if same_kind {
+            format!(
+                "raises both sides of ({}) to the power {n}, which cannot be undone here: \
+                 x^{n} is not one-to-one on the values the sides may take ({} {sa}, {} {sb})",
+                premise_step.id.value, p.lo, p.hi
+            )
+        } else {
+            format!(
+                "raises both sides of ({}) to the power {n} and states the result with {} \
+                 where {} holds: it says less than the premise",
+                premise_step.id.value,
+                kind_symbol(conclusion.kind),
+                kind_symbol(p.kind)
+            )
+        });
     }
     o.claims = Some(Claims::certified(vec![Claim::RatioSign {
         num: claims::difference(&step.relation),

@@ -121,7 +121,9 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outcome
                 o.conditions = condition_reports(setup, &conditions);
                 return o;
             }
-            Err(reason) => last_reason = reason,
+            // The first reading is the one the author meant most likely.
+            Err(reason) if last_reason.is_empty() => last_reason = reason,
+            Err(_) => {}
         }
     }
     not_certified(
