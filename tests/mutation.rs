@@ -37,7 +37,7 @@ fn the_note_passes_its_mutation_self_test() {
     );
     assert!(report.passed());
     assert_eq!(
-        report.caught + report.equivalent + report.unconstrained + report.missed,
+        report.caught + report.equivalent + report.unconstrained + report.implied + report.missed,
         report.mutants
     );
     assert_eq!(report.survivors.len(), report.mutants - report.caught);
@@ -101,6 +101,7 @@ fn operators_change_one_place() {
         (Operator::SwapSymbols, "a*c/b^2 - a < 1/2 + c"),
         (Operator::PlusOne, "a*b/(c + 1)^2 - a < 1/2 + b"),
         (Operator::PlusOne, "a*b/c^2 - (a + 1) < 1/2 + b"),
+        (Operator::Strictness, "a*b/c^2 - a <= 1/2 + b"),
     ];
     for (op, text) in cases {
         assert!(has(op, text), "{op:?} should give `{text}`");
@@ -218,7 +219,11 @@ fn cli_json_has_the_documented_fields() {
     let count = |k: &str| v[k].as_u64().unwrap_or_else(|| panic!("`{k}` is a count"));
     assert_eq!(count("mutants"), 120);
     assert_eq!(
-        count("caught") + count("equivalent") + count("unconstrained") + count("missed"),
+        count("caught")
+            + count("equivalent")
+            + count("unconstrained")
+            + count("implied")
+            + count("missed"),
         120
     );
     assert!(v["score"].as_f64().expect("score") >= PASS_SCORE);
@@ -245,4 +250,102 @@ fn cli_exit_codes() {
     assert!(text.contains("Survivors: missed"), "{text}");
     let missing = dtcheck(&["mutate", "tests/fixtures/mutate/no-such-file.deriv"]);
     assert_eq!(missing.status.code(), Some(2));
+}
+
+/// The examples that certify (not the wrong twins), each with the score it
+/// must reach; run with `cargo test --test mutation -- --nocapture` to see
+/// the scores.
+#[test]
+fn every_certified_example_passes_its_mutation_self_test() {
+    let dir = format!("{}/derivation/examples", env!("CARGO_MANIFEST_DIR"));
+    let mut stems: Vec<String> = std::fs::read_dir(&dir)
+        .expect("the examples")
+        .filter_map(|e| e.ok()?.file_name().to_str()?.strip_suffix(".deriv").map(str::to_string))
+        .filter(|s| !s.contains("wrong"))
+        .collect();
+    stems.sort();
+    assert!(stems.len() >= 6, "{stems:?}");
+    for stem in stems {
+        let text = std::fs::read_to_string(format!("{dir}/{stem}.deriv")).expect("readable");
+        let report = mutate(&parse(&text), &MutateOptions::default());
+        println!(
+            "{stem}: {}/{} caught, {} equivalent, {} unconstrained, {} implied, {} missed: \
+             score {:.1}%",
+            report.caught,
+            report.mutants,
+            report.equivalent,
+            report.unconstrained,
+            report.implied,
+            report.missed,
+            report.score * 100.0
+        );
+        assert!(report.baseline_certified, "{stem}");
+        assert!(report.mutants >= 50, "{stem}: only {} mutants", report.mutants);
+        assert!(
+            report.passed(),
+            "{stem}: score {:.3}; missed: {:#?}",
+            report.score,
+            report
+                .survivors
+                .iter()
+                .filter(|s| s.class == SurvivorClass::Missed)
+                .collect::<Vec<_>>()
+        );
+    }
+}
+
+#[test]
+fn the_new_operators_change_strictness_and_drop_an_absolute_value() {
+    let d = parse(
+        "symbol x \"x\" sign real dim 1\n\
+         symbol y \"y\" sign positive dim 1\n\
+         step 1 abs(x) < y given\n\
+         step 2 x >= -y from 1 by split abs\n",
+    );
+    let mutants: Vec<(Operator, String)> = generate(&d)
+        .iter()
+        .map(|m| (m.operator, m.relation.to_string()))
+        .collect();
+    for (op, text) in [
+        (Operator::Strictness, "abs(x) <= y"),
+        (Operator::Strictness, "x > -y"),
+        (Operator::DropAbs, "x < y"),
+    ] {
+        assert!(mutants.contains(&(op, text.to_string())), "{op:?} `{text}`: {mutants:?}");
+    }
+    // The split is caught when made strict from a non-strict premise, and
+    // where the absolute value is dropped from the premise.
+    let report = mutate(&d, &MutateOptions::default());
+    let caught = |change: &str| {
+        report
+            .caught_details
+            .iter()
+            .any(|c| c.mutated == change)
+    };
+    assert!(caught("abs(x) <= y") || report.survivors.iter().any(|s| s.mutated == "abs(x) <= y" && s.class != SurvivorClass::Missed));
+    assert!(caught("x < y"), "dropping abs from the premise breaks the split");
+}
+
+#[test]
+fn a_weaker_consequence_or_a_stronger_given_is_implied_not_missed() {
+    let d = parse(
+        "symbol x \"x\" sign real dim 1\n\
+         symbol y \"y\" sign positive dim 1\n\
+         step 1 x < y given\n\
+         step 2 x < 2*y from 1 by weaken\n",
+    );
+    let report = mutate(&d, &MutateOptions::default());
+    let class = |mutated: &str| {
+        report
+            .survivors
+            .iter()
+            .find(|s| s.mutated == mutated)
+            .map(|s| s.class)
+    };
+    // 2 made non-strict says less, and still follows: no wrong step.
+    assert_eq!(class("x <= 2*y"), Some(SurvivorClass::Implied));
+    // A looser bound (2 → 3) still follows from 1 by weaken.
+    assert_eq!(class("x < 3*y"), Some(SurvivorClass::Implied));
+    assert_eq!(report.missed, 0, "{:#?}", report.survivors);
+    assert!(report.passed());
 }

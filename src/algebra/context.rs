@@ -94,6 +94,10 @@ pub struct Context {
     /// (cleared whenever a symbol's sign or an assumption changes), with the
     /// symbols consulted to find them.
     atom_signs: std::cell::RefCell<HashMap<Var, (SignSet, Consulted)>>,
+    /// Signs of polynomials with atoms, by the depth they were decided at:
+    /// the search below recurses into the same parts again and again
+    /// (cleared with `atom_signs`).
+    poly_signs: std::cell::RefCell<HashMap<(Poly, u32), (SignSet, Consulted)>>,
     /// The symbols whose signs were read since [`Context::take_consulted`].
     consulted: std::cell::Cell<Consulted>,
 }
@@ -144,6 +148,7 @@ impl Context {
     pub fn set_symbol_sign(&mut self, v: Var, sign: SignSet) {
         self.symbol_signs.insert(v, sign);
         self.atom_signs.borrow_mut().clear();
+        self.poly_signs.borrow_mut().clear();
     }
 
     /// The signs a symbol may take.
@@ -178,6 +183,7 @@ impl Context {
     /// Returns whether it was kept (a zero polynomial says nothing).
     pub fn add_assumption(&mut self, p: &Poly, sign: SignSet) -> bool {
         self.atom_signs.borrow_mut().clear();
+        self.poly_signs.borrow_mut().clear();
         if let Some((q, flip)) = normal_form(p) {
             self.assumptions
                 .push((q, if flip { sign.neg() } else { sign }));
@@ -200,6 +206,7 @@ impl Context {
             without.assumptions.remove(i);
         }
         without.atom_signs.borrow_mut().clear();
+        without.poly_signs.borrow_mut().clear();
         without.sign(r)
     }
 
@@ -648,6 +655,25 @@ impl Context {
         if p.is_zero() {
             return SignSet::ZERO;
         }
+        // Only polynomials with roots or absolute values are worth keeping:
+        // the rules recurse on them, and every other one is decided fast.
+        if !self.has_atom(p) {
+            return self.sign_poly_search(p, depth);
+        }
+        let key = (p.clone(), depth);
+        if let Some(&(s, used)) = self.poly_signs.borrow().get(&key) {
+            self.note_consulted(used);
+            return s;
+        }
+        let outer = self.take_consulted();
+        let s = self.sign_poly_search(p, depth);
+        let used = self.take_consulted();
+        self.note_consulted(outer.union(used));
+        self.poly_signs.borrow_mut().insert(key, (s, used));
+        s
+    }
+
+    fn sign_poly_search(&self, p: &Poly, depth: u32) -> SignSet {
         let mut best = p.terms().fold(SignSet::ZERO, |acc, (m, c)| {
             acc.add(self.monomial_sign(m, c))
         });

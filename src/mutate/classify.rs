@@ -14,12 +14,15 @@
 //! Anything else is a miss.
 
 use super::report::{Catch, SurvivorClass};
+use crate::algebra::context::RatFun;
+use crate::algebra::interval::{Interval, PointEvaluator};
 use crate::algebra::sign::SignSet;
 use crate::check::counterexample::rational_text;
 use crate::check::setup::{Kind, Setup};
 use crate::check::{implies, Report, Verdict};
-use crate::syntax::ast::{Derivation, Justification, Relation, Step};
-use std::collections::HashSet;
+use crate::syntax::ast::{Derivation, Justification, Relation, SignClass, Step};
+use rug::{Integer, Rational};
+use std::collections::{HashMap, HashSet};
 
 /// Every step where `mutated` flags something `baseline` did not.
 pub fn catches(baseline: &Report, mutated: &Report) -> Vec<Catch> {
@@ -95,6 +98,10 @@ pub fn equivalence(
             )
         });
     }
+    if sign_varies(setup, &ratio) {
+        return None;
+    }
+    let cx = &setup.cx;
     let sign = cx.sign(&ratio);
     if sign != SignSet::EMPTY && sign.within(needed) {
         let because = setup.because(&ratio);
@@ -118,6 +125,62 @@ pub fn implied(setup: &mut Setup<'_>, original: &Step, mutated: &Relation) -> Op
             .map(|why| format!("a stronger given: {why}, so what is derived from it still follows")),
         Justification::Derived { .. } => implies(setup, &original.relation, mutated)
             .map(|why| format!("a weaker consequence: {why}, a true step")),
+    }
+}
+
+/// Whether `r` takes different signs (zero counting as one) at a few fixed
+/// points of the declared domains that meet the `assume` facts: then no
+/// sign certificate exists, and the structural search, which can be slow on
+/// large quotients with roots, is skipped. Decided with exact intervals.
+fn sign_varies(setup: &Setup<'_>, r: &RatFun) -> bool {
+    const MAGNITUDES: [(i64, i64); 4] = [(1, 3), (2, 1), (7, 5), (5, 1)];
+    let mut symbols: Vec<_> = setup.decls.iter().collect();
+    symbols.sort_by_key(|(v, _)| **v);
+    let mut seen: Option<i8> = None;
+    for k in 0..MAGNITUDES.len() {
+        let mut point = HashMap::new();
+        for (i, (&v, decl)) in symbols.iter().enumerate() {
+            let value = if decl.constant.is_some() {
+                pi_enclosure()
+            } else {
+                let (p, q) = MAGNITUDES[(k + i) % MAGNITUDES.len()];
+                let magnitude = Rational::from((p, q));
+                let negative = match decl.domain.value.sign {
+                    SignClass::Negative | SignClass::Nonpositive => true,
+                    SignClass::Nonzero | SignClass::Real => (k + i) % 2 == 1,
+                    _ => false,
+                };
+                Interval::point(if negative { -magnitude } else { magnitude })
+            };
+            point.insert(v, value);
+        }
+        let mut ev = PointEvaluator::new(&setup.cx, &point);
+        let admissible = setup.assumed.iter().all(|(_, n)| {
+            ev.ratfun(&n.d)
+                .and_then(|x| x.sign())
+                .is_some_and(|s| SignSet::of_ordering(s.cmp(&0)).within(n.kind.true_signs()))
+        });
+        if !admissible {
+            continue;
+        }
+        let Some(sign) = ev.ratfun(r).and_then(|x| x.sign()) else {
+            continue;
+        };
+        if seen.is_some_and(|s| s != sign) {
+            return true;
+        }
+        seen = Some(sign);
+    }
+    false
+}
+
+/// An enclosure of π, 20 decimals wide.
+fn pi_enclosure() -> Interval {
+    let scale = Integer::from(Integer::u_pow_u(10, 20));
+    let lo: Integer = Integer::from(314_159_265_358_979_323u64) * 1000u32 + 846u32;
+    Interval {
+        lo: Rational::from((lo.clone(), scale.clone())),
+        hi: Rational::from((lo + 1, scale)),
     }
 }
 
