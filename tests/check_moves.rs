@@ -77,19 +77,49 @@ fn split_abs_gives_either_side_of_a_bounded_absolute_value() {
     table(
         REALS,
         &[
-            ("step p1 abs(x) < y given\nstep s x < y from p1 by split abs", Certified(Implies)),
-            ("step p1 abs(x) < y given\nstep s -y < x from p1 by split abs", Certified(Implies)),
+            (
+                "step p1 abs(x) < y given\nstep s x < y from p1 by split abs",
+                Certified(Implies),
+            ),
+            (
+                "step p1 abs(x) < y given\nstep s -y < x from p1 by split abs",
+                Certified(Implies),
+            ),
             // Any rearrangement of a side, up to a positive factor.
-            ("step p1 abs(x) < y given\nstep s x + y > 0 from p1 by split abs", Certified(Implies)),
-            ("step p1 abs(x) <= y given\nstep s 2*x <= 2*y from p1 by split abs", Certified(Implies)),
-            ("step p1 y >= abs(x - 1) given\nstep s x - 1 <= y from p1 by split abs", Certified(Implies)),
+            (
+                "step p1 abs(x) < y given\nstep s x + y > 0 from p1 by split abs",
+                Certified(Implies),
+            ),
+            (
+                "step p1 abs(x) <= y given\nstep s 2*x <= 2*y from p1 by split abs",
+                Certified(Implies),
+            ),
+            (
+                "step p1 y >= abs(x - 1) given\nstep s x - 1 <= y from p1 by split abs",
+                Certified(Implies),
+            ),
             // A non-strict bound gives only non-strict sides.
-            ("step p1 abs(x) <= y given\nstep s x < y from p1 by split abs", NotCertified("non-strict")),
-            ("step p1 abs(x) < y given\nstep s y < x from p1 by split abs", Refuted("neither side")),
+            (
+                "step p1 abs(x) <= y given\nstep s x < y from p1 by split abs",
+                NotCertified("non-strict"),
+            ),
+            (
+                "step p1 abs(x) < y given\nstep s y < x from p1 by split abs",
+                Refuted("neither side"),
+            ),
             // |x| > y and |x| = y are two cases each.
-            ("step p1 abs(x) > y given\nstep s x > y from p1 by split abs", NotCertified("two cases")),
-            ("step p1 abs(x) = y given\nstep s x <= y from p1 by split abs", NotCertified("two cases")),
-            ("step p1 x < y given\nstep s x < y from p1 by split abs", NotCertified("abs(x) < y")),
+            (
+                "step p1 abs(x) > y given\nstep s x > y from p1 by split abs",
+                NotCertified("two cases"),
+            ),
+            (
+                "step p1 abs(x) = y given\nstep s x <= y from p1 by split abs",
+                NotCertified("two cases"),
+            ),
+            (
+                "step p1 x < y given\nstep s x < y from p1 by split abs",
+                NotCertified("abs(x) < y"),
+            ),
         ],
     );
 }
@@ -99,27 +129,75 @@ fn raising_both_sides_to_a_power_needs_certified_signs() {
     table(
         REALS,
         &[
-            ("step p1 a < p given\nstep s a^2 < p^2 from p1 by square both sides", Certified(Iff)),
-            ("step p1 a < p given\nstep s a^2 <= p^2 from p1 by square both sides", Certified(Implies)),
-            ("step p1 a <= p given\nstep s p^2 >= a^2 from p1 by raise to power 2", Certified(Iff)),
+            (
+                "step p1 a < p given\nstep s a^2 < p^2 from p1 by square both sides",
+                Certified(Iff),
+            ),
+            (
+                "step p1 a < p given\nstep s a^2 <= p^2 from p1 by square both sides",
+                Certified(Implies),
+            ),
+            (
+                "step p1 a <= p given\nstep s p^2 >= a^2 from p1 by raise to power 2",
+                Certified(Iff),
+            ),
             // The smaller side ≥ 0 is enough; the way back is lost.
-            ("step p1 1 < x given\nstep s 1 < x^2 from p1 by square both sides", Certified(Implies)),
+            (
+                "step p1 1 < x given\nstep s 1 < x^2 from p1 by square both sides",
+                Certified(Implies),
+            ),
             // Both sides ≤ 0: squaring reverses the relation.
-            ("step p1 x < n given\nstep s x^2 > n^2 from p1 by square both sides", Certified(Implies)),
-            ("step p1 x < n given\nstep s x^2 < n^2 from p1 by square both sides", Refuted("reverses")),
-            ("step p1 x < p given\nstep s x^2 < p^2 from p1 by square both sides", Refuted("cannot certify")),
+            (
+                "step p1 x < n given\nstep s x^2 > n^2 from p1 by square both sides",
+                Certified(Implies),
+            ),
+            (
+                "step p1 x < n given\nstep s x^2 < n^2 from p1 by square both sides",
+                Refuted("reverses"),
+            ),
+            (
+                "step p1 x < p given\nstep s x^2 < p^2 from p1 by square both sides",
+                Refuted("cannot certify"),
+            ),
             // Odd powers are monotone everywhere.
-            ("step p1 x < y given\nstep s x^3 < y^3 from p1 by raise to power 3", Certified(Iff)),
+            (
+                "step p1 x < y given\nstep s x^3 < y^3 from p1 by raise to power 3",
+                Certified(Iff),
+            ),
             // Reciprocals of one sign reverse the relation.
-            ("step p1 q < p given\nstep s 1/p < 1/q from p1 by raise to power -1", Certified(Iff)),
-            ("step p1 n < x given\nstep s 1/n > 1/x from p1 by raise to power (-1)", NotCertified("cannot certify how x^-1")),
-            ("step p1 q < p given\nstep s 1/q < 1/p from p1 by raise to power -1", Refuted("reverses")),
-            ("step p1 n < q given\nstep s 1/n < 1/q from p1 by raise to power -1", Certified(Iff)),
+            (
+                "step p1 q < p given\nstep s 1/p < 1/q from p1 by raise to power -1",
+                Certified(Iff),
+            ),
+            (
+                "step p1 n < x given\nstep s 1/n > 1/x from p1 by raise to power (-1)",
+                NotCertified("cannot certify how x^-1"),
+            ),
+            (
+                "step p1 q < p given\nstep s 1/q < 1/p from p1 by raise to power -1",
+                Refuted("reverses"),
+            ),
+            (
+                "step p1 n < q given\nstep s 1/n < 1/q from p1 by raise to power -1",
+                Certified(Iff),
+            ),
             // Equations: always a consequence, reversible when one-to-one.
-            ("step p1 x = p given\nstep s x^2 = p^2 from p1 by square both sides", Certified(Implies)),
-            ("step p1 q = p given\nstep s q^2 = p^2 from p1 by square both sides", Certified(Iff)),
-            ("step p1 x < p given\nstep s x^2 = p^2 from p1 by square both sides", NotCertified("equation")),
-            ("step p1 a < p given\nstep s a^2 < p^3 from p1 by square both sides", NotCertified("raised to the power 2")),
+            (
+                "step p1 x = p given\nstep s x^2 = p^2 from p1 by square both sides",
+                Certified(Implies),
+            ),
+            (
+                "step p1 q = p given\nstep s q^2 = p^2 from p1 by square both sides",
+                Certified(Iff),
+            ),
+            (
+                "step p1 x < p given\nstep s x^2 = p^2 from p1 by square both sides",
+                NotCertified("equation"),
+            ),
+            (
+                "step p1 a < p given\nstep s a^2 < p^3 from p1 by square both sides",
+                NotCertified("raised to the power 2"),
+            ),
         ],
     );
     assert!(
@@ -133,17 +211,50 @@ fn square_roots_are_taken_against_any_certified_nonnegative_bound() {
     table(
         REALS,
         &[
-            ("step p1 x^2 <= 1 given\nstep s abs(x) <= 1 from p1 by take square roots", Certified(Iff)),
-            ("step p1 x^2 < 4*p^2 given\nstep s abs(x) < 2*p from p1 by take square roots", Certified(Iff)),
-            ("step p1 x^2 <= p given\nstep s abs(x) <= sqrt(p) from p1 by take square roots", Certified(Iff)),
-            ("step p1 x^2 < p^2 given\nstep s x < p from p1 by take square roots", Certified(Implies)),
-            ("step p1 x^2 < p^2 given\nstep s abs(x) <= p from p1 by take square roots", Certified(Implies)),
-            ("step p1 a^2 = p^2 given\nstep s a = p from p1 by take square roots", Certified(Iff)),
-            ("step p1 x^2 = p^2 given\nstep s abs(x) = p from p1 by take square roots", Certified(Iff)),
-            ("step p1 x^2 = p^2 given\nstep s x = p from p1 by take square roots", NotCertified("may be negative")),
-            ("step p1 x^2 <= p^2 given\nstep s abs(x) < p from p1 by take square roots", NotCertified("non-strict")),
-            ("step p1 x^2 < y^2 given\nstep s abs(x) < y from p1 by take square roots", NotCertified("cannot certify that y ≥ 0")),
-            ("step p1 x^2 < p^2 given\nstep s abs(x) < 2*p from p1 by take square roots", NotCertified("not a positive multiple")),
+            (
+                "step p1 x^2 <= 1 given\nstep s abs(x) <= 1 from p1 by take square roots",
+                Certified(Iff),
+            ),
+            (
+                "step p1 x^2 < 4*p^2 given\nstep s abs(x) < 2*p from p1 by take square roots",
+                Certified(Iff),
+            ),
+            (
+                "step p1 x^2 <= p given\nstep s abs(x) <= sqrt(p) from p1 by take square roots",
+                Certified(Iff),
+            ),
+            (
+                "step p1 x^2 < p^2 given\nstep s x < p from p1 by take square roots",
+                Certified(Implies),
+            ),
+            (
+                "step p1 x^2 < p^2 given\nstep s abs(x) <= p from p1 by take square roots",
+                Certified(Implies),
+            ),
+            (
+                "step p1 a^2 = p^2 given\nstep s a = p from p1 by take square roots",
+                Certified(Iff),
+            ),
+            (
+                "step p1 x^2 = p^2 given\nstep s abs(x) = p from p1 by take square roots",
+                Certified(Iff),
+            ),
+            (
+                "step p1 x^2 = p^2 given\nstep s x = p from p1 by take square roots",
+                NotCertified("may be negative"),
+            ),
+            (
+                "step p1 x^2 <= p^2 given\nstep s abs(x) < p from p1 by take square roots",
+                NotCertified("non-strict"),
+            ),
+            (
+                "step p1 x^2 < y^2 given\nstep s abs(x) < y from p1 by take square roots",
+                NotCertified("cannot certify that y ≥ 0"),
+            ),
+            (
+                "step p1 x^2 < p^2 given\nstep s abs(x) < 2*p from p1 by take square roots",
+                NotCertified("not a positive multiple"),
+            ),
         ],
     );
 }
@@ -175,18 +286,48 @@ fn weaken_certifies_a_looser_bound_as_a_consequence() {
     table(
         REALS,
         &[
-            ("step p1 x < p given\nstep s x < p + q from p1 by weaken", Certified(Implies)),
-            ("step p1 x < p given\nstep s x <= p + a from p1 by weaken", Certified(Implies)),
-            ("step p1 x <= p given\nstep s x < p + q from p1 by weaken", Certified(Implies)),
-            ("step p1 x = p given\nstep s x <= p + a from p1 by weaken", Certified(Implies)),
-            ("step p1 q < x given\nstep s n < x from p1 by weaken", Certified(Implies)),
+            (
+                "step p1 x < p given\nstep s x < p + q from p1 by weaken",
+                Certified(Implies),
+            ),
+            (
+                "step p1 x < p given\nstep s x <= p + a from p1 by weaken",
+                Certified(Implies),
+            ),
+            (
+                "step p1 x <= p given\nstep s x < p + q from p1 by weaken",
+                Certified(Implies),
+            ),
+            (
+                "step p1 x = p given\nstep s x <= p + a from p1 by weaken",
+                Certified(Implies),
+            ),
+            (
+                "step p1 q < x given\nstep s n < x from p1 by weaken",
+                Certified(Implies),
+            ),
             // The kept side may be scaled by a constant.
-            ("step p1 2*x < p given\nstep s x < p from p1 by weaken", Certified(Implies)),
+            (
+                "step p1 2*x < p given\nstep s x < p from p1 by weaken",
+                Certified(Implies),
+            ),
             // A strict step from a non-strict premise needs a positive slack.
-            ("step p1 x <= p given\nstep s x < p + a from p1 by weaken", Refuted("certified > 0")),
-            ("step p1 x < p + q given\nstep s x < p from p1 by weaken", Refuted("not a certified weakening")),
-            ("step p1 x < p given\nstep s x < p + y from p1 by weaken", NotCertified("of unknown sign")),
-            ("step p1 x < p given\nstep s x = p from p1 by weaken", NotCertified("weaker inequality")),
+            (
+                "step p1 x <= p given\nstep s x < p + a from p1 by weaken",
+                Refuted("certified > 0"),
+            ),
+            (
+                "step p1 x < p + q given\nstep s x < p from p1 by weaken",
+                Refuted("not a certified weakening"),
+            ),
+            (
+                "step p1 x < p given\nstep s x < p + y from p1 by weaken",
+                NotCertified("of unknown sign"),
+            ),
+            (
+                "step p1 x < p given\nstep s x = p from p1 by weaken",
+                NotCertified("weaker inequality"),
+            ),
         ],
     );
 }
@@ -196,14 +337,38 @@ fn rearrange_cancels_a_certified_common_factor() {
     table(
         REALS,
         &[
-            ("step p1 x = y given\nstep s 2*x = 2*y from p1 by rearrange", Certified(Iff)),
-            ("step p1 x = y given\nstep s w*x = w*y from p1 by rearrange", Certified(Iff)),
-            ("step p1 x < y given\nstep s p*x < p*y from p1 by rearrange", Certified(Iff)),
-            ("step p1 x < y given\nstep s -2*x > -2*y from p1 by rearrange", Certified(Iff)),
-            ("step p1 x*(z^2 + 1) = y*(z^2 + 1) given\nstep s x = y from p1 by rearrange", Certified(Iff)),
-            ("step p1 x < y given\nstep s -2*x < -2*y from p1 by rearrange", Refuted("")),
-            ("step p1 x = y given\nstep s z*x = z*y from p1 by rearrange", NotCertified("")),
-            ("step p1 x*z = y*z given\nstep s x = y from p1 by rearrange", NotCertified("")),
+            (
+                "step p1 x = y given\nstep s 2*x = 2*y from p1 by rearrange",
+                Certified(Iff),
+            ),
+            (
+                "step p1 x = y given\nstep s w*x = w*y from p1 by rearrange",
+                Certified(Iff),
+            ),
+            (
+                "step p1 x < y given\nstep s p*x < p*y from p1 by rearrange",
+                Certified(Iff),
+            ),
+            (
+                "step p1 x < y given\nstep s -2*x > -2*y from p1 by rearrange",
+                Certified(Iff),
+            ),
+            (
+                "step p1 x*(z^2 + 1) = y*(z^2 + 1) given\nstep s x = y from p1 by rearrange",
+                Certified(Iff),
+            ),
+            (
+                "step p1 x < y given\nstep s -2*x < -2*y from p1 by rearrange",
+                Refuted(""),
+            ),
+            (
+                "step p1 x = y given\nstep s z*x = z*y from p1 by rearrange",
+                NotCertified(""),
+            ),
+            (
+                "step p1 x*z = y*z given\nstep s x = y from p1 by rearrange",
+                NotCertified(""),
+            ),
         ],
     );
 }
@@ -234,8 +399,14 @@ fn identity_certifies_inequalities_by_signs_or_sums_of_squares() {
             ("step s (x - y)^2 + p > 0 by identity", Certified(Iff)),
             ("step s (x^2 + 1)/p > 0 by identity", Certified(Iff)),
             ("step s x^2 - 2*x + 2 != 0 by identity", Certified(Iff)),
-            ("step s x^2 - 3*x*y + y^2 >= 0 by identity", Refuted("no sum of squares")),
-            ("step s x^2 - 3*x*y + y^2 >= 0 by identity", Refuted("the sign rules give lhs − rhs of unknown sign")),
+            (
+                "step s x^2 - 3*x*y + y^2 >= 0 by identity",
+                Refuted("no sum of squares"),
+            ),
+            (
+                "step s x^2 - 3*x*y + y^2 >= 0 by identity",
+                Refuted("the sign rules give lhs − rhs of unknown sign"),
+            ),
             ("step s x^2 + y^2 > 0 by identity", NotCertified("only ≥ 0")),
         ],
     );
@@ -246,13 +417,34 @@ fn unequal_relations_survive_nonzero_multipliers_only() {
     table(
         REALS,
         &[
-            ("step p1 x != y given\nstep s 2*x != 2*y from p1 by multiply by 2", Certified(Iff)),
-            ("step p1 x ≠ y given\nstep s -x ≠ -y from p1 by multiply by -1", Certified(Iff)),
-            ("step p1 x != y given\nstep s w*x != w*y from p1 by multiply by w", Certified(Iff)),
-            ("step p1 x != y given\nstep s x - y != 0 from p1 by rearrange", Certified(Iff)),
-            ("step p1 x != y given\nstep s z*x != z*y from p1 by multiply by z", NotCertified("nonzero")),
-            ("step p1 x != y given\nstep s x < y from p1 by rearrange", NotCertified("`≠`")),
-            ("step p1 x != y given\nstep s x != y + p from p1 by weaken", NotCertified("does not apply to `≠`")),
+            (
+                "step p1 x != y given\nstep s 2*x != 2*y from p1 by multiply by 2",
+                Certified(Iff),
+            ),
+            (
+                "step p1 x ≠ y given\nstep s -x ≠ -y from p1 by multiply by -1",
+                Certified(Iff),
+            ),
+            (
+                "step p1 x != y given\nstep s w*x != w*y from p1 by multiply by w",
+                Certified(Iff),
+            ),
+            (
+                "step p1 x != y given\nstep s x - y != 0 from p1 by rearrange",
+                Certified(Iff),
+            ),
+            (
+                "step p1 x != y given\nstep s z*x != z*y from p1 by multiply by z",
+                NotCertified("nonzero"),
+            ),
+            (
+                "step p1 x != y given\nstep s x < y from p1 by rearrange",
+                NotCertified("`≠`"),
+            ),
+            (
+                "step p1 x != y given\nstep s x != y + p from p1 by weaken",
+                NotCertified("does not apply to `≠`"),
+            ),
         ],
     );
     // An assumption with ≠ certifies a divisor.
@@ -273,7 +465,12 @@ fn unicode_relations_and_the_middle_dot_read_as_their_ascii_forms() {
         REALS,
         "step p1 x ≤ y given\nstep p2 y ≥ 2·z given\nstep s x ≠ 2·z + p by identity",
     );
-    let relations = |r: &Report| r.steps.iter().map(|s| s.relation.clone()).collect::<Vec<_>>();
+    let relations = |r: &Report| {
+        r.steps
+            .iter()
+            .map(|s| s.relation.clone())
+            .collect::<Vec<_>>()
+    };
     assert_eq!(relations(&ascii), relations(&unicode));
     assert_eq!(relations(&unicode)[1], "y >= 2*z");
 }

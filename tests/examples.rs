@@ -57,10 +57,7 @@ fn every_example_verifies_and_every_wrong_one_is_refuted_with_a_counterexample()
         let steps = json["steps"].as_array().expect("steps");
         if stem.contains("wrong") {
             assert_eq!(code, Some(1), "{stem}");
-            let refuted: Vec<&Value> = steps
-                .iter()
-                .filter(|s| s["verdict"] == "refuted")
-                .collect();
+            let refuted: Vec<&Value> = steps.iter().filter(|s| s["verdict"] == "refuted").collect();
             assert!(!refuted.is_empty(), "{stem}: {:?}", verdicts(&json));
             for s in refuted {
                 let point = &s["counterexample"];

@@ -260,7 +260,13 @@ fn every_certified_example_passes_its_mutation_self_test() {
     let dir = format!("{}/derivation/examples", env!("CARGO_MANIFEST_DIR"));
     let mut stems: Vec<String> = std::fs::read_dir(&dir)
         .expect("the examples")
-        .filter_map(|e| e.ok()?.file_name().to_str()?.strip_suffix(".deriv").map(str::to_string))
+        .filter_map(|e| {
+            e.ok()?
+                .file_name()
+                .to_str()?
+                .strip_suffix(".deriv")
+                .map(str::to_string)
+        })
         .filter(|s| !s.contains("wrong"))
         .collect();
     stems.sort();
@@ -280,7 +286,11 @@ fn every_certified_example_passes_its_mutation_self_test() {
             report.score * 100.0
         );
         assert!(report.baseline_certified, "{stem}");
-        assert!(report.mutants >= 50, "{stem}: only {} mutants", report.mutants);
+        assert!(
+            report.mutants >= 50,
+            "{stem}: only {} mutants",
+            report.mutants
+        );
         assert!(
             report.passed(),
             "{stem}: score {:.3}; missed: {:#?}",
@@ -311,19 +321,26 @@ fn the_new_operators_change_strictness_and_drop_an_absolute_value() {
         (Operator::Strictness, "x > -y"),
         (Operator::DropAbs, "x < y"),
     ] {
-        assert!(mutants.contains(&(op, text.to_string())), "{op:?} `{text}`: {mutants:?}");
+        assert!(
+            mutants.contains(&(op, text.to_string())),
+            "{op:?} `{text}`: {mutants:?}"
+        );
     }
     // The split is caught when made strict from a non-strict premise, and
     // where the absolute value is dropped from the premise.
     let report = mutate(&d, &MutateOptions::default());
-    let caught = |change: &str| {
-        report
-            .caught_details
-            .iter()
-            .any(|c| c.mutated == change)
-    };
-    assert!(caught("abs(x) <= y") || report.survivors.iter().any(|s| s.mutated == "abs(x) <= y" && s.class != SurvivorClass::Missed));
-    assert!(caught("x < y"), "dropping abs from the premise breaks the split");
+    let caught = |change: &str| report.caught_details.iter().any(|c| c.mutated == change);
+    assert!(
+        caught("abs(x) <= y")
+            || report
+                .survivors
+                .iter()
+                .any(|s| s.mutated == "abs(x) <= y" && s.class != SurvivorClass::Missed)
+    );
+    assert!(
+        caught("x < y"),
+        "dropping abs from the premise breaks the split"
+    );
 }
 
 #[test]

@@ -21,20 +21,26 @@ const BOM: &str = "\u{feff}";
 fn a_file_that_starts_with_a_byte_order_mark_verifies() {
     let note = include_str!("../derivation/surface-tension.deriv");
     let out = verify_bytes(format!("{BOM}{note}").as_bytes());
-    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 #[test]
 fn a_byte_order_mark_after_the_start_is_an_error_at_its_line_and_column() {
-    let text = format!(
-        "symbol x \"x{BOM}\" sign real dim 1\nstep 1 x = x given\n"
-    );
+    let text = format!("symbol x \"x{BOM}\" sign real dim 1\nstep 1 x = x given\n");
     let out = verify_bytes(text.as_bytes());
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("byte-order-mark"), "{stderr}");
     assert!(stderr.contains("input.deriv:1:12"), "{stderr}");
-    assert!(stderr.contains("only as the file's first character"), "{stderr}");
+    assert!(
+        stderr.contains("only as the file's first character"),
+        "{stderr}"
+    );
 }
 
 #[test]

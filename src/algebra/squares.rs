@@ -31,9 +31,11 @@ pub struct SumOfSquares {
 
 /// `m` with every exponent halved, if every exponent is even.
 fn half(m: &Monomial) -> Option<Monomial> {
-    m.factors().iter().try_fold(Monomial::one(), |acc, &(v, e)| {
-        (e % 2 == 0).then(|| acc.mul(&Monomial::var(v, e / 2)))
-    })
+    m.factors()
+        .iter()
+        .try_fold(Monomial::one(), |acc, &(v, e)| {
+            (e % 2 == 0).then(|| acc.mul(&Monomial::var(v, e / 2)))
+        })
 }
 
 /// A sum of squares equal to `p`, if the Gram matrix of its even terms is
@@ -122,7 +124,10 @@ mod tests {
     fn a_perfect_square_and_a_positive_quadratic() {
         // x² − 2xy + y² = (x − y)²
         let (x, y) = (var(0), var(1));
-        let p = x.mul(&x).sub(&x.mul(&y).scale(Rational::from(2))).add(&y.mul(&y));
+        let p = x
+            .mul(&x)
+            .sub(&x.mul(&y).scale(Rational::from(2)))
+            .add(&y.mul(&y));
         let s = sum_of_squares(&p).expect("a square");
         assert!(!s.strict);
         // x² + x + 1 = (x + 1/2)² + 3/4 > 0
@@ -135,7 +140,10 @@ mod tests {
     fn indefinite_forms_have_no_certificate() {
         let (x, y) = (var(0), var(1));
         // x² − 3xy + y² takes negative values (x = y = 1).
-        let p = x.mul(&x).sub(&x.mul(&y).scale(Rational::from(3))).add(&y.mul(&y));
+        let p = x
+            .mul(&x)
+            .sub(&x.mul(&y).scale(Rational::from(3)))
+            .add(&y.mul(&y));
         assert!(sum_of_squares(&p).is_none());
         // x³ has no even term to build a square from.
         assert!(sum_of_squares(&x.mul(&x).mul(&x)).is_none());

@@ -13,8 +13,8 @@
 
 use super::claims::Claims;
 use super::counterexample;
-use super::rules;
 use super::report::{Certificate, ConditionReport, Counterexample, Implication, SignFact, Verdict};
+use super::rules;
 use super::setup::{normal_with, Kind, Normal, Setup};
 use crate::algebra::context::RatFun;
 use crate::algebra::lower::{Condition, LowerError, Requirement};
@@ -249,8 +249,8 @@ fn by_multiplier(setup: &mut Setup<'_>, step: &Step, premises: &[&Step], rule: &
         },
     };
     let mut outcome = if premise.kind == Kind::Ne || conclusion.kind == Kind::Ne {
-        let written = (!matches!(rule.kind, RuleKind::Substitute(_)))
-            .then(|| &premises[0].relation);
+        let written =
+            (!matches!(rule.kind, RuleKind::Substitute(_))).then(|| &premises[0].relation);
         rules::unequal::decide(
             setup,
             &premise,
@@ -266,7 +266,8 @@ fn by_multiplier(setup: &mut Setup<'_>, step: &Step, premises: &[&Step], rule: &
     if outcome.verdict != Verdict::Certified
         && matches!(rule.kind, RuleKind::Rearrange | RuleKind::CompleteSquare)
     {
-        if let Some(cancelled) = rules::factor::cancel(setup, step, premises[0], &premise, &conclusion)
+        if let Some(cancelled) =
+            rules::factor::cancel(setup, step, premises[0], &premise, &conclusion)
         {
             outcome = cancelled;
         }

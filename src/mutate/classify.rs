@@ -121,8 +121,9 @@ pub fn equivalence(
 /// still follows). Decided as the `weaken` rule decides ([`implies`]).
 pub fn implied(setup: &mut Setup<'_>, original: &Step, mutated: &Relation) -> Option<String> {
     match original.justification {
-        Justification::Given { .. } => implies(setup, mutated, &original.relation)
-            .map(|why| format!("a stronger given: {why}, so what is derived from it still follows")),
+        Justification::Given { .. } => implies(setup, mutated, &original.relation).map(|why| {
+            format!("a stronger given: {why}, so what is derived from it still follows")
+        }),
         Justification::Derived { .. } => implies(setup, &original.relation, mutated)
             .map(|why| format!("a weaker consequence: {why}, a true step")),
     }

@@ -1353,12 +1353,10 @@ impl<'a> Parser<'a> {
             | TokenKind::Le
             | TokenKind::Gt
             | TokenKind::Ge
-            | TokenKind::Ne => {
-                Some(format!(
-                    "a relation compares exactly two expressions: an operand is missing \
+            | TokenKind::Ne => Some(format!(
+                "a relation compares exactly two expressions: an operand is missing \
                      before this `{text}`, or it is one relation too many"
-                ))
-            }
+            )),
             TokenKind::Ident(_) => Some(format!(
                 "`{text}` is a keyword: is the expression before it missing?"
             )),

@@ -98,11 +98,12 @@ fn compile_fact(
     })
 }
 
-/// Scratch values for the solver.
+/// Scratch values for the solver, and its tolerance.
 struct Scratch {
     at: Vec<Float>,
     f0: Float,
     fh: Float,
+    log_tol: f64,
 }
 
 /// `out` ← a value of the symbol at `slot` that satisfies `def` at `env`
@@ -112,17 +113,21 @@ struct Scratch {
 fn solve(
     machine: &mut Machine,
     def: &Compiled,
-    slot: usize,
-    negative: bool,
+    (slot, negative): (usize, bool),
     env: &[Float],
     scratch: &mut Scratch,
     out: &mut Float,
-    log_tol: f64,
 ) -> bool {
     if def.op != RelOp::Eq {
         return false;
     }
-    let Scratch { at, f0, fh } = scratch;
+    let Scratch {
+        at,
+        f0,
+        fh,
+        log_tol,
+    } = scratch;
+    let log_tol = *log_tol;
     copy(at, env);
     at[slot].assign(0);
     let Some(m0) = difference(machine, def, at, f0) else {
@@ -214,7 +219,10 @@ fn evaluate(
         Fact::Zero(p) => {
             let n = machine.run(p, env)?;
             let residual = log2_abs(n.value) - n.log_magnitude;
-            Some((clear_sign(n.value, n.log_magnitude, log_tol).is_none(), residual))
+            Some((
+                clear_sign(n.value, n.log_magnitude, log_tol).is_none(),
+                residual,
+            ))
         }
         Fact::Substituted {
             step,
@@ -225,9 +233,9 @@ fn evaluate(
         } => {
             let mut point: Vec<Float> = env.to_vec();
             for &(slot, negative) in unknowns {
-                let solved = definitions.iter().any(|d| {
-                    solve(machine, d, slot, negative, &point, scratch, c, log_tol)
-                });
+                let solved = definitions
+                    .iter()
+                    .any(|d| solve(machine, d, (slot, negative), &point, scratch, c));
                 if !solved {
                     return None;
                 }
@@ -252,7 +260,13 @@ fn evaluate(
 
 /// Whether the relation `r` clearly holds (`Some(true)`), clearly fails
 /// (`Some(false)`) or neither at `env`; `None` where it is undefined.
-fn clearly(machine: &mut Machine, r: &Compiled, env: &[Float], d: &mut Float, log_tol: f64) -> Option<Option<bool>> {
+fn clearly(
+    machine: &mut Machine,
+    r: &Compiled,
+    env: &[Float],
+    d: &mut Float,
+    log_tol: f64,
+) -> Option<Option<bool>> {
     let m = difference(machine, r, env, d)?;
     let sign = clear_sign(d, m, log_tol);
     Some(match (r.op, sign) {
@@ -303,6 +317,7 @@ pub(super) fn cross_check(
         at: (0..symbols).map(|_| Float::new(prec)).collect(),
         f0: Float::new(prec),
         fh: Float::new(prec),
+        log_tol,
     };
     let mut values = [Float::new(prec), Float::new(prec), Float::new(prec)];
     let mut d = Float::new(prec);
@@ -320,18 +335,23 @@ pub(super) fn cross_check(
         }
         let mut tested = false;
         for fact in &facts {
-            if let Some((ok, residual)) =
-                evaluate(&mut ev.machine, fact, &env, &mut scratch, &mut values, log_tol)
-            {
+            if let Some((ok, residual)) = evaluate(
+                &mut ev.machine,
+                fact,
+                &env,
+                &mut scratch,
+                &mut values,
+                log_tol,
+            ) {
                 tested = true;
                 holds &= ok;
                 max_residual = max_residual.max(residual);
             }
         }
         if claims.implication {
-            let all_hold = premises.iter().all(|p| {
-                clearly(&mut ev.machine, p, &env, &mut d, log_tol) == Some(Some(true))
-            });
+            let all_hold = premises
+                .iter()
+                .all(|p| clearly(&mut ev.machine, p, &env, &mut d, log_tol) == Some(Some(true)));
             if all_hold {
                 if let Some(verdict) = clearly(&mut ev.machine, &relation, &env, &mut d, log_tol) {
                     tested = true;
@@ -356,6 +376,87 @@ pub(super) fn cross_check(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::algebra::sign::SignSet;
+
+    /// The cross-check of a certified step `1` of `source` that claims
+    /// `facts`.
+    fn agrees(source: &str, facts: Vec<Claim>) -> bool {
+        let d = crate::syntax::parse(source).expect("parses");
+        let step = &d.steps[1];
+        let premises: Vec<&Step> = vec![&d.steps[0]];
+        let mut outcome = Outcome::new(Verdict::Certified);
+        let claims = Claims::certified(facts);
+        outcome.claims = Some(claims.clone());
+        let names: Vec<&str> = d.symbols.iter().map(|s| s.name.value.as_str()).collect();
+        let slot = |n: &str| names.iter().position(|m| *m == n);
+        let report = cross_check(
+            &d,
+            step,
+            &premises,
+            &outcome,
+            &claims,
+            &Options::default(),
+            &slot,
+        )
+        .expect("compiles");
+        assert!(report.points > 0);
+        report.agrees
+    }
+
+    const SOURCE: &str = "symbol x \"x\" sign positive dim 1\n\
+                          step 0 x < 1 given\n\
+                          step 1 x < 2 from 0 by weaken\n";
+
+    #[test]
+    fn a_true_certificate_agrees_and_a_false_one_does_not() {
+        let d = crate::syntax::parse(SOURCE).expect("parses");
+        let step = &d.steps[1].relation;
+        let premise = &d.steps[0].relation;
+        let slack = claims::sub(&claims::difference(step), &claims::difference(premise));
+        // (x − 2) − (x − 1) = −1 < 0: the true slack of the weakening.
+        assert!(agrees(
+            SOURCE,
+            vec![Claim::Sign {
+                expr: slack.clone(),
+                signs: SignSet::NEG
+            }]
+        ));
+        // Claimed positive, it is wrong at every point.
+        assert!(!agrees(
+            SOURCE,
+            vec![Claim::Sign {
+                expr: slack,
+                signs: SignSet::POS
+            }]
+        ));
+        // x − 1 and x − 2 are not proportional with a positive factor
+        // everywhere (between 1 and 2 they differ in sign).
+        assert!(!agrees(
+            SOURCE,
+            vec![Claim::RatioSign {
+                num: claims::difference(step),
+                den: claims::difference(premise),
+                signs: SignSet::POS
+            }]
+        ));
+        assert!(!agrees(
+            SOURCE,
+            vec![Claim::Equal {
+                a: step.rhs.clone(),
+                b: premise.rhs.clone()
+            }]
+        ));
+    }
+
+    #[test]
+    fn a_step_that_fails_where_its_premise_holds_disagrees() {
+        // x < 1 does not give x < 1/2: the implication fails at x = 3/4.
+        let wrong = "symbol x \"x\" sign positive dim 1\n\
+                     step 0 x < 1 given\n\
+                     step 1 x < 1/2 from 0 by weaken\n";
+        assert!(!agrees(wrong, Vec::new()));
+        assert!(agrees(SOURCE, Vec::new()));
+    }
 
     #[test]
     fn only_clear_values_have_a_sign() {

@@ -12,8 +12,7 @@
 //! premises together, so it is one-way (⇒).
 
 use super::{
-    certificate, failed_to_lower, kind_symbol, lower, normal, not_certified, quotient, sides,
-    text,
+    certificate, failed_to_lower, kind_symbol, lower, normal, not_certified, quotient, sides, text,
 };
 use crate::algebra::context::RatFun;
 use crate::algebra::lower::LowerError;

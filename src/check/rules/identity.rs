@@ -108,7 +108,10 @@ pub fn inequality(setup: &mut Setup<'_>, step: &Step, n: &Normal) -> Outcome {
         tried.push(format!(
             "the denominator {} is {} under the assumptions, so the sign of the numerator \
              does not settle it",
-            text(setup, &crate::algebra::context::RatFun::poly(n.d.den.clone())),
+            text(
+                setup,
+                &crate::algebra::context::RatFun::poly(n.d.den.clone())
+            ),
             den_sign.relation()
         ));
         None
@@ -164,10 +167,16 @@ pub fn inequality(setup: &mut Setup<'_>, step: &Step, n: &Normal) -> Outcome {
                 } else {
                     format!(
                         " + {}",
-                        text(setup, &crate::algebra::context::RatFun::poly(definite.clone()))
+                        text(
+                            setup,
+                            &crate::algebra::context::RatFun::poly(definite.clone())
+                        )
                     )
                 },
-                text(setup, &crate::algebra::context::RatFun::poly(n.d.den.clone())),
+                text(
+                    setup,
+                    &crate::algebra::context::RatFun::poly(n.d.den.clone())
+                ),
                 if definite.is_zero() {
                     ""
                 } else {
@@ -188,7 +197,10 @@ pub fn inequality(setup: &mut Setup<'_>, step: &Step, n: &Normal) -> Outcome {
         tried.push(format!(
             "no sum of squares was found for ±(the numerator) {} (the whole of it, and what is \
              left after the terms of certified sign)",
-            text(setup, &crate::algebra::context::RatFun::poly(n.d.num.clone()))
+            text(
+                setup,
+                &crate::algebra::context::RatFun::poly(n.d.num.clone())
+            )
         ));
     }
     Outcome::unproved(format!(

@@ -21,8 +21,7 @@
 //! sides must be certified nonzero.
 
 use super::{
-    certificate, failed_to_lower, kind_symbol, lower, normal, not_certified,
-    quotient, sides,
+    certificate, failed_to_lower, kind_symbol, lower, normal, not_certified, quotient, sides,
 };
 use crate::algebra::context::{Context, RatFun};
 use crate::algebra::lower::{Condition, LowerError, Requirement};
@@ -41,7 +40,10 @@ fn difference_quotient(cx: &Context, x: &RatFun, y: &RatFun, n: i64) -> Option<R
     let mut sum = RatFun::constant(Rational::new());
     for i in 0..k {
         let term = cx
-            .mul(&cx.pow(x, i as i64).ok()?, &cx.pow(y, (k - 1 - i) as i64).ok()?)
+            .mul(
+                &cx.pow(x, i as i64).ok()?,
+                &cx.pow(y, (k - 1 - i) as i64).ok()?,
+            )
             .ok()?;
         sum = cx.add(&sum, &term).ok()?;
     }
@@ -49,7 +51,9 @@ fn difference_quotient(cx: &Context, x: &RatFun, y: &RatFun, n: i64) -> Option<R
         return Some(sum);
     }
     // x^−k − y^−k = (y^k − x^k)/(x^k y^k) = −(x − y)·Σ / (x^k y^k)
-    let den = cx.mul(&cx.pow(x, k as i64).ok()?, &cx.pow(y, k as i64).ok()?).ok()?;
+    let den = cx
+        .mul(&cx.pow(x, k as i64).ok()?, &cx.pow(y, k as i64).ok()?)
+        .ok()?;
     cx.div(&cx.neg(&sum), &den).ok()
 }
 
@@ -71,7 +75,11 @@ fn quotient_sign(a: SignSet, b: SignSet, strict: bool, n: i64) -> (SignSet, bool
     let mut cx = Context::new();
     let av = RatFun::poly(Poly::var(cx.add_symbol("a", a)));
     let bv = RatFun::poly(Poly::var(cx.add_symbol("b", b)));
-    let slack_sign = if strict { SignSet::POS } else { SignSet::NONNEG };
+    let slack_sign = if strict {
+        SignSet::POS
+    } else {
+        SignSet::NONNEG
+    };
     let t = RatFun::poly(Poly::var(cx.add_symbol("t", slack_sign)));
     let direct = difference_quotient(&cx, &av, &bv, n).map_or(SignSet::ALL, |q| cx.sign(&q));
     let mut sign = direct;
@@ -219,7 +227,9 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise_step: &Step, n: i64) ->
     // The whole multiplier r·q of d_S = r·q·d_P, with the sign found on
     // the premise's values.
     let q = difference_quotient(&setup.cx, &a, &b, n);
-    let whole = q.and_then(|q| setup.cx.mul(&r, &q).ok()).unwrap_or(r.clone());
+    let whole = q
+        .and_then(|q| setup.cx.mul(&r, &q).ok())
+        .unwrap_or(r.clone());
     o.certificate = Some(certificate(
         setup,
         format!(
@@ -236,7 +246,11 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise_step: &Step, n: i64) ->
             hi = p.hi,
         ),
         &whole,
-        if p.kind == Kind::Eq { sign_r.mul(sign_q) } else { mu },
+        if p.kind == Kind::Eq {
+            sign_r.mul(sign_q)
+        } else {
+            mu
+        },
     ));
     if implication == Implication::Implies {
         o.notes.push(if same_kind {

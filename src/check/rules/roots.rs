@@ -21,7 +21,7 @@ use crate::algebra::lower::LowerError;
 use crate::algebra::sign::SignSet;
 use crate::check::claims::{self, Claim, Claims};
 use crate::check::report::{Implication, Verdict};
-use crate::check::setup::{Kind, Setup};
+use crate::check::setup::{Kind, Normal, Setup};
 use crate::check::step::{condition_reports, Outcome};
 use crate::syntax::ast::{Expr, ExprKind, Func, RelOp, Step};
 
@@ -116,7 +116,13 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outcome
             Ok(v) => v,
             Err(e) => return failed_to_lower(e),
         };
-        match certify(setup, step, premise_step, &reading, &premise, &conclusion, &x, &root) {
+        match certify(
+            setup,
+            (step, premise_step),
+            &reading,
+            (&premise, &conclusion),
+            (&x, &root),
+        ) {
             Ok(mut o) => {
                 o.conditions = condition_reports(setup, &conditions);
                 return o;
@@ -138,13 +144,10 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outcome
 
 fn certify(
     setup: &mut Setup<'_>,
-    step: &Step,
-    premise_step: &Step,
+    (step, premise_step): (&Step, &Step),
     reading: &Reading<'_>,
-    premise: &crate::check::setup::Normal,
-    conclusion: &crate::check::setup::Normal,
-    x: &RatFun,
-    root: &RatFun,
+    (premise, conclusion): (&Normal, &Normal),
+    (x, root): (&RatFun, &RatFun),
 ) -> Result<Outcome, String> {
     let (xt, rt) = (reading.x, reading.root);
     let root_sign = setup.cx.sign(root);
@@ -157,7 +160,12 @@ fn certify(
     let squares = setup
         .cx
         .mul(x, x)
-        .and_then(|x2| setup.cx.mul(root, root).and_then(|r2| setup.cx.sub(&x2, &r2)))
+        .and_then(|x2| {
+            setup
+                .cx
+                .mul(root, root)
+                .and_then(|r2| setup.cx.sub(&x2, &r2))
+        })
         .map_err(|_| "the expressions grow too large to expand exactly".to_string())?;
     let needed = if premise.kind == Kind::Eq {
         SignSet::NONZERO
@@ -270,9 +278,7 @@ fn certify(
         format!("{xt} {op} {rt}")
     };
     if quotient(setup, &conclusion.d, &target).is_none_or(|(_, s)| s != SignSet::POS) {
-        return Err(format!(
-            "the step is not `{shape}` up to a positive factor"
-        ));
+        return Err(format!("the step is not `{shape}` up to a positive factor"));
     }
     let full = reading.has_abs && premise.kind == conclusion.kind;
     o.implication = Some(if full {

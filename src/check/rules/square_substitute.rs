@@ -58,11 +58,7 @@ pub fn value(
         })
         .map_err(too_large)?;
     let root = setup.cx.sqrt(&square).map_err(too_large)?;
-    Ok(Some(if negative {
-        setup.cx.neg(&root)
-    } else {
-        root
-    }))
+    Ok(Some(if negative { setup.cx.neg(&root) } else { root }))
 }
 
 /// Whether a `substitute` step took some symbol from a square: it has no
@@ -74,9 +70,9 @@ pub fn was_used(setup: &mut Setup<'_>, premises: &[&Step], names: &[String]) -> 
         };
         !premises[1..].iter().any(|def| {
             def.relation.op.value == RelOp::Eq
-                && setup.normal(&def.relation).is_ok_and(|n| {
-                    !n.d.den.contains(var) && n.d.num.degree_in(var) == 1
-                })
+                && setup
+                    .normal(&def.relation)
+                    .is_ok_and(|n| !n.d.den.contains(var) && n.d.num.degree_in(var) == 1)
         })
     })
 }

@@ -10,8 +10,7 @@
 //! `x < F` with `c = 1/2`). The step claims less than the premise: ⇒.
 
 use super::{
-    certificate, failed_to_lower, kind_follows, kind_symbol, normal, not_certified, quotient,
-    text,
+    certificate, failed_to_lower, kind_follows, kind_symbol, normal, not_certified, quotient, text,
 };
 use crate::algebra::context::RatFun;
 use crate::algebra::lower::LowerError;
