@@ -49,6 +49,10 @@ fn table(symbols: &str, cases: &[(&str, Want)]) {
                 assert_eq!(s.implication, Some(*arrow), "{body}");
                 let numeric = s.numeric.as_ref().expect("cross-checked");
                 assert!(numeric.agrees, "{body}: {numeric:?}");
+                // An inequality's certificate is a sign the numbers can test.
+                if s.relation.contains(['<', '>']) {
+                    assert!(numeric.points > 0, "{body}: {numeric:?}");
+                }
             }
             Refuted(why) => {
                 assert_eq!(s.verdict, Verdict::Refuted, "{body}: {reason}");

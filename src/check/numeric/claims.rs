@@ -143,18 +143,17 @@ fn solve(
         if log2_abs(fh) <= log2_sum(m0, mh) - half {
             continue;
         }
-        // Linear: x = −f0·h/(f(h) − f0).
+        // Linear: x = −f0·h/(f(h) − f0); square: x² = −f0·h²/(f(h) − f0).
+        // Both before either is tested, which overwrites the scratch.
         let h = at[slot].clone();
-        out.assign(&*f0 * &h);
-        *out /= &*fh;
+        let ratio = Float::with_val(out.prec(), &*f0 / &*fh);
+        out.assign(&ratio * &h);
         out.neg_assign();
         if holds_at(machine, def, slot, out, at, f0, log_tol) {
             return true;
         }
-        // Square: x² = −f0·h²/(f(h) − f0).
         out.assign(&h * &h);
-        *out *= &*f0;
-        *out /= &*fh;
+        *out *= &ratio;
         out.neg_assign();
         if out.is_sign_negative() && !out.is_zero() {
             return false;
