@@ -44,13 +44,11 @@ fn instance(rule: usize, k: (i64, i64, i64), n: i64, ops: (usize, usize)) -> Str
 /// The value of a relation's two sides at a point, in `f64` (`None` where
 /// undefined), for the few shapes above.
 fn holds(relation: &str, x: f64, y: f64) -> Option<bool> {
-    let (lhs, op, rhs) = ["<=", ">=", "<", ">"]
-        .iter()
-        .find_map(|op| {
-            relation
-                .split_once(op)
-                .map(|(l, r)| (l.trim().to_string(), *op, r.trim().to_string()))
-        })?;
+    let (lhs, op, rhs) = ["<=", ">=", "<", ">"].iter().find_map(|op| {
+        relation
+            .split_once(op)
+            .map(|(l, r)| (l.trim().to_string(), *op, r.trim().to_string()))
+    })?;
     let l = eval(&lhs, x, y)?;
     let r = eval(&rhs, x, y)?;
     let slack = 1e-9 * (l.abs() + r.abs() + 1.0);
@@ -116,10 +114,34 @@ fn sample(sign: &str, i: usize) -> f64 {
     match sign {
         "positive" => m,
         "negative" => -m,
-        "nonnegative" => if i % 5 == 0 { 0.0 } else { m },
-        "nonpositive" => if i % 5 == 0 { 0.0 } else { -m },
-        "nonzero" => if i % 2 == 0 { m } else { -m },
-        _ => if i % 3 == 0 { -m } else { m },
+        "nonnegative" => {
+            if i % 5 == 0 {
+                0.0
+            } else {
+                m
+            }
+        }
+        "nonpositive" => {
+            if i % 5 == 0 {
+                0.0
+            } else {
+                -m
+            }
+        }
+        "nonzero" => {
+            if i % 2 == 0 {
+                m
+            } else {
+                -m
+            }
+        }
+        _ => {
+            if i % 3 == 0 {
+                -m
+            } else {
+                m
+            }
+        }
     }
 }
 

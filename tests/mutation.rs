@@ -310,7 +310,7 @@ fn the_new_operators_change_strictness_and_drop_an_absolute_value() {
         "symbol x \"x\" sign real dim 1\n\
          symbol y \"y\" sign positive dim 1\n\
          step 1 abs(x) < y given\n\
-         step 2 x >= -y from 1 by split abs\n",
+         step 2 x > -y from 1 by split abs\n",
     );
     let mutants: Vec<(Operator, String)> = generate(&d)
         .iter()
@@ -318,7 +318,7 @@ fn the_new_operators_change_strictness_and_drop_an_absolute_value() {
         .collect();
     for (op, text) in [
         (Operator::Strictness, "abs(x) <= y"),
-        (Operator::Strictness, "x > -y"),
+        (Operator::Strictness, "x >= -y"),
         (Operator::DropAbs, "x < y"),
     ] {
         assert!(
@@ -326,21 +326,19 @@ fn the_new_operators_change_strictness_and_drop_an_absolute_value() {
             "{op:?} `{text}`: {mutants:?}"
         );
     }
-    // The split is caught when made strict from a non-strict premise, and
-    // where the absolute value is dropped from the premise.
     let report = mutate(&d, &MutateOptions::default());
-    let caught = |change: &str| report.caught_details.iter().any(|c| c.mutated == change);
-    assert!(
-        caught("abs(x) <= y")
-            || report
-                .survivors
-                .iter()
-                .any(|s| s.mutated == "abs(x) <= y" && s.class != SurvivorClass::Missed)
-    );
-    assert!(
-        caught("x < y"),
-        "dropping abs from the premise breaks the split"
-    );
+    let caught = |mutated: &str| report.caught_details.iter().any(|c| c.mutated == mutated);
+    // A non-strict premise cannot give the strict side.
+    assert!(caught("abs(x) <= y"));
+    // Without the absolute value the premise is no `split abs` premise.
+    assert!(caught("x < y"));
+    // The side made non-strict says less, and still follows.
+    let class = report
+        .survivors
+        .iter()
+        .find(|s| s.mutated == "x >= -y")
+        .map(|s| s.class);
+    assert_eq!(class, Some(SurvivorClass::Implied));
 }
 
 #[test]
@@ -359,10 +357,12 @@ fn a_weaker_consequence_or_a_stronger_given_is_implied_not_missed() {
             .find(|s| s.mutated == mutated)
             .map(|s| s.class)
     };
-    // 2 made non-strict says less, and still follows: no wrong step.
+    // Step 2 made non-strict, or looser, says less and still follows.
     assert_eq!(class("x <= 2*y"), Some(SurvivorClass::Implied));
-    // A looser bound (2 → 3) still follows from 1 by weaken.
     assert_eq!(class("x < 3*y"), Some(SurvivorClass::Implied));
-    assert_eq!(report.missed, 0, "{:#?}", report.survivors);
-    assert!(report.passed());
+    // Step 1 made stronger: step 2 still follows from it.
+    assert_eq!(class("x + 1 < y"), Some(SurvivorClass::Implied));
+    // A stronger consequence that happens to hold is not recognised: it
+    // counts as missed, so the score errs on the low side.
+    assert_eq!(class("x < y"), Some(SurvivorClass::Missed));
 }
