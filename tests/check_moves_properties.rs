@@ -115,28 +115,28 @@ fn sample(sign: &str, i: usize) -> f64 {
         "positive" => m,
         "negative" => -m,
         "nonnegative" => {
-            if i % 5 == 0 {
+            if i.is_multiple_of(5) {
                 0.0
             } else {
                 m
             }
         }
         "nonpositive" => {
-            if i % 5 == 0 {
+            if i.is_multiple_of(5) {
                 0.0
             } else {
                 -m
             }
         }
         "nonzero" => {
-            if i % 2 == 0 {
+            if i.is_multiple_of(2) {
                 m
             } else {
                 -m
             }
         }
         _ => {
-            if i % 3 == 0 {
+            if i.is_multiple_of(3) {
                 -m
             } else {
                 m
