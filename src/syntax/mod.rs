@@ -17,7 +17,8 @@
 //! limit  "name" (lhs|rhs) of ID as X -> (0|inf): EXPR [order N]
 //! ```
 //!
-//! where a relation is `EXPR OP EXPR` with `OP` one of `= < <= > >=`, and
+//! where a relation is `EXPR OP EXPR` with `OP` one of `= < <= > >= !=` (or
+//! `≤ ≥ ≠`), and
 //! expressions are built from numbers, symbols, `+ - * / ^`, `sqrt(…)`,
 //! `abs(…)` and parentheses.
 //!
