@@ -1,5 +1,6 @@
 //! `dtcheck verify` on the note, all layers, as a whole process (what a user
-//! waits for), and the library call alone; and the worst inputs within the
+//! waits for), and the library call alone; each derivation of
+//! `derivation/examples/` as a process; and the worst inputs within the
 //! documented limits (`tests/common/pathological.rs`), each of which must
 //! be checked in under 1 s and 200 MB.
 //!
@@ -23,6 +24,34 @@ fn whole_process(c: &mut Criterion) {
             assert!(out.status.success());
         })
     });
+}
+
+fn examples_process(c: &mut Criterion) {
+    let exe = env!("CARGO_BIN_EXE_dtcheck");
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/derivation/examples");
+    let mut files: Vec<_> = std::fs::read_dir(dir)
+        .expect("the examples")
+        .filter_map(|e| Some(e.ok()?.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "deriv"))
+        .collect();
+    files.sort();
+    for file in files {
+        let name = file.file_stem().map(|s| s.to_string_lossy().into_owned());
+        c.bench_function(
+            &format!("dtcheck verify {} (process)", name.unwrap_or_default()),
+            |b| {
+                b.iter(|| {
+                    // Wrong examples exit 1; only a crash or bad input fails.
+                    let out = Command::new(exe)
+                        .arg("verify")
+                        .arg(&file)
+                        .output()
+                        .expect("the binary runs");
+                    assert!(matches!(out.status.code(), Some(0 | 1)));
+                })
+            },
+        );
+    }
 }
 
 fn library_call(c: &mut Criterion) {
@@ -104,5 +133,11 @@ fn worst_inputs(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, whole_process, library_call, worst_inputs);
+criterion_group!(
+    benches,
+    whole_process,
+    examples_process,
+    library_call,
+    worst_inputs
+);
 criterion_main!(benches);

@@ -125,6 +125,10 @@ pub struct Context {
     /// (cleared whenever a symbol's sign or an assumption changes), with the
     /// symbols consulted to find them.
     atom_signs: std::cell::RefCell<HashMap<Var, (SignSet, Consulted)>>,
+    /// Signs of polynomials with atoms, by the depth they were decided at:
+    /// the search below recurses into the same parts again and again
+    /// (cleared with `atom_signs`).
+    poly_signs: std::cell::RefCell<HashMap<(Poly, u32), (SignSet, Consulted)>>,
     /// The symbols whose signs were read since [`Context::take_consulted`].
     consulted: std::cell::Cell<Consulted>,
     /// The work done since the limit was set, and the limit.
@@ -213,6 +217,7 @@ impl Context {
     pub fn set_symbol_sign(&mut self, v: Var, sign: SignSet) {
         self.symbol_signs.insert(v, sign);
         self.atom_signs.borrow_mut().clear();
+        self.poly_signs.borrow_mut().clear();
     }
 
     /// The signs a symbol may take.
@@ -247,6 +252,7 @@ impl Context {
     /// Returns whether it was kept (a zero polynomial says nothing).
     pub fn add_assumption(&mut self, p: &Poly, sign: SignSet) -> bool {
         self.atom_signs.borrow_mut().clear();
+        self.poly_signs.borrow_mut().clear();
         if let Some((q, flip)) = normal_form(p) {
             self.assumptions
                 .push((q, if flip { sign.neg() } else { sign }));
@@ -286,6 +292,7 @@ impl Context {
             without.assumptions.remove(i);
         }
         without.atom_signs.borrow_mut().clear();
+        without.poly_signs.borrow_mut().clear();
         let sign = without.sign(r);
         let _ = self.charge(without.work_used().saturating_sub(self.work_used()));
         if self.work_exhausted() {
@@ -467,6 +474,28 @@ impl Context {
     /// `a / b`; the caller has certified `b ≠ 0`.
     pub fn div(&self, a: &RatFun, b: &RatFun) -> Result<RatFun, TooLarge> {
         self.mul(a, &self.inv(b)?)
+    }
+
+    /// `a / b` with a common polynomial factor of the numerators cancelled
+    /// when one numerator divides the other (`normalize` alone cancels only
+    /// monomials, constants, and a denominator dividing its numerator); the
+    /// caller has certified `b ≠ 0`.
+    pub fn div_cancelling(&self, a: &RatFun, b: &RatFun) -> Result<RatFun, TooLarge> {
+        if let Some(n) = a.num.div_exact(&b.num) {
+            return self.normalize(RatFun {
+                num: self.mul_reduced(&n, &b.den)?,
+                den: a.den.clone(),
+            });
+        }
+        if !a.num.is_zero() {
+            if let Some(n) = b.num.div_exact(&a.num) {
+                return self.normalize(RatFun {
+                    num: b.den.clone(),
+                    den: self.mul_reduced(&n, &a.den)?,
+                });
+            }
+        }
+        self.div(a, b)
     }
 
     /// `a^n` for any integer `n` (`a ≠ 0` certified by the caller if `n < 0`).
@@ -759,6 +788,29 @@ impl Context {
         if self.charge(looks * p.weight()).is_err() {
             return SignSet::ALL;
         }
+        // Only polynomials with roots or absolute values are worth keeping:
+        // the rules recurse on them, and every other one is decided fast.
+        if !self.has_atom(p) {
+            return self.sign_poly_search(p, depth);
+        }
+        let key = (p.clone(), depth);
+        if let Some(&(s, used)) = self.poly_signs.borrow().get(&key) {
+            self.note_consulted(used);
+            return s;
+        }
+        let outer = self.take_consulted();
+        let s = self.sign_poly_search(p, depth);
+        let used = self.take_consulted();
+        self.note_consulted(outer.union(used));
+        // A sign found with the work limit passed is "unknown" for want of
+        // work, not of facts: it is not kept for a later, fresher budget.
+        if !self.work_exhausted() {
+            self.poly_signs.borrow_mut().insert(key, (s, used));
+        }
+        s
+    }
+
+    fn sign_poly_search(&self, p: &Poly, depth: u32) -> SignSet {
         let mut best = p.terms().fold(SignSet::ZERO, |acc, (m, c)| {
             acc.add(self.monomial_sign(m, c))
         });
@@ -813,10 +865,35 @@ impl Context {
 
     fn assumed_sign(&self, p: &Poly) -> Option<SignSet> {
         let (q, flip) = normal_form(p)?;
-        self.assumptions
-            .iter()
-            .find(|(a, _)| *a == q)
-            .map(|(_, s)| if flip { s.neg() } else { *s })
+        if let Some((_, s)) = self.assumptions.iter().find(|(a, _)| *a == q) {
+            return Some(if flip { s.neg() } else { *s });
+        }
+        // p = c·a + d for an assumed a and constants c, d: `π > 3` gives
+        // π − 2 > 0 and 6 − 2π < 0.
+        let (p_terms, p_constant) = split_constant(p);
+        let (lead, lead_c) = p_terms.leading()?;
+        let mut best: Option<SignSet> = None;
+        for (a, s) in &self.assumptions {
+            let (a_terms, a_constant) = split_constant(a);
+            let Some((a_lead, a_lead_c)) = a_terms.leading() else {
+                continue;
+            };
+            if a_lead != lead {
+                continue;
+            }
+            let Some(c) = lead_c.div(a_lead_c) else {
+                continue;
+            };
+            if a_terms.scale(c.clone()) != p_terms {
+                continue;
+            }
+            let d = p_constant.sub(&c.mul(&a_constant));
+            let sign = SignSet::of_ordering(c.cmp0())
+                .mul(*s)
+                .add(SignSet::of_ordering(d.cmp0()));
+            best = Some(best.map_or(sign, |b| b.intersect(sign)));
+        }
+        best
     }
 
     /// `a + b·√R`: the sign follows from the signs of `a` and `b`, or, when
@@ -876,6 +953,20 @@ fn is_decided(s: SignSet) -> bool {
         s,
         SignSet::POS | SignSet::NEG | SignSet::ZERO | SignSet::EMPTY
     )
+}
+
+/// `p` without its constant term, and that term.
+fn split_constant(p: &Poly) -> (Poly, Coeff) {
+    let mut rest = Poly::zero();
+    let mut constant = Coeff::ZERO;
+    for (m, c) in p.terms() {
+        if m.is_one() {
+            constant = c.clone();
+        } else {
+            rest.add_term(m.clone(), c.clone());
+        }
+    }
+    (rest, constant)
 }
 
 /// `p` scaled to coprime integer coefficients with a positive leading

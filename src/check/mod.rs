@@ -7,6 +7,7 @@
 //! and the declared limits ([`limits`]). Nothing here knows the note: the
 //! same code certifies any derivation written in the format.
 
+pub mod claims;
 mod consistency;
 pub mod counterexample;
 mod exact_solve;
@@ -15,6 +16,7 @@ pub mod findings;
 pub mod limits;
 pub mod numeric;
 pub mod report;
+mod rules;
 pub mod setup;
 pub mod step;
 
@@ -23,6 +25,7 @@ use crate::algebra::dimension::{dimension_of, is_zero_literal, same, Dimension, 
 use crate::syntax::ast::{Derivation, Expr, Justification, RuleKind, Step};
 use crate::syntax::span::Span;
 pub use report::*;
+pub use rules::weaken::implies;
 use setup::{display_name, domain_words, Setup, WorkBudget, FINDINGS_WORK, LIMITS_WORK, STEP_WORK};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{mpsc, Mutex, OnceLock};

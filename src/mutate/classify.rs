@@ -8,15 +8,21 @@
 //! positive multiple of the old (any nonzero multiple for an equation), the
 //! multiple certified by exact sign reasoning under the declared domains. A
 //! survivor in a given step that no step uses as a premise is
-//! *unconstrained*; anything else is a miss.
+//! *unconstrained*. A survivor is *implied* when it is no wrong step,
+//! decided as `weaken` decides: a derived step made weaker (it still
+//! follows), a given step made stronger (what follows from it still does).
+//! Anything else is a miss.
 
 use super::report::{Catch, SurvivorClass};
+use crate::algebra::context::RatFun;
+use crate::algebra::interval::{Interval, PointEvaluator};
 use crate::algebra::sign::SignSet;
 use crate::check::counterexample::rational_text;
 use crate::check::setup::{Kind, Setup};
-use crate::check::{Report, Verdict};
-use crate::syntax::ast::{Derivation, Justification, Relation};
-use std::collections::HashSet;
+use crate::check::{implies, Report, Verdict};
+use crate::syntax::ast::{Derivation, Justification, Relation, SignClass, Step};
+use rug::{Integer, Rational};
+use std::collections::{HashMap, HashSet};
 
 /// Every step where `mutated` flags something `baseline` did not.
 pub fn catches(baseline: &Report, mutated: &Report) -> Vec<Catch> {
@@ -72,7 +78,7 @@ pub fn equivalence(
     }
     // The multiple new/old: a constant, or a function whose sign the
     // assumptions certify.
-    let ratio = cx.normalize(cx.div(&new.d, &old.d).ok()?).ok()?;
+    let ratio = cx.normalize(cx.div_cancelling(&new.d, &old.d).ok()?).ok()?;
     let needed = if old.kind == Kind::Eq {
         SignSet::NONZERO
     } else {
@@ -92,6 +98,10 @@ pub fn equivalence(
             )
         });
     }
+    if sign_varies(setup, &ratio) {
+        return None;
+    }
+    let cx = &setup.cx;
     let sign = cx.sign(&ratio);
     if sign != SignSet::EMPTY && sign.within(needed) {
         let because = setup.because(&ratio);
@@ -102,6 +112,77 @@ pub fn equivalence(
         ));
     }
     None
+}
+
+/// Why a surviving mutant is no wrong step, if that is certified: a derived
+/// step's changed relation follows from the original (it says less, and
+/// still follows from the premises), or a given step's changed relation
+/// implies the original (a stronger input, from which every derived step
+/// still follows). Decided as the `weaken` rule decides ([`implies`]).
+pub fn implied(setup: &mut Setup<'_>, original: &Step, mutated: &Relation) -> Option<String> {
+    match original.justification {
+        Justification::Given { .. } => implies(setup, mutated, &original.relation).map(|why| {
+            format!("a stronger given: {why}, so what is derived from it still follows")
+        }),
+        Justification::Derived { .. } => implies(setup, &original.relation, mutated)
+            .map(|why| format!("a weaker consequence: {why}, a true step")),
+    }
+}
+
+/// Whether `r` takes different signs (zero counting as one) at a few fixed
+/// points of the declared domains that meet the `assume` facts: then no
+/// sign certificate exists, and the structural search, which can be slow on
+/// large quotients with roots, is skipped. Decided with exact intervals.
+fn sign_varies(setup: &Setup<'_>, r: &RatFun) -> bool {
+    const MAGNITUDES: [(i64, i64); 4] = [(1, 3), (2, 1), (7, 5), (5, 1)];
+    let mut symbols: Vec<_> = setup.decls.iter().collect();
+    symbols.sort_by_key(|(v, _)| **v);
+    let mut seen: Option<i8> = None;
+    for k in 0..MAGNITUDES.len() {
+        let mut point = HashMap::new();
+        for (i, (&v, decl)) in symbols.iter().enumerate() {
+            let value = if decl.constant.is_some() {
+                pi_enclosure()
+            } else {
+                let (p, q) = MAGNITUDES[(k + i) % MAGNITUDES.len()];
+                let magnitude = Rational::from((p, q));
+                let negative = match decl.domain.value.sign {
+                    SignClass::Negative | SignClass::Nonpositive => true,
+                    SignClass::Nonzero | SignClass::Real => (k + i) % 2 == 1,
+                    _ => false,
+                };
+                Interval::point(if negative { -magnitude } else { magnitude })
+            };
+            point.insert(v, value);
+        }
+        let mut ev = PointEvaluator::new(&setup.cx, &point);
+        let admissible = setup.assumed.iter().all(|(_, n)| {
+            ev.ratfun(&n.d)
+                .and_then(|x| x.sign())
+                .is_some_and(|s| SignSet::of_ordering(s.cmp(&0)).within(n.kind.true_signs()))
+        });
+        if !admissible {
+            continue;
+        }
+        let Some(sign) = ev.ratfun(r).and_then(|x| x.sign()) else {
+            continue;
+        };
+        if seen.is_some_and(|s| s != sign) {
+            return true;
+        }
+        seen = Some(sign);
+    }
+    false
+}
+
+/// An enclosure of π, 20 decimals wide.
+fn pi_enclosure() -> Interval {
+    let scale = Integer::from(Integer::u_pow_u(10, 20));
+    let lo: Integer = Integer::from(314_159_265_358_979_323u64) * 1000u32 + 846u32;
+    Interval {
+        lo: Rational::from((lo.clone(), scale.clone())),
+        hi: Rational::from((lo + 1, scale)),
+    }
 }
 
 /// The ids of the steps some step names as a premise.
@@ -146,10 +227,14 @@ pub fn survivor_class(
     used: &HashSet<String>,
     step: usize,
     equivalent: Option<String>,
+    implied: Option<String>,
     aftermath: &Aftermath,
 ) -> (SurvivorClass, String) {
     if let Some(why) = equivalent {
         return (SurvivorClass::Equivalent, why);
+    }
+    if let Some(why) = implied {
+        return (SurvivorClass::Implied, why);
     }
     let s = &derivation.steps[step];
     let id = &s.id.value;

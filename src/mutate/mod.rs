@@ -224,8 +224,22 @@ impl Run<'_> {
             // depend on what was judged before it.
             self.setup.cx.set_work_limit(STEP_WORK);
             let equivalent = classify::equivalence(&mut self.setup, original, &m.relation);
-            self.tallies
-                .add(derivation, &self.used, m, caught_at, equivalent, &aftermath);
+            // A survivor that is a weaker consequence (or a stronger given)
+            // is true, not missed.
+            let implied = if caught_at.is_empty() && equivalent.is_none() {
+                self.setup.cx.set_work_limit(STEP_WORK);
+                classify::implied(&mut self.setup, &derivation.steps[m.step], &m.relation)
+            } else {
+                None
+            };
+            self.tallies.add(
+                derivation,
+                &self.used,
+                m,
+                caught_at,
+                (equivalent, implied),
+                &aftermath,
+            );
             self.checked += 1;
             on_progress(Progress {
                 checked: self.checked,
@@ -275,7 +289,7 @@ impl Tallies {
         used: &HashSet<String>,
         m: &Mutant,
         caught_at: Vec<Catch>,
-        equivalent: Option<String>,
+        (equivalent, implied): (Option<String>, Option<String>),
         aftermath: &Aftermath,
     ) {
         let original = &derivation.steps[m.step];
@@ -304,7 +318,7 @@ impl Tallies {
             return;
         }
         let (class, why) =
-            classify::survivor_class(derivation, used, m.step, equivalent, aftermath);
+            classify::survivor_class(derivation, used, m.step, equivalent, implied, aftermath);
         for t in [
             &mut by_operator[m.operator.index()],
             &mut by_step[m.step].counts,
@@ -313,6 +327,7 @@ impl Tallies {
             match class {
                 SurvivorClass::Equivalent => t.equivalent += 1,
                 SurvivorClass::Unconstrained => t.unconstrained += 1,
+                SurvivorClass::Implied => t.implied += 1,
                 SurvivorClass::Missed => t.missed += 1,
             }
         }
@@ -335,14 +350,15 @@ impl Tallies {
         sample: SampleInfo,
     ) -> MutationReport {
         let count = |c: SurvivorClass| self.survivors.iter().filter(|s| s.class == c).count();
-        let (equivalent, unconstrained, missed) = (
+        let (equivalent, unconstrained, implied, missed) = (
             count(SurvivorClass::Equivalent),
             count(SurvivorClass::Unconstrained),
+            count(SurvivorClass::Implied),
             count(SurvivorClass::Missed),
         );
         let caught = self.caught_details.len();
         let mutants = caught + self.survivors.len();
-        let catchable = mutants - equivalent - unconstrained;
+        let catchable = mutants - equivalent - unconstrained - implied;
         MutationReport {
             title: derivation.title.as_ref().map(|t| t.value.clone()),
             baseline_certified: baseline.all_certified(),
@@ -352,6 +368,7 @@ impl Tallies {
             caught,
             equivalent,
             unconstrained,
+            implied,
             missed,
             score: if catchable == 0 {
                 1.0

@@ -263,9 +263,9 @@ mod tests {
     fn a_cap_above_the_total_takes_everything() {
         let counts = uniform(3, 2);
         let p = plan(&counts, 100, 7);
-        assert_eq!(p.len(), 48);
+        assert_eq!(p.len(), 3 * 2 * OPERATORS);
         assert!(p.info.complete);
-        assert_eq!(p.picks[1], (0..16).collect::<Vec<_>>());
+        assert_eq!(p.picks[1], (0..2 * OPERATORS).collect::<Vec<_>>());
     }
 
     #[test]
@@ -284,11 +284,18 @@ mod tests {
     #[test]
     fn a_rare_operator_is_sampled() {
         // Only step 7 has the last operator.
-        let mut counts = vec![[10, 10, 10, 10, 10, 10, 10, 0]; 50];
+        let mut counts = vec![[10; OPERATORS]; 50];
+        for c in &mut counts {
+            c[OPERATORS - 1] = 0;
+        }
         counts[7][OPERATORS - 1] = 1;
         let p = plan(&counts, 20, 3);
         assert_eq!(p.info.operators_sampled, OPERATORS);
-        assert!(p.picks[7].contains(&70), "{:?}", p.picks[7]);
+        assert!(
+            p.picks[7].contains(&(10 * (OPERATORS - 1))),
+            "{:?}",
+            p.picks[7]
+        );
     }
 
     #[test]

@@ -54,6 +54,7 @@ pub fn relation_operator(op: RelOp) -> (&'static str, &'static str, &'static str
         RelOp::Le => ("≤", "<=", "\\le"),
         RelOp::Gt => ("&gt;", ">", ">"),
         RelOp::Ge => ("≥", ">=", "\\ge"),
+        RelOp::Ne => ("≠", "!=", "\\ne"),
     }
 }
 
