@@ -189,3 +189,43 @@ fn bench_times_any_derivations_result_and_measures_its_error() {
     // The formula as written fails somewhere across the binary64 range.
     assert!(row("f64-naive")["failures"].as_u64().expect("a count") > 0);
 }
+
+#[test]
+fn the_textbook_examples_results_are_evaluated_from_their_files() {
+    let file = |name: &str| {
+        format!(
+            "{}/derivation/examples/{name}.deriv",
+            env!("CARGO_MANIFEST_DIR")
+        )
+    };
+    // Δt ≤ 2H²/(C·ν_k) = 2·10⁻⁶/(4·10⁻⁶).
+    let viscous = file("explicit-viscous-limit");
+    let o = run(&[
+        "eval",
+        "--derivation",
+        &viscous,
+        "H=1e-3",
+        "C=4",
+        "nu_k=1e-6",
+        "--arith",
+        "correct",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(stdout(&o), "0.5\n");
+    // Δt < √(ρ̄H³/(2πσ)).
+    let bkz = file("capillary-time-step");
+    let o = run(&[
+        "eval",
+        "--derivation",
+        &bkz,
+        "H=1e-3",
+        "rho_bar=500",
+        "sigma=0.07",
+        "--arith",
+        "correct",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let dt: f64 = stdout(&o).trim().parse().expect("a number");
+    let want = (500e-9f64 / (2.0 * std::f64::consts::PI * 0.07)).sqrt();
+    assert!((dt / want - 1.0).abs() < 4e-16, "{dt} vs {want}");
+}
