@@ -259,3 +259,25 @@ mod inputs {
         assert_eq!(r.inputs.inputs, ["1.1", "1.2", "1.3", "1.6"]);
     }
 }
+
+#[test]
+fn a_strict_inequality_identity_is_not_contradicted_by_rounding() {
+    // a + b rounds to a when b lies 600 decades below a; the cross-check
+    // must not read that as a + b > a failing.
+    for relation in ["a + b > a", "a < a + b", "a + b >= a"] {
+        let source = format!(
+            "title \"t\"\nsymbol a \"a\" sign positive dim 1\nsymbol b \"b\" sign positive dim 1\n\
+             step s {relation} by identity\n"
+        );
+        let report = dtcheck::check::check(
+            &dtcheck::syntax::parse(&source).expect("parses"),
+            &dtcheck::check::Options::default(),
+        );
+        assert!(report.all_certified(), "{relation}: {:?}", report.findings);
+        let numeric = report.steps[0].numeric.as_ref().expect("cross-checked");
+        assert!(
+            numeric.agrees && numeric.points > 0,
+            "{relation}: {numeric:?}"
+        );
+    }
+}

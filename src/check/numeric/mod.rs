@@ -410,11 +410,23 @@ pub fn cross_check(
         }
         if matches!(rule.kind, RuleKind::Identity) && step.relation.op.value != RelOp::Eq {
             // An inequality that holds everywhere: its sign is what to check.
-            if difference(&mut ev.machine, &compiled.relation, &env, &mut d).is_some() {
-                evaluated += 1;
+            if let Some(log_magnitude) =
+                difference(&mut ev.machine, &compiled.relation, &env, &mut d)
+            {
+                // A difference within rounding of zero (a + b − a with b far
+                // below a) decides nothing at this precision; for a strict
+                // claim, neither does an exact zero.
                 let strict = matches!(step.relation.op.value, RelOp::Lt | RelOp::Gt);
-                let ok = d.is_sign_negative() && !d.is_zero() || (!strict && d.is_zero());
-                holds_everywhere &= ok;
+                let undecided = if d.is_zero() {
+                    strict
+                } else {
+                    log2_abs(&d) < log_magnitude + ev.log_tol
+                };
+                if undecided {
+                    continue;
+                }
+                evaluated += 1;
+                holds_everywhere &= d.is_sign_negative() || d.is_zero();
             }
             continue;
         }
