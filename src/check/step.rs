@@ -967,7 +967,7 @@ fn identity(setup: &mut Setup<'_>, step: &Step) -> Outcome {
         o
     } else {
         let mut o = if n.kind == Kind::Eq {
-            Outcome::unproved(identity_failure(setup, step, &n))
+            Outcome::unproved(identity_failure(setup, &n))
         } else {
             rules::identity::inequality(setup, step, &n)
         };
@@ -982,41 +982,12 @@ fn identity(setup: &mut Setup<'_>, step: &Step) -> Outcome {
     outcome
 }
 
-/// Why `identity` failed, with what was tried: for an equation what
-/// `lhs − rhs` reduces to; for an inequality the sign found for it.
-fn identity_failure(setup: &Setup<'_>, step: &Step, n: &Normal) -> String {
-    if n.kind == Kind::Eq {
-        return format!(
-            "lhs − rhs does not reduce to 0: with √u·√u = u and |u|·|u| = u² it reduces to {}",
-            explain::typeset(setup, &n.d)
-        );
-    }
-    // The normal form of `>` and `≥` is rhs − lhs; speak of lhs − rhs.
-    let flip = matches!(step.relation.op.value, RelOp::Gt | RelOp::Ge);
-    let (found, needed) = {
-        let sign = setup.cx.sign(&n.d);
-        let needed = n.kind.true_signs();
-        if flip {
-            (sign.neg(), needed.neg())
-        } else {
-            (sign, needed)
-        }
-    };
-    let lhs_minus_rhs = if flip {
-        setup.cx.neg(&n.d)
-    } else {
-        n.d.clone()
-    };
+/// Why `identity` failed on an equation: what `lhs − rhs` reduces to.
+/// (An inequality's reason comes from [`rules::identity::inequality`],
+/// which says what it tried.)
+fn identity_failure(setup: &Setup<'_>, n: &Normal) -> String {
     format!(
-        "`identity` on an inequality needs lhs − rhs {} certified from the declared signs \
-         and `assume` facts; lhs − rhs = {} was found {} (tried: the signs of its terms from \
-         their factors' signs, the `assume` facts, the terms of one sign against the rest, \
-         and each square root against the other terms by squaring)",
-        needed.relation(),
-        explain::typeset(setup, &lhs_minus_rhs),
-        match found.relation() {
-            "of unknown sign" => "to have no certified sign".to_string(),
-            r => format!("only {r}"),
-        }
+        "lhs − rhs does not reduce to 0: with √u·√u = u and |u|·|u| = u² it reduces to {}",
+        explain::typeset(setup, &n.d)
     )
 }
