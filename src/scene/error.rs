@@ -125,7 +125,7 @@ pub enum SceneErrorKind {
     #[error("`dimensions` = {0} must be 1, 2 or 3")]
     BadDimensions(i64),
     /// A spacing range with a count out of range.
-    #[error("`count` = {0} must be between 1 and {max}", max = super::file::MAX_COUNT)]
+    #[error("`count` = {0} must be between 1 and {max}", max = super::schema::MAX_COUNT)]
     BadCount(i64),
     /// A range whose count is 1 but whose ends differ.
     #[error("a range with `count` = 1 must have `from` = `to`")]
@@ -200,7 +200,7 @@ impl SceneError {
     /// How to fix it, when there is something useful to say.
     pub fn hint(&self) -> Option<String> {
         use SceneErrorKind as K;
-        let keys = super::file::KEYS.join(", ");
+        let keys = super::schema::KEYS.join(", ");
         Some(match &self.kind {
             K::Toml(_) => "a scene is TOML: one `key = value` per line, text in double quotes; \
                             see derivation/scenes/README.md"

@@ -26,6 +26,7 @@
 //! replaced. Unknown keys are errors.
 
 use super::error::{nearest, SceneError, SceneErrorKind};
+use super::schema::{DEFAULT_TOLERANCE, MAX_COUNT};
 use super::units::{parse_quantity, Dimension};
 use crate::criterion::{Decimal, TypedParams};
 use crate::physics::{fluid, Fluid, Scheme, FLUIDS};
@@ -34,27 +35,6 @@ use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::ops::Range;
 use toml::Spanned;
-
-/// The keys of the format, in the documented order.
-pub const KEYS: &[&str] = &[
-    "name",
-    "dimensions",
-    "fluid",
-    "sigma",
-    "rho",
-    "eta",
-    "spacing",
-    "A",
-    "B",
-    "C",
-    "tolerance",
-];
-
-/// The most spacings one range may ask for.
-pub const MAX_COUNT: i64 = 10_000;
-
-/// The tolerance when the scene gives none.
-pub const DEFAULT_TOLERANCE: f64 = 1e-6;
 
 /// A validated scene: everything needed to evaluate the bound.
 #[derive(Clone, Debug, PartialEq, Serialize)]

@@ -31,6 +31,7 @@ mod examples;
 mod file;
 mod precision;
 mod report;
+mod schema;
 mod terms;
 mod text;
 mod units;
@@ -39,9 +40,7 @@ pub use cost::ns_per_eval;
 pub use diagnostic::{line_column, render_errors};
 pub use error::{SceneError, SceneErrorKind};
 pub use examples::EXAMPLES;
-pub use file::{
-    parse_scene, Override, Scene, SceneFluid, Spacing, DEFAULT_TOLERANCE, KEYS, MAX_COUNT,
-};
+pub use file::{parse_scene, Override, Scene, SceneFluid, Spacing};
 pub use precision::{
     binary64_safe, candidates, choose, mpfr_bits_for, mpfr_bound, Candidate, BINARY64_INPUTS,
 };
@@ -49,6 +48,7 @@ pub use report::{
     evaluate, ArithmeticChoice, CandidateCost, EvalOptions, GvPair, NoteBound, PointReport,
     PublishedValue, SceneReport, COMPARED, FULL_FORMULA, REGIME_THRESHOLDS,
 };
+pub use schema::{DEFAULT_TOLERANCE, KEYS, MAX_COUNT};
 pub use terms::{
     capillary_only_bound, capillary_only_difference, term_checks, viscous_only_bound,
     viscous_only_difference, TermCheck,
