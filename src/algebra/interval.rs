@@ -74,6 +74,17 @@ impl Interval {
         }
     }
 
+    /// An enclosure of π, 10⁻²⁰ wide: how the exact layers evaluate the
+    /// constant `pi`.
+    pub fn pi() -> Interval {
+        let scale = Integer::from(Integer::u_pow_u(10, 20));
+        let lo = Integer::from(314_159_265_358_979_323u64) * 1000u32 + 846u32;
+        Interval {
+            lo: Rational::from((lo.clone(), scale.clone())),
+            hi: Rational::from((lo + 1, scale)),
+        }
+    }
+
     /// Whether both ends are the same rational: the value is known exactly.
     pub fn is_point(&self) -> bool {
         self.lo == self.hi

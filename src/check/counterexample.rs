@@ -95,15 +95,6 @@ pub fn rational_text(q: &Rational) -> String {
     q.to_string()
 }
 
-fn pi_enclosure() -> Interval {
-    let scale = Integer::from(Integer::u_pow_u(10, 20));
-    let lo = Integer::from_str_radix("314159265358979323846", 10).unwrap_or_default();
-    Interval {
-        lo: Rational::from((lo.clone(), scale.clone())),
-        hi: Rational::from((lo + 1, scale)),
-    }
-}
-
 /// For the equations among `relations`, a symbol to solve each for and
 /// how (each symbol used once, never a constant), where there is one.
 fn solve_plan(setup: &Setup<'_>, relations: &[Normal]) -> Vec<(usize, Var, Method)> {
@@ -219,7 +210,7 @@ pub(super) fn find_point(
             }
             let decl = setup.decls[&v];
             let value = match decl.constant.as_ref().map(|c| c.value) {
-                Some(Constant::Pi) => pi_enclosure(),
+                Some(Constant::Pi) => Interval::pi(),
                 None => Interval::point(random_value(
                     &mut rng,
                     setup.cx.symbol_sign(v),

@@ -21,7 +21,7 @@ use crate::check::counterexample::rational_text;
 use crate::check::setup::{Kind, Setup};
 use crate::check::{implies, Report, Verdict};
 use crate::syntax::ast::{Derivation, Justification, Relation, SignClass, Step};
-use rug::{Integer, Rational};
+use rug::Rational;
 use std::collections::{HashMap, HashSet};
 
 /// Every step where `mutated` flags something `baseline` did not.
@@ -142,7 +142,7 @@ fn sign_varies(setup: &Setup<'_>, r: &RatFun) -> bool {
         let mut point = HashMap::new();
         for (i, (&v, decl)) in symbols.iter().enumerate() {
             let value = if decl.constant.is_some() {
-                pi_enclosure()
+                Interval::pi()
             } else {
                 let (p, q) = MAGNITUDES[(k + i) % MAGNITUDES.len()];
                 let magnitude = Rational::from((p, q));
@@ -173,16 +173,6 @@ fn sign_varies(setup: &Setup<'_>, r: &RatFun) -> bool {
         seen = Some(sign);
     }
     false
-}
-
-/// An enclosure of π, 20 decimals wide.
-fn pi_enclosure() -> Interval {
-    let scale = Integer::from(Integer::u_pow_u(10, 20));
-    let lo: Integer = Integer::from(314_159_265_358_979_323u64) * 1000u32 + 846u32;
-    Interval {
-        lo: Rational::from((lo.clone(), scale.clone())),
-        hi: Rational::from((lo + 1, scale)),
-    }
 }
 
 /// The ids of the steps some step names as a premise.
