@@ -185,7 +185,8 @@ fn bench_times_any_derivations_result_and_measures_its_error() {
         assert_eq!(row(name)["failures"], 0, "{name}");
         assert!(row(name)["max_ulp"].as_f64().expect("ulp") <= 1.0, "{name}");
     }
-    assert_eq!(row("correct")["max_ulp"].as_f64(), Some(0.0));
+    // Correctly rounded: within half an ulp of the exact value.
+    assert!(row("correct")["max_ulp"].as_f64().expect("ulp") <= 0.5);
     // The formula as written fails somewhere across the binary64 range.
     assert!(row("f64-naive")["failures"].as_u64().expect("a count") > 0);
 }

@@ -12,7 +12,7 @@
 
 use super::{write_stdout, CliError, Format};
 use dtcheck::criterion::{Arithmetic, Decimal, Evaluator, ParamName, Params, Precision, RawParams};
-use dtcheck::formula::{Formula, Input};
+use dtcheck::formula::{Evaluation, Formula, Input};
 use dtcheck::syntax::ast::SignClass;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -74,7 +74,7 @@ fn sample(
     points: usize,
     seed: u64,
     reference: Precision,
-) -> (Vec<Vec<Decimal>>, Vec<f64>, usize) {
+) -> (Vec<Vec<Decimal>>, Vec<Evaluation>, usize) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let (mut kept, mut values, mut dropped) = (Vec::new(), Vec::new(), 0);
     while kept.len() < points {
@@ -86,7 +86,7 @@ fn sample(
         match formula.evaluate(Arithmetic::Mpfr(reference), &point) {
             Ok(v) if v.f64.is_normal() => {
                 kept.push(point);
-                values.push(v.f64);
+                values.push(v);
             }
             _ => dropped += 1,
         }
@@ -97,26 +97,35 @@ fn sample(
     (kept, values, dropped)
 }
 
-fn ulps(got: f64, want: f64) -> f64 {
-    let ulp = f64::from_bits(want.abs().to_bits() + 1) - want.abs();
-    (got - want).abs() / ulp
+/// The largest error of `results` in ulps of the reference, and how many
+/// gave no finite number.
+fn score(results: &[Option<f64>], reference: &[Evaluation]) -> (f64, u64) {
+    let mut max_ulp: f64 = 0.0;
+    let mut failures = 0;
+    for (got, want) in results.iter().zip(reference) {
+        match got {
+            Some(x) if x.is_finite() => {
+                max_ulp = max_ulp.max(want.ulps_from(*x).unwrap_or(f64::INFINITY));
+            }
+            _ => failures += 1,
+        }
+    }
+    (max_ulp, failures)
 }
 
-fn measure(formula: &Formula, arith: Arithmetic, points: &[Vec<Decimal>], want: &[f64]) -> Row {
+fn measure(
+    formula: &Formula,
+    arith: Arithmetic,
+    points: &[Vec<Decimal>],
+    want: &[Evaluation],
+) -> Row {
     let start = Instant::now();
     let results: Vec<Option<f64>> = points
         .iter()
         .map(|p| black_box(formula.evaluate(arith, p)).ok().map(|v| v.f64))
         .collect();
     let ns = start.elapsed().as_secs_f64() * 1e9 / points.len().max(1) as f64;
-    let mut max_ulp: f64 = 0.0;
-    let mut failures = 0;
-    for (got, &want) in results.iter().zip(want) {
-        match got {
-            Some(x) if x.is_finite() => max_ulp = max_ulp.max(ulps(*x, want)),
-            _ => failures += 1,
-        }
-    }
+    let (max_ulp, failures) = score(&results, want);
     Row {
         arith: arith.to_string(),
         ns_per_eval: ns,
@@ -129,7 +138,7 @@ fn measure(formula: &Formula, arith: Arithmetic, points: &[Vec<Decimal>], want: 
 
 /// The note's hand kernels per point, when the formula is the note's (1.9)
 /// (its eight inputs are the note's parameters).
-fn hand_rows(formula: &Formula, points: &[Vec<Decimal>], want: &[f64]) -> Vec<Row> {
+fn hand_rows(formula: &Formula, points: &[Vec<Decimal>], want: &[Evaluation]) -> Vec<Row> {
     let names: Vec<Option<ParamName>> = formula
         .inputs()
         .iter()
@@ -139,15 +148,15 @@ fn hand_rows(formula: &Formula, points: &[Vec<Decimal>], want: &[f64]) -> Vec<Ro
         return Vec::new();
     }
     // The hand kernels take only the points they accept (ν ∈ {1, 2}).
-    let (params, want): (Vec<Params>, Vec<f64>) = points
+    let (params, want): (Vec<Params>, Vec<Evaluation>) = points
         .iter()
         .zip(want)
-        .filter_map(|(p, &w)| {
+        .filter_map(|(p, w)| {
             let mut raw = RawParams::default();
             for (name, value) in names.iter().flatten().zip(p) {
                 raw.set(*name, value.to_f64());
             }
-            Params::new(raw).ok().map(|p| (p, w))
+            Params::new(raw).ok().map(|p| (p, w.clone()))
         })
         .unzip();
     [Arithmetic::F64, Arithmetic::Correct]
@@ -160,14 +169,7 @@ fn hand_rows(formula: &Formula, points: &[Vec<Decimal>], want: &[f64]) -> Vec<Ro
                 .map(|p| black_box(evaluator.dt(p)).map(|v| v.to_f64()))
                 .collect();
             let ns = start.elapsed().as_secs_f64() * 1e9 / params.len().max(1) as f64;
-            let mut max_ulp: f64 = 0.0;
-            let mut failures = 0;
-            for (got, &want) in results.iter().zip(&want) {
-                match got {
-                    Some(x) if x.is_finite() => max_ulp = max_ulp.max(ulps(*x, want)),
-                    _ => failures += 1,
-                }
-            }
+            let (max_ulp, failures) = score(&results, &want);
             Row {
                 arith: format!("{arith} (hand kernel)"),
                 ns_per_eval: ns,

@@ -173,6 +173,21 @@ enum Computed {
     Interval(Enclosure),
 }
 
+impl Evaluation {
+    /// The error of the binary64 number `x` in binary64 ulps of this value
+    /// (exact to the value's own precision), for an MPFR evaluation used
+    /// as a reference; `None` for other arithmetics.
+    pub fn ulps_from(&self, x: f64) -> Option<f64> {
+        match &self.value {
+            Computed::Mpfr(exact) => Some(crate::criterion::ulp_error_f64(
+                x,
+                &crate::criterion::Mpfr::from_float(exact.clone()),
+            )),
+            _ => None,
+        }
+    }
+}
+
 impl std::fmt::Display for Evaluation {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match &self.value {
