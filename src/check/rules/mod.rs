@@ -100,6 +100,19 @@ pub fn normal(
     Ok(n)
 }
 
+/// The premise's and the step's normal forms, their side conditions added
+/// to `conditions`.
+pub fn premise_and_conclusion(
+    setup: &mut Setup<'_>,
+    premise_step: &Step,
+    step: &Step,
+    conditions: &mut Vec<Condition>,
+) -> Result<(Normal, Normal), LowerError> {
+    let premise = normal(setup, &premise_step.relation, conditions)?;
+    let conclusion = normal(setup, &step.relation, conditions)?;
+    Ok((premise, conclusion))
+}
+
 /// The exact quotient `d / base` and the signs it may take, when it is a
 /// certified multiple: `base` is not zero, the quotient multiplies back to
 /// `d` exactly, and its denominator is certified nonzero (the structural

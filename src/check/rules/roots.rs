@@ -13,8 +13,8 @@
 //! an equation `x = R` needs `x ≥ 0` certified.
 
 use super::{
-    certificate, failed_to_lower, kind_follows, kind_symbol, lower, normal, not_certified,
-    quotient, sides,
+    certificate, failed_to_lower, kind_follows, kind_symbol, lower, not_certified,
+    premise_and_conclusion, quotient, sides,
 };
 use crate::algebra::context::RatFun;
 use crate::algebra::lower::LowerError;
@@ -85,15 +85,11 @@ fn readings(step: &Step) -> Vec<Reading<'_>> {
 /// Check a `take square roots` step of a shape [`is_classic`] does not cover.
 pub fn check(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outcome {
     let mut conditions = Vec::new();
-    let lowered = (|| {
-        let premise = normal(setup, &premise_step.relation, &mut conditions)?;
-        let conclusion = normal(setup, &step.relation, &mut conditions)?;
-        Ok::<_, LowerError>((premise, conclusion))
-    })();
-    let (premise, conclusion) = match lowered {
-        Ok(v) => v,
-        Err(e) => return failed_to_lower(e),
-    };
+    let (premise, conclusion) =
+        match premise_and_conclusion(setup, premise_step, step, &mut conditions) {
+            Ok(v) => v,
+            Err(e) => return failed_to_lower(e),
+        };
     let premises = [premise.clone()];
     if conclusion.kind == Kind::Ne || premise.kind == Kind::Ne {
         return not_certified(

@@ -10,7 +10,8 @@
 //! `x < F` with `c = 1/2`). The step claims less than the premise: ⇒.
 
 use super::{
-    certificate, failed_to_lower, kind_follows, kind_symbol, normal, not_certified, quotient, text,
+    certificate, failed_to_lower, kind_follows, kind_symbol, not_certified, premise_and_conclusion,
+    quotient, text,
 };
 use crate::algebra::context::RatFun;
 use crate::algebra::lower::LowerError;
@@ -56,15 +57,11 @@ fn scales(setup: &Setup<'_>, step: &Normal, premise: &Normal) -> Vec<Rational> {
 /// Check a `weaken` step.
 pub fn check(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outcome {
     let mut conditions = Vec::new();
-    let lowered = (|| {
-        let premise = normal(setup, &premise_step.relation, &mut conditions)?;
-        let conclusion = normal(setup, &step.relation, &mut conditions)?;
-        Ok::<_, LowerError>((premise, conclusion))
-    })();
-    let (premise, conclusion) = match lowered {
-        Ok(v) => v,
-        Err(e) => return failed_to_lower(e),
-    };
+    let (premise, conclusion) =
+        match premise_and_conclusion(setup, premise_step, step, &mut conditions) {
+            Ok(v) => v,
+            Err(e) => return failed_to_lower(e),
+        };
     let premises = [premise.clone()];
     if matches!(conclusion.kind, Kind::Eq | Kind::Ne) || premise.kind == Kind::Ne {
         return not_certified(
