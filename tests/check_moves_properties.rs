@@ -102,6 +102,13 @@ fn eval(text: &str, x: f64, y: f64) -> Option<f64> {
                     Func::Abs => v.abs(),
                     Func::Sqrt if v >= 0.0 => v.sqrt(),
                     Func::Sqrt => return None,
+                    Func::Root(n) if v >= 0.0 => v.powf(1.0 / f64::from(n)),
+                    Func::Root(_) => return None,
+                    Func::Sin => v.sin(),
+                    Func::Cos => v.cos(),
+                    Func::Exp => v.exp(),
+                    Func::Log if v > 0.0 => v.ln(),
+                    Func::Log => return None,
                 }
             }
         })

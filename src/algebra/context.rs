@@ -16,6 +16,7 @@
 use super::coeff::Coeff;
 use super::poly::{Monomial, Poly, Var};
 use super::sign::SignSet;
+use rug::ops::Pow;
 use rug::{Integer, Rational};
 use std::collections::HashMap;
 
@@ -54,7 +55,7 @@ impl RatFun {
 }
 
 /// What a variable stands for.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub enum VarKind {
     /// A symbol of the derivation.
     Symbol {
@@ -71,6 +72,63 @@ pub enum VarKind {
         /// The argument (only variables of lower index occur in it).
         inner: Poly,
     },
+    /// `radicand^(1/index)`, `index ≥ 3`, radicand certified nonnegative
+    /// (index 2 is [`VarKind::Sqrt`]).
+    Root {
+        /// The radicand (only variables of lower index occur in it).
+        radicand: Poly,
+        /// Which root.
+        index: u32,
+    },
+    /// `func(num/den)`.
+    Function {
+        /// Which function.
+        func: Transcendental,
+        /// The argument's numerator (only variables of lower index occur in
+        /// it, as in `den`).
+        num: Poly,
+        /// The argument's denominator.
+        den: Poly,
+    },
+}
+
+/// The functions that are atoms with identities rather than algebraic rules:
+/// `cos² = 1 − sin²` (of the same argument), `sin`, `cos` ∈ [−1, 1] with
+/// their signs on the quadrants, `exp > 0`, `log x` of the sign of `x − 1`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Transcendental {
+    /// `sin`
+    Sin,
+    /// `cos`
+    Cos,
+    /// `exp`
+    Exp,
+    /// `log`, natural
+    Log,
+}
+
+impl Transcendental {
+    /// The function's name in a derivation file.
+    pub fn name(self) -> &'static str {
+        match self {
+            Transcendental::Sin => "sin",
+            Transcendental::Cos => "cos",
+            Transcendental::Exp => "exp",
+            Transcendental::Log => "log",
+        }
+    }
+}
+
+impl VarKind {
+    /// The polynomials the atom is a function of (none for a symbol).
+    pub fn arguments(&self) -> Vec<&Poly> {
+        match self {
+            VarKind::Symbol { .. } => Vec::new(),
+            VarKind::Sqrt { radicand } | VarKind::Root { radicand, .. } => vec![radicand],
+            VarKind::Abs { inner } => vec![inner],
+            VarKind::Function { num, den, .. } => vec![num, den],
+        }
+    }
 }
 
 /// Expressions grow too large to expand (a bound on the work, not a bug).
@@ -119,7 +177,14 @@ impl Default for Work {
 pub struct Context {
     kinds: Vec<VarKind>,
     symbol_signs: HashMap<Var, SignSet>,
-    atoms: HashMap<(bool, Poly), Var>,
+    atoms: HashMap<VarKind, Var>,
+    /// The variable that stands for π, if the derivation has one: the
+    /// exact values of `sin` and `cos` at multiples of π/6 and π/4, and
+    /// their signs on quadrants, need it.
+    pi: Option<Var>,
+    /// Closed ranges `[lo, hi]` of variables bound by `for all`, in force
+    /// while a quantified step is checked.
+    ranges: HashMap<Var, (Poly, Poly)>,
     assumptions: Vec<(Poly, SignSet)>,
     /// Signs of atoms, which are asked for again and again while certifying
     /// (cleared whenever a symbol's sign or an assumption changes), with the
@@ -216,8 +281,7 @@ impl Context {
     /// hold if only what the note states is assumed?").
     pub fn set_symbol_sign(&mut self, v: Var, sign: SignSet) {
         self.symbol_signs.insert(v, sign);
-        self.atom_signs.borrow_mut().clear();
-        self.poly_signs.borrow_mut().clear();
+        self.clear_sign_caches();
     }
 
     /// The signs a symbol may take.
@@ -251,8 +315,7 @@ impl Context {
     /// Record the fact `p ∈ sign`.
     /// Returns whether it was kept (a zero polynomial says nothing).
     pub fn add_assumption(&mut self, p: &Poly, sign: SignSet) -> bool {
-        self.atom_signs.borrow_mut().clear();
-        self.poly_signs.borrow_mut().clear();
+        self.clear_sign_caches();
         if let Some((q, flip)) = normal_form(p) {
             self.assumptions
                 .push((q, if flip { sign.neg() } else { sign }));
@@ -276,7 +339,7 @@ impl Context {
             .iter()
             .map(|k| match k {
                 VarKind::Symbol { .. } => 4,
-                VarKind::Sqrt { radicand: p } | VarKind::Abs { inner: p } => p.weight(),
+                kind => kind.arguments().iter().map(|p| p.weight()).sum(),
             })
             .sum::<u64>()
             + self
@@ -337,27 +400,27 @@ impl Context {
         // Highest first: an atom's rule mentions only lower variables, so
         // once an atom is reduced, later steps never reintroduce it.
         while let Some(a) = atoms.pop() {
-            if p.degree_in(a) < 2 {
+            let Some((period, power)) = self.power_rule(a)? else {
+                continue;
+            };
+            if p.degree_in(a) < period {
                 continue;
             }
-            let square = match self.kind(a) {
-                VarKind::Sqrt { radicand } => radicand.clone(),
-                VarKind::Abs { inner } => self.mul_poly(inner, inner)?,
-                VarKind::Symbol { .. } => unreachable!("filtered above"),
-            };
             let coefficients = p.coefficients_in(a);
             let mut out = Poly::zero();
-            let mut power = Poly::one(); // square^(k/2)
+            let mut powers = vec![Poly::one()]; // powers[q] = power^q
             for (k, c) in coefficients.iter().enumerate() {
-                if k >= 2 && k % 2 == 0 {
-                    power = self.mul_poly(&power, &square)?;
-                }
                 if c.is_zero() {
                     continue;
                 }
-                let mut term = self.mul_poly(c, &power)?;
-                if k % 2 == 1 {
-                    term = term.mul_monomial(&Monomial::var(a, 1));
+                let (q, r) = (k / period as usize, (k % period as usize) as u32);
+                while powers.len() <= q {
+                    let next = self.mul_poly(powers.last().expect("one power"), &power)?;
+                    powers.push(next);
+                }
+                let mut term = self.mul_poly(c, &powers[q])?;
+                if r > 0 {
+                    term = term.mul_monomial(&Monomial::var(a, r));
                 }
                 self.charge(term.weight())?;
                 out.add_assign(&term);
@@ -552,7 +615,10 @@ impl Context {
                 break;
             };
             let cs = den.coefficients_in(atom);
-            if cs.len() != 2 {
+            // Only an atom whose square reduces (√P, |Q|, cos) can be
+            // rationalised this way; for any other the conjugate may vanish
+            // where the denominator does not.
+            if cs.len() != 2 || !matches!(self.power_rule(atom)?, Some((2, _))) {
                 break;
             }
             let t = Poly::var(atom);
@@ -597,19 +663,302 @@ impl Context {
     // ----- atoms ----------------------------------------------------------
 
     fn atom(&mut self, is_sqrt: bool, p: Poly) -> Var {
-        if let Some(&v) = self.atoms.get(&(is_sqrt, p.clone())) {
+        self.intern(if is_sqrt {
+            VarKind::Sqrt { radicand: p }
+        } else {
+            VarKind::Abs { inner: p }
+        })
+    }
+
+    /// The variable of an atom, created on first use.
+    fn intern(&mut self, kind: VarKind) -> Var {
+        if let Some(&v) = self.atoms.get(&kind) {
             return v;
         }
         let v = self.kinds.len() as Var;
-        self.kinds.push(if is_sqrt {
-            VarKind::Sqrt {
-                radicand: p.clone(),
-            }
-        } else {
-            VarKind::Abs { inner: p.clone() }
-        });
-        self.atoms.insert((is_sqrt, p), v);
+        self.kinds.push(kind.clone());
+        self.atoms.insert(kind, v);
         v
+    }
+
+    /// The rule `a^period → power` of atom `a`, if it has one: `√P² = P`,
+    /// `|Q|² = Q²`, `(P^(1/n))^n = P`, `cos(u)² = 1 − sin(u)²`.
+    fn power_rule(&self, a: Var) -> Result<Option<(u32, Poly)>, TooLarge> {
+        Ok(match self.kind(a) {
+            VarKind::Symbol { .. } => None,
+            VarKind::Sqrt { radicand } => Some((2, radicand.clone())),
+            VarKind::Abs { inner } => Some((2, self.mul_poly(inner, inner)?)),
+            VarKind::Root { radicand, index } => Some((*index, radicand.clone())),
+            VarKind::Function {
+                func: Transcendental::Cos,
+                num,
+                den,
+            } => {
+                let sine = VarKind::Function {
+                    func: Transcendental::Sin,
+                    num: num.clone(),
+                    den: den.clone(),
+                };
+                let s = *self
+                    .atoms
+                    .get(&sine)
+                    .expect("a cosine's sine is made first");
+                let s2 = Poly::monomial(Monomial::var(s, 2), Coeff::ONE);
+                Some((2, Poly::one().sub(&s2)))
+            }
+            VarKind::Function { .. } => None,
+        })
+    }
+
+    /// The reduction rules of the atoms in play, in words: the two of
+    /// square roots and absolute values always, the others once an atom of
+    /// their kind exists.
+    pub fn atom_rules(&self) -> String {
+        let mut rules = vec!["√u·√u = u", "|u|·|u| = u²"];
+        if self.kinds.iter().any(|k| matches!(k, VarKind::Root { .. })) {
+            rules.push("(u^(1/n))^n = u");
+        }
+        if self.kinds.iter().any(|k| {
+            matches!(
+                k,
+                VarKind::Function {
+                    func: Transcendental::Cos,
+                    ..
+                }
+            )
+        }) {
+            rules.push("cos²u = 1 − sin²u");
+        }
+        match rules.split_last() {
+            Some((last, [only])) => format!("{only} and {last}"),
+            Some((last, rest)) => format!("{}, and {last}", rest.join(", ")),
+            None => String::new(),
+        }
+    }
+
+    /// Declare `pi` to be the variable standing for π.
+    pub fn set_pi(&mut self, pi: Var) {
+        self.pi = Some(pi);
+        self.clear_sign_caches();
+    }
+
+    /// While a quantified step is checked: `v` ranges over `[lo, hi]`
+    /// (`None` ends it).
+    pub fn set_range(&mut self, v: Var, range: Option<(Poly, Poly)>) {
+        match range {
+            Some(r) => self.ranges.insert(v, r),
+            None => self.ranges.remove(&v),
+        };
+        self.clear_sign_caches();
+    }
+
+    fn clear_sign_caches(&self) {
+        self.atom_signs.borrow_mut().clear();
+        self.poly_signs.borrow_mut().clear();
+    }
+
+    /// `a^(1/n)` for `n ≥ 2`; the caller has certified `a ≥ 0`. Perfect
+    /// n-th powers of constants and of nonnegative variables are taken out.
+    pub fn root(&mut self, a: &RatFun, n: u32) -> Result<RatFun, TooLarge> {
+        if n == 2 {
+            return self.sqrt(a);
+        }
+        if a.is_zero() || n == 1 {
+            return Ok(a.clone());
+        }
+        // (num/den)^(1/n) = (num·den^(n−1))^(1/n) / den, den > 0 after a
+        // sign flip of both (a ≥ 0).
+        let (num, den) = if self.sign_poly(&a.den).within(SignSet::NEG) {
+            (a.num.neg(), a.den.neg())
+        } else {
+            (a.num.clone(), a.den.clone())
+        };
+        let den_power = self.pow(&RatFun::poly(den.clone()), i64::from(n) - 1)?;
+        let radicand = self.mul_reduced(&num, &den_power.num)?;
+        if let Some(power) = self.monomial_root(&radicand, n)? {
+            return self.div(&power, &RatFun::poly(den));
+        }
+        let content = radicand.content();
+        let m = radicand.monomial_content();
+        let rest = radicand
+            .div_monomial(&m)
+            .scale(content.recip().unwrap_or(Coeff::ONE));
+        let (p, q) = content.parts();
+        let pq = Integer::from(&p * &q.clone().pow(n - 1));
+        let (k, f) = power_part(&pq, n);
+        self.charge(5_000 * (u64::from(pq.significant_bits()) / 64 + 1))?;
+        let mut outside = Poly::constant(Rational::from((k, q)));
+        let mut inside = rest.scale(Rational::from(f));
+        for &(v, e) in m.factors() {
+            let whole = e / n;
+            if whole > 0 && self.var_sign(v).within(SignSet::NONNEG) {
+                outside = outside.mul_monomial(&Monomial::var(v, whole));
+                inside = inside.mul_monomial(&Monomial::var(v, e % n));
+            } else {
+                inside = inside.mul_monomial(&Monomial::var(v, e));
+            }
+        }
+        let root = match inside.as_constant() {
+            Some(c) if c == 1 => Poly::one(),
+            _ => Poly::var(self.intern(VarKind::Root {
+                radicand: inside,
+                index: n,
+            })),
+        };
+        let num = self.mul_reduced(&outside, &root)?;
+        self.div(&RatFun::poly(num), &RatFun::poly(den))
+    }
+
+    /// `m^(1/n)` for a monomial `m` of nonnegative symbols and square roots
+    /// of them, as one power of each symbol: `(x·√x)^(1/3) = √x`,
+    /// `(x²)^(1/4) = √x`. `None` for anything else.
+    fn monomial_root(&mut self, radicand: &Poly, n: u32) -> Result<Option<RatFun>, TooLarge> {
+        let mut terms = radicand.terms();
+        let (Some((m, c)), None) = (terms.next(), terms.next()) else {
+            return Ok(None);
+        };
+        if c.to_rational() != 1 || m.is_one() {
+            return Ok(None);
+        }
+        // Exponents of the symbols, doubled (a square root gives half).
+        let mut doubled: Vec<(Var, u64)> = Vec::new();
+        for &(v, e) in m.factors() {
+            let (w, twice) = match self.kind(v) {
+                VarKind::Symbol { .. } => (v, 2 * u64::from(e)),
+                VarKind::Sqrt { radicand } => match radicand.vars().as_slice() {
+                    [w] if *radicand == Poly::var(*w)
+                        && matches!(self.kind(*w), VarKind::Symbol { .. }) =>
+                    {
+                        (*w, u64::from(e))
+                    }
+                    _ => return Ok(None),
+                },
+                _ => return Ok(None),
+            };
+            if !self.var_sign(w).within(SignSet::NONNEG) {
+                return Ok(None);
+            }
+            match doubled.iter_mut().find(|(x, _)| *x == w) {
+                Some((_, t)) => *t += twice,
+                None => doubled.push((w, twice)),
+            }
+        }
+        // Π w^(t/(2n)), each power in lowest terms: the whole part times
+        // the atom w^(1/d) raised to r < d. One atom per symbol and index,
+        // so k^(2/3) and (k^(1/3))² are the same.
+        let mut out = Monomial::one();
+        for (w, t) in doubled {
+            let index = 2 * u64::from(n);
+            let g = gcd_u64(index, t);
+            let (t, d) = (t / g, index / g);
+            let whole = u32::try_from(t / d).map_err(|_| TooLarge)?;
+            let r = u32::try_from(t % d).map_err(|_| TooLarge)?;
+            let d = u32::try_from(d).map_err(|_| TooLarge)?;
+            out = out.mul(&Monomial::var(w, whole));
+            if r > 0 {
+                let atom = if d == 2 {
+                    self.atom(true, Poly::var(w))
+                } else {
+                    self.intern(VarKind::Root {
+                        radicand: Poly::var(w),
+                        index: d,
+                    })
+                };
+                out = out.mul(&Monomial::var(atom, r));
+            }
+        }
+        let p = self.reduce(Poly::monomial(out, Rational::from(1)))?;
+        Ok(Some(RatFun::poly(p)))
+    }
+
+    /// `f(a)`, with its exact value where one is known (`sin 0`, `cos π`,
+    /// `sin(π/6)`, `exp 0`, `log 1`, …) and the symmetries `sin(−u) =
+    /// −sin u`, `cos(−u) = cos u`; the caller has certified `a > 0` for
+    /// `log`.
+    pub fn function(&mut self, f: Transcendental, a: &RatFun) -> Result<RatFun, TooLarge> {
+        use Transcendental::*;
+        if let Some(value) = self.exact_value(f, a)? {
+            return Ok(value);
+        }
+        let negative = a.num.leading().is_some_and(|(_, c)| c.is_negative())
+            != a.den.leading().is_some_and(|(_, c)| c.is_negative());
+        let (arg, sign) = match f {
+            Sin | Cos if negative => (self.neg(a), if f == Sin { -1 } else { 1 }),
+            _ => (a.clone(), 1),
+        };
+        let key = |func| VarKind::Function {
+            func,
+            num: arg.num.clone(),
+            den: arg.den.clone(),
+        };
+        // A cosine's rule mentions the sine of the same argument, which must
+        // be the lower variable.
+        let sine = self.intern(key(Sin));
+        let v = match f {
+            Sin => sine,
+            other => self.intern(key(other)),
+        };
+        Ok(RatFun::poly(Poly::monomial(
+            Monomial::var(v, 1),
+            Rational::from(sign),
+        )))
+    }
+
+    /// The exact value of `f(a)` where it is elementary.
+    fn exact_value(&mut self, f: Transcendental, a: &RatFun) -> Result<Option<RatFun>, TooLarge> {
+        use Transcendental::*;
+        if let Some(c) = a.as_constant() {
+            return Ok(match f {
+                Sin if c == 0 => Some(RatFun::constant(Rational::new())),
+                Cos | Exp if c == 0 => Some(RatFun::constant(Rational::from(1))),
+                Log if c == 1 => Some(RatFun::constant(Rational::new())),
+                _ => None,
+            });
+        }
+        // sin and cos at c·π with 12·c an integer.
+        let Some(pi) = self.pi else { return Ok(None) };
+        if !matches!(f, Sin | Cos) {
+            return Ok(None);
+        }
+        let Some(den) = a.den.as_constant() else {
+            return Ok(None);
+        };
+        let mut terms = a.num.terms();
+        let (Some((m, c)), None) = (terms.next(), terms.next()) else {
+            return Ok(None);
+        };
+        if m.factors() != [(pi, 1)] {
+            return Ok(None);
+        }
+        let multiple = c.to_rational() / den;
+        // In twelfths of π, shifted by a quarter turn for cos.
+        let twelfths = Rational::from(&multiple * 12u32);
+        if !twelfths.is_integer() {
+            return Ok(None);
+        }
+        let mut k = twelfths.numer().clone();
+        if f == Cos {
+            k += 6;
+        }
+        let k = k.mod_u(24);
+        let (sign, k) = if k >= 12 { (-1, k - 12) } else { (1, k) };
+        let k = if k > 6 { 12 - k } else { k };
+        // sin(k·π/12) for k = 0..6, where it is elementary.
+        let value = match k {
+            0 => RatFun::constant(Rational::new()),
+            2 => RatFun::constant(Rational::from((1, 2))),
+            3 => {
+                let r = self.sqrt(&RatFun::constant(Rational::from(2)))?;
+                self.mul(&r, &RatFun::constant(Rational::from((1, 2))))?
+            }
+            4 => {
+                let r = self.sqrt(&RatFun::constant(Rational::from(3)))?;
+                self.mul(&r, &RatFun::constant(Rational::from((1, 2))))?
+            }
+            6 => RatFun::constant(Rational::from(1)),
+            _ => return Ok(None),
+        };
+        Ok(Some(if sign < 0 { self.neg(&value) } else { value }))
     }
 
     /// `|a|` with every factor whose sign is certified taken out of the
@@ -762,7 +1111,169 @@ impl Context {
                     SignSet::POS
                 }
             }
+            VarKind::Root { radicand, .. } => {
+                if self.sign_poly(radicand) == SignSet::POS {
+                    SignSet::POS
+                } else {
+                    SignSet::NONNEG
+                }
+            }
+            VarKind::Function { func, num, den } => self.function_sign(*func, num, den),
         }
+    }
+
+    /// The sign of `f(num/den)`: `exp` is positive, `log x` has the sign of
+    /// `x − 1`, and `sin`, `cos` have a sign where the argument's range
+    /// (under the ranges of bound variables) lies within a half turn.
+    fn function_sign(&self, f: Transcendental, num: &Poly, den: &Poly) -> SignSet {
+        match f {
+            Transcendental::Exp => SignSet::POS,
+            Transcendental::Log => {
+                let d = self.sign_poly(den);
+                self.sign_poly(&num.sub(den))
+                    .mul(d.intersect(SignSet::NONZERO))
+            }
+            Transcendental::Sin | Transcendental::Cos => {
+                let Some(pi) = self.pi else {
+                    return SignSet::ALL;
+                };
+                let Some((lo, hi)) = self.argument_range(num, den) else {
+                    return SignSet::ALL;
+                };
+                let pi = RatFun::poly(Poly::var(pi));
+                let scaled = |q: (i32, u32)| RatFun::poly(pi.num.scale(Rational::from(q)));
+                // sin ≥ 0 on [0, π], ≤ 0 on [−π, 0]; cos ≥ 0 on [−π/2, π/2],
+                // ≤ 0 on [π/2, 3π/2].
+                let quadrants = match f {
+                    Transcendental::Sin => [((0, 1), (1, 1), 1), ((-1, 1), (0, 1), -1)],
+                    _ => [((-1, 2), (1, 2), 1), ((1, 2), (3, 2), -1)],
+                };
+                for (from, to, sign) in quadrants {
+                    let (Ok(above), Ok(below)) =
+                        (self.sub(&lo, &scaled(from)), self.sub(&scaled(to), &hi))
+                    else {
+                        continue;
+                    };
+                    let (a, b) = (self.sign(&above), self.sign(&below));
+                    if a.within(SignSet::NONNEG) && b.within(SignSet::NONNEG) {
+                        let strict = a == SignSet::POS && b == SignSet::POS;
+                        return match (sign, strict) {
+                            (1, true) => SignSet::POS,
+                            (1, false) => SignSet::NONNEG,
+                            (_, true) => SignSet::NEG,
+                            _ => SignSet::NONPOS,
+                        };
+                    }
+                }
+                SignSet::ALL
+            }
+        }
+    }
+
+    /// Bounds `lo ≤ num/den ≤ hi` from the ranges of bound variables, when
+    /// the argument is affine in at most one of them (otherwise `None`).
+    fn argument_range(&self, num: &Poly, den: &Poly) -> Option<(RatFun, RatFun)> {
+        let here = RatFun {
+            num: num.clone(),
+            den: den.clone(),
+        };
+        let ranged: Vec<Var> = num
+            .vars()
+            .into_iter()
+            .chain(den.vars())
+            .filter(|v| self.ranges.contains_key(v))
+            .collect();
+        match ranged.as_slice() {
+            [] => Some((here.clone(), here)),
+            [v, ..] if ranged.iter().all(|w| w == v) => {
+                let v = *v;
+                if den.contains(v) || num.degree_in(v) != 1 {
+                    return None;
+                }
+                let slope = RatFun {
+                    num: num.coefficients_in(v)[1].clone(),
+                    den: den.clone(),
+                };
+                let (lo, hi) = &self.ranges[&v];
+                let at = |x: &Poly| RatFun {
+                    num: num.substitute(v, x),
+                    den: den.clone(),
+                };
+                let s = self.sign(&slope);
+                if s.within(SignSet::NONNEG) {
+                    Some((at(lo), at(hi)))
+                } else if s.within(SignSet::NONPOS) {
+                    Some((at(hi), at(lo)))
+                } else {
+                    None
+                }
+            }
+            _ => None,
+        }
+    }
+
+    /// The range of a bounded variable: `sin`, `cos` in [−1, 1] (or the
+    /// half of it their sign allows), a bound variable in its range.
+    fn bounded_range(&self, t: Var) -> Option<(Poly, Poly)> {
+        if let Some(r) = self.ranges.get(&t) {
+            return Some(r.clone());
+        }
+        match self.kind(t) {
+            VarKind::Function {
+                func: Transcendental::Sin | Transcendental::Cos,
+                ..
+            } => {
+                let s = self.var_sign(t);
+                let lo = if s.within(SignSet::NONNEG) { 0 } else { -1 };
+                let hi = if s.within(SignSet::NONPOS) { 0 } else { 1 };
+                Some((
+                    Poly::constant(Rational::from(lo)),
+                    Poly::constant(Rational::from(hi)),
+                ))
+            }
+            _ => None,
+        }
+    }
+
+    /// `p = a + b·t` (or `a + b·t²`) for a bounded `t`: an affine function
+    /// of `t` (of `t²`) takes its extremes at the ends of the range, so the
+    /// signs at both ends decide the sign everywhere between.
+    fn bounded_rule(&self, p: &Poly, depth: u32) -> SignSet {
+        let mut best = SignSet::ALL;
+        for t in p.vars().into_iter().rev() {
+            let Some((lo, hi)) = self.bounded_range(t) else {
+                continue;
+            };
+            let cs = p.coefficients_in(t);
+            let ends = match cs.len() {
+                2 => [p.substitute(t, &lo), p.substitute(t, &hi)],
+                3 if cs[1].is_zero() && !self.ranges.contains_key(&t) => {
+                    // t² ranges over [0, max(lo², hi²)] = [0, 1] unless the
+                    // sign confines t to [0, 0].
+                    let top = if lo.is_zero() && hi.is_zero() { 0 } else { 1 };
+                    [cs[0].clone(), cs[0].add(&cs[2].scale(Rational::from(top)))]
+                }
+                _ => continue,
+            };
+            let a = self.sign_poly_depth(&ends[0], depth + 1);
+            let b = self.sign_poly_depth(&ends[1], depth + 1);
+            let sign = if a == SignSet::POS && b == SignSet::POS {
+                SignSet::POS
+            } else if a == SignSet::NEG && b == SignSet::NEG {
+                SignSet::NEG
+            } else if a.within(SignSet::NONNEG) && b.within(SignSet::NONNEG) {
+                SignSet::NONNEG
+            } else if a.within(SignSet::NONPOS) && b.within(SignSet::NONPOS) {
+                SignSet::NONPOS
+            } else {
+                SignSet::ALL
+            };
+            best = best.intersect(sign);
+            if is_decided(best) {
+                return best;
+            }
+        }
+        best
     }
 
     fn monomial_sign(&self, m: &Monomial, c: &Coeff) -> SignSet {
@@ -829,6 +1340,22 @@ impl Context {
         best = best.intersect(self.sqrt_rule(p, depth));
         if is_decided(best) {
             return best;
+        }
+        best = best.intersect(self.bounded_rule(p, depth));
+        if is_decided(best) {
+            return best;
+        }
+        // A monomial factor apart: r − r·s² = r·(1 − s²).
+        let m = p.monomial_content();
+        if !m.is_one() {
+            let rest = p.div_monomial(&m);
+            let sign = self
+                .monomial_sign(&m, &Coeff::ONE)
+                .mul(self.sign_poly_depth(&rest, depth + 1));
+            best = best.intersect(sign);
+            if is_decided(best) {
+                return best;
+            }
         }
         // Take out the terms of definite sign and try the rest on its own:
         // Δt·(…) > 0 plus (√R − b) ≥ 0 is positive although neither rule
@@ -979,6 +1506,39 @@ fn normal_form(p: &Poly) -> Option<(Poly, bool)> {
         c = c.neg();
     }
     Some((p.scale(c.recip()?), flip))
+}
+
+fn gcd_u64(mut a: u64, mut b: u64) -> u64 {
+    while b != 0 {
+        (a, b) = (b, a % b);
+    }
+    a
+}
+
+/// Split `n > 0` as `k^e · f` with the e-th powers of primes below 10⁴
+/// taken out of `f`, and `f` itself when it is a perfect e-th power.
+fn power_part(n: &Integer, e: u32) -> (Integer, Integer) {
+    let mut k = Integer::from(1);
+    let mut f = Integer::from(1);
+    let mut rest = n.clone().abs();
+    let mut p = 2u32;
+    while p < 10_000 && rest > 1 {
+        let mut count = 0u32;
+        while rest.is_divisible_u(p) {
+            rest /= p;
+            count += 1;
+        }
+        k *= Integer::from(p).pow(count / e);
+        f *= Integer::from(p).pow(count % e);
+        p += if p == 2 { 1 } else { 2 };
+    }
+    let (root, remainder) = rest.clone().root_rem(Integer::new(), e);
+    if remainder == 0 {
+        k *= root;
+    } else {
+        f *= rest;
+    }
+    (k, f)
 }
 
 /// Split `n > 0` as `k² · f` with small prime squares taken out of `f`

@@ -60,6 +60,19 @@ impl Dimension {
         d
     }
 
+    /// `self^(p/q)`, if every exponent stays a multiple of ½.
+    fn rational_power(self, p: i64, q: u32) -> Option<Dimension> {
+        let mut d = self;
+        for a in d.0.iter_mut() {
+            let scaled = i64::from(*a).checked_mul(p)?;
+            if scaled % i64::from(q) != 0 {
+                return None;
+            }
+            *a = i32::try_from(scaled / i64::from(q)).ok()?;
+        }
+        Some(d)
+    }
+
     fn halvable(self) -> bool {
         self.0.iter().all(|a| a % 2 == 0)
     }
@@ -123,15 +136,36 @@ pub fn dimension_of(e: &Expr, symbols: &HashMap<String, Dimension>) -> Result<Di
         }
         ExprKind::Mul(a, b) => dimension_of(a, symbols)?.combine(dimension_of(b, symbols)?, 1),
         ExprKind::Div(a, b) => dimension_of(a, symbols)?.combine(dimension_of(b, symbols)?, -1),
-        ExprKind::Pow(a, n) => dimension_of(a, symbols)?.scale(n.value),
+        ExprKind::Pow(a, n) => match &a.kind {
+            // x^(p/q) as a whole: (m^(1/3))^3 is m although m^(1/3) has no
+            // SI dimension of its own.
+            ExprKind::Call(f, x) if matches!(f.value, Func::Root(_)) => {
+                let Func::Root(q) = f.value else {
+                    unreachable!()
+                };
+                root_dimension(x, symbols, n.value, q)?
+            }
+            _ => dimension_of(a, symbols)?.scale(n.value),
+        },
         ExprKind::Call(func, a) => {
             let d = dimension_of(a, symbols)?;
             match func.value {
                 Func::Abs => d,
+                Func::Root(q) => root_dimension(a, symbols, 1, q)?,
+                f if f.is_transcendental() => {
+                    if !d.is_one() {
+                        return Err(Mismatch {
+                            what: "function argument (must be dimensionless)",
+                            left: (a.span, d),
+                            right: (a.span, Dimension::one()),
+                        });
+                    }
+                    Dimension::one()
+                }
                 Func::Sqrt if d.halvable() => d.half(),
                 // A root of m^(1/2) would need quarter exponents: report it as
                 // a mismatch with the nearest representable dimension.
-                Func::Sqrt => {
+                _ => {
                     return Err(Mismatch {
                         what: "radicand with a half-integer exponent",
                         left: (a.span, d),
@@ -140,6 +174,21 @@ pub fn dimension_of(e: &Expr, symbols: &HashMap<String, Dimension>) -> Result<Di
                 }
             }
         }
+    })
+}
+
+/// The dimension of `x^(p/q)`, or a mismatch when it has none in SI units.
+fn root_dimension(
+    x: &Expr,
+    symbols: &HashMap<String, Dimension>,
+    p: i64,
+    q: u32,
+) -> Result<Dimension, Mismatch> {
+    let d = dimension_of(x, symbols)?;
+    d.rational_power(p, q).ok_or(Mismatch {
+        what: "a fractional power of a dimension that has no SI form (exponents must stay multiples of 1/2)",
+        left: (x.span, d),
+        right: (x.span, d.scale(p)),
     })
 }
 

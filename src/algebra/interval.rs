@@ -6,8 +6,10 @@
 //! that is a proof. Square roots are enclosed by integer square roots at a
 //! scale of about 2⁻²⁰⁰ relative to the value.
 
-use super::context::{Context, RatFun, VarKind};
+use super::context::{Context, RatFun, Transcendental, VarKind};
 use super::poly::{Poly, Var};
+use rug::float::{Constant, Round};
+use rug::Float;
 use rug::{Integer, Rational};
 use std::cmp::Ordering;
 use std::collections::HashMap;
@@ -173,6 +175,132 @@ impl Interval {
     }
 }
 
+/// Bits of MPFR precision for the enclosures of roots beyond the square
+/// root and of `sin`, `cos`, `exp`, `log`: each is computed with outward
+/// rounding, so the rational ends of the result enclose the true values.
+const FUNCTION_BITS: u32 = 96;
+
+/// A rational bound of `q`: the float below (`Round::Down`) or above it.
+fn float_bound(q: &Rational, round: Round) -> Float {
+    Float::with_val_round(FUNCTION_BITS, q, round).0
+}
+
+impl Interval {
+    /// An enclosure of `x^(1/n)` over the nonnegative part (`None` if none
+    /// is nonnegative).
+    pub fn root(&self, n: u32) -> Option<Interval> {
+        if self.hi.cmp0() == Ordering::Less {
+            return None;
+        }
+        let lo = if self.lo.cmp0() == Ordering::Greater {
+            let mut x = float_bound(&self.lo, Round::Down);
+            x.root_round(n, Round::Down);
+            x.to_rational()?
+        } else {
+            Rational::new()
+        };
+        let mut x = float_bound(&self.hi, Round::Up);
+        x.root_round(n, Round::Up);
+        Some(Interval {
+            lo,
+            hi: x.to_rational()?,
+        })
+    }
+
+    /// An enclosure of `f(x)` over the interval (for `log`, `None` unless
+    /// it is positive).
+    pub fn function(&self, f: Transcendental) -> Option<Interval> {
+        let ends = |map: &dyn Fn(&mut Float, Round)| -> Option<(Rational, Rational)> {
+            let mut lo = float_bound(&self.lo, Round::Down);
+            let mut hi = float_bound(&self.hi, Round::Up);
+            map(&mut lo, Round::Down);
+            map(&mut hi, Round::Up);
+            Some((lo.to_rational()?, hi.to_rational()?))
+        };
+        match f {
+            Transcendental::Exp => {
+                let (lo, hi) = ends(&|x, r| {
+                    x.exp_round(r);
+                })?;
+                Some(Interval { lo, hi })
+            }
+            Transcendental::Log => {
+                if self.lo.cmp0() != Ordering::Greater {
+                    return None;
+                }
+                let (lo, hi) = ends(&|x, r| {
+                    x.ln_round(r);
+                })?;
+                Some(Interval { lo, hi })
+            }
+            Transcendental::Sin | Transcendental::Cos => Some(self.trig(f)),
+        }
+    }
+
+    /// `sin` or `cos` over the interval: the values at both ends, widened
+    /// to ±1 wherever a maximum or minimum may lie between them.
+    fn trig(&self, f: Transcendental) -> Interval {
+        let whole = Interval {
+            lo: Rational::from(-1),
+            hi: Rational::from(1),
+        };
+        let lo = float_bound(&self.lo, Round::Down);
+        let hi = float_bound(&self.hi, Round::Up);
+        let turn = Float::with_val(FUNCTION_BITS, Constant::Pi) * 2u32;
+        if Float::with_val(FUNCTION_BITS, &hi - &lo) >= turn {
+            return whole;
+        }
+        let value = |x: &Float, r: Round| {
+            let mut y = x.clone();
+            match f {
+                Transcendental::Sin => y.sin_round(r),
+                _ => y.cos_round(r),
+            };
+            y.to_rational()
+        };
+        let (Some(a_lo), Some(a_hi), Some(b_lo), Some(b_hi)) = (
+            value(&lo, Round::Down),
+            value(&lo, Round::Up),
+            value(&hi, Round::Down),
+            value(&hi, Round::Up),
+        ) else {
+            return whole;
+        };
+        let mut out = Interval {
+            lo: a_lo.min(b_lo),
+            hi: a_hi.max(b_hi),
+        };
+        // Extremes at phase + k·2π: sin has its maximum at π/2, its
+        // minimum at −π/2; cos at 0 and π. A generous margin on the turn
+        // count keeps the test on the safe side of rounding.
+        let quarter = Float::with_val(FUNCTION_BITS, Constant::Pi) / 2u32;
+        let (max_at, min_at) = match f {
+            Transcendental::Sin => (quarter.clone(), Float::with_val(FUNCTION_BITS, -&quarter)),
+            _ => (
+                Float::with_val(FUNCTION_BITS, 0),
+                Float::with_val(FUNCTION_BITS, &quarter * 2u32),
+            ),
+        };
+        let may_contain = |phase: &Float| {
+            let t_lo = Float::with_val(FUNCTION_BITS, &lo - phase) / &turn;
+            let t_hi = Float::with_val(FUNCTION_BITS, &hi - phase) / &turn;
+            let margin = |t: &Float| Float::with_val(FUNCTION_BITS, t.abs_ref()) * 1e-20 + 1e-20;
+            let from = Float::with_val(FUNCTION_BITS, &t_lo - margin(&t_lo)).ceil();
+            let to = Float::with_val(FUNCTION_BITS, &t_hi + margin(&t_hi)).floor();
+            from <= to
+        };
+        if may_contain(&max_at) {
+            out.hi = Rational::from(1);
+        }
+        if may_contain(&min_at) {
+            out.lo = Rational::from(-1);
+        }
+        out.lo = out.lo.max(Rational::from(-1));
+        out.hi = out.hi.min(Rational::from(1));
+        out
+    }
+}
+
 /// `√q` when it is rational (`q ≥ 0` with a square numerator and
 /// denominator).
 fn exact_sqrt(q: &Rational) -> Option<Rational> {
@@ -255,6 +383,22 @@ impl<'a> PointEvaluator<'a> {
             VarKind::Abs { inner } => {
                 let i = inner.clone();
                 Some(self.poly(&i)?.abs())
+            }
+            VarKind::Root { radicand, index } => {
+                let (r, n) = (radicand.clone(), *index);
+                let x = self.poly(&r)?;
+                if self.strict && x.lo.cmp0() == Ordering::Less {
+                    None
+                } else {
+                    x.root(n)
+                }
+            }
+            VarKind::Function { func, num, den } => {
+                let (f, num, den) = (*func, num.clone(), den.clone());
+                let n = self.poly(&num)?;
+                let d = self.poly(&den)?;
+                self.cx.charge(1_000).ok()?;
+                n.mul(&d.inv()?).function(f)
             }
         };
         self.values.insert(v, value.clone());

@@ -7,7 +7,7 @@
 //! establish. Symbols may be overridden by rational functions, which is how
 //! substitution works.
 
-use super::context::{Context, RatFun, TooLarge, VarKind};
+use super::context::{Context, RatFun, TooLarge, Transcendental, VarKind};
 use super::poly::{Poly, Var};
 use super::sign::SignSet;
 use crate::syntax::ast::{Expr, ExprKind, Func};
@@ -22,6 +22,8 @@ pub enum Requirement {
     Nonzero,
     /// A radicand must not be negative.
     Nonnegative,
+    /// The argument of a logarithm must be positive.
+    Positive,
 }
 
 impl Requirement {
@@ -30,6 +32,7 @@ impl Requirement {
         match self {
             Requirement::Nonzero => SignSet::NONZERO,
             Requirement::Nonnegative => SignSet::NONNEG,
+            Requirement::Positive => SignSet::POS,
         }
     }
 }
@@ -118,8 +121,7 @@ impl<'a> Lowerer<'a> {
                 VarKind::Symbol { .. } => {
                     self.sign_sensitive.insert(v);
                 }
-                VarKind::Sqrt { radicand } => stack.extend(radicand.vars()),
-                VarKind::Abs { inner } => stack.extend(inner.vars()),
+                kind => stack.extend(kind.arguments().into_iter().flat_map(|p| p.vars())),
             }
         }
     }
@@ -197,6 +199,28 @@ impl<'a> Lowerer<'a> {
                     Func::Sqrt => {
                         self.require(Requirement::Nonnegative, a, &av);
                         self.cx.sqrt(&av).map_err(too_large)?
+                    }
+                    Func::Root(n) => {
+                        self.require(Requirement::Nonnegative, a, &av);
+                        self.cx.root(&av, n).map_err(too_large)?
+                    }
+                    Func::Sin => self
+                        .cx
+                        .function(Transcendental::Sin, &av)
+                        .map_err(too_large)?,
+                    Func::Cos => self
+                        .cx
+                        .function(Transcendental::Cos, &av)
+                        .map_err(too_large)?,
+                    Func::Exp => self
+                        .cx
+                        .function(Transcendental::Exp, &av)
+                        .map_err(too_large)?,
+                    Func::Log => {
+                        self.require(Requirement::Positive, a, &av);
+                        self.cx
+                            .function(Transcendental::Log, &av)
+                            .map_err(too_large)?
                     }
                 }
             }

@@ -101,8 +101,10 @@ impl<'a> Expander<'a> {
         }
         match self.cx.kind(v) {
             VarKind::Symbol { .. } => false,
-            VarKind::Sqrt { radicand } => radicand.vars().iter().any(|w| self.depends_on_x(*w)),
-            VarKind::Abs { inner } => inner.vars().iter().any(|w| self.depends_on_x(*w)),
+            kind => kind
+                .arguments()
+                .into_iter()
+                .any(|p| p.vars().iter().any(|w| self.depends_on_x(*w))),
         }
     }
 
@@ -290,6 +292,12 @@ impl<'a> Expander<'a> {
                         ))
                     }
                 }
+            }
+            VarKind::Root { .. } | VarKind::Function { .. } => {
+                return Err(SeriesError::Uncertified(
+                    "no expansion of roots beyond the square root or of sin, cos, exp, log yet"
+                        .into(),
+                ))
             }
             VarKind::Symbol { .. } => unreachable!("symbols other than x do not depend on x"),
         };

@@ -41,6 +41,21 @@ fn var_text(cx: &Context, s: &Style<'_>, v: Var) -> String {
         VarKind::Abs { inner } if s.typeset => format!("|{}|", poly_styled(cx, s, inner)),
         VarKind::Sqrt { radicand } => format!("sqrt({})", poly_styled(cx, s, radicand)),
         VarKind::Abs { inner } => format!("abs({})", poly_styled(cx, s, inner)),
+        VarKind::Root { radicand, index } => {
+            format!("({})^(1/{index})", poly_styled(cx, s, radicand))
+        }
+        VarKind::Function { func, num, den } => {
+            let arg = if den.as_constant().is_some_and(|c| c == 1) {
+                poly_styled(cx, s, num)
+            } else {
+                format!(
+                    "({})/({})",
+                    poly_styled(cx, s, num),
+                    poly_styled(cx, s, den)
+                )
+            };
+            format!("{}({arg})", func.name())
+        }
     }
 }
 

@@ -16,9 +16,14 @@
 use super::counterexample::{find_point, point_values};
 use super::report::{Finding, FindingKind, InputsReport, InputsStatus};
 use super::setup::{Normal, Setup, STEP_WORK};
+use crate::algebra::context::RatFun;
+use crate::algebra::interval::{Interval, PointEvaluator};
 use crate::algebra::lower::Condition;
+use crate::algebra::poly::Var;
 use crate::algebra::sign::SignSet;
-use crate::syntax::ast::{Justification, RelOp, Relation};
+use crate::syntax::ast::{Justification, Quantifier, RelOp, Relation};
+use rug::Rational;
+use std::collections::HashMap;
 
 /// The seed of the witness search (any fixed value: reports are
 /// reproducible).
@@ -31,6 +36,64 @@ struct Input<'d> {
     relation: &'d Relation,
     /// Its index among the context's assumptions, for an `assume` fact.
     assumption: Option<usize>,
+    /// `for all X in [LO, HI]`, for a quantified given step.
+    quantifier: Option<&'d Quantifier>,
+}
+
+/// Points tried for inputs quantified with `for all` (each a new search).
+const QUANTIFIED_ATTEMPTS: u64 = 24;
+
+/// Pieces the range of a `for all` is cut into to enclose its relation.
+const RANGE_PIECES: u32 = 64;
+
+/// The signs the values of `x` take.
+fn signs_of(x: &Interval) -> SignSet {
+    let mut s = SignSet::EMPTY;
+    if x.lo < 0 {
+        s = s.union(SignSet::NEG);
+    }
+    if x.lo <= 0 && x.hi >= 0 {
+        s = s.union(SignSet::ZERO);
+    }
+    if x.hi > 0 {
+        s = s.union(SignSet::POS);
+    }
+    s
+}
+
+/// Whether `normal` holds at `point` for every value of `var` in
+/// `[lo, hi]`: the range, taken at the point and widened outward, is cut
+/// into pieces on each of which an exact interval enclosure of the
+/// relation's difference has the right sign. A proof when it says yes.
+fn holds_over_range(
+    setup: &Setup<'_>,
+    point: &HashMap<Var, Interval>,
+    var: Var,
+    range: (&RatFun, &RatFun),
+    normal: &Normal,
+) -> bool {
+    let mut ev = PointEvaluator::strict(&setup.cx, point);
+    let (Some(lo), Some(hi)) = (ev.ratfun(range.0), ev.ratfun(range.1)) else {
+        return false;
+    };
+    let (from, to) = (lo.lo, hi.hi);
+    if from > to {
+        return false;
+    }
+    let width = Rational::from(&to - &from);
+    (0..RANGE_PIECES).all(|k| {
+        let at = |j: u32| &from + Rational::from(&width * j) / RANGE_PIECES;
+        let mut here = point.clone();
+        here.insert(
+            var,
+            Interval {
+                lo: at(k),
+                hi: at(k + 1),
+            },
+        );
+        let mut ev = PointEvaluator::strict(&setup.cx, &here);
+        matches!(ev.ratfun(&normal.d), Some(x) if signs_of(&x).within(normal.kind.true_signs()))
+    })
 }
 
 /// The given steps and `assume` facts of the derivation.
@@ -44,6 +107,7 @@ fn inputs<'d>(setup: &Setup<'d>) -> Vec<Input<'d>> {
             name: s.id.value.clone(),
             relation: &s.relation,
             assumption: None,
+            quantifier: s.quantifier.as_ref(),
         })
         .collect();
     for a in &derivation.assumptions {
@@ -52,6 +116,7 @@ fn inputs<'d>(setup: &Setup<'d>) -> Vec<Input<'d>> {
             name: format!("the assumption \"{}\"", a.name.value),
             relation: &a.relation,
             assumption: index,
+            quantifier: None,
         });
     }
     inputs
@@ -100,13 +165,48 @@ pub(super) fn check_inputs(setup: &mut Setup<'_>) -> (InputsReport, Option<Findi
         }
         // The `assume` facts in the context are checked by the point search
         // itself; the rest are relations the point must satisfy.
-        if input.assumption.is_none() {
+        // A quantified step must hold for every value of its variable: a
+        // point shows nothing about it, so the search leaves it out (and
+        // the verdict below says so).
+        if input.assumption.is_none() && input.quantifier.is_none() {
             normals.push(normal);
             given_names.push(input.name.clone());
         }
         conditions.extend(cs);
     }
-    let found = find_point(setup, &normals, &conditions, SEED, |_| true);
+    // A quantified input is decided over its whole range at a point the
+    // search found for the others; several points are tried.
+    let mut quantified = Vec::new();
+    for input in inputs.iter().filter(|i| i.quantifier.is_some()) {
+        let q = input.quantifier.expect("filtered");
+        let var = setup.vars.get(&q.variable.value).copied();
+        let mut l = setup.lowerer();
+        let (Some(var), Ok(lo), Ok(hi)) = (var, l.lower(&q.lo), l.lower(&q.hi)) else {
+            return not_shown(
+                names,
+                format!("the range of step {} cannot be evaluated", input.name),
+            );
+        };
+        let Ok((normal, _)) = setup.normal_cached(input.relation) else {
+            return not_shown(
+                names,
+                format!("{} is too large to evaluate exactly", input.name),
+            );
+        };
+        quantified.push((var, lo, hi, normal));
+    }
+    let mut found = find_point(setup, &normals, &conditions, SEED, |_| true);
+    let mut attempt = 0;
+    while let Some(point) = &found.point {
+        let all = quantified
+            .iter()
+            .all(|(var, lo, hi, n)| holds_over_range(setup, point, *var, (lo, hi), n));
+        if all || attempt == QUANTIFIED_ATTEMPTS {
+            break;
+        }
+        attempt += 1;
+        found = find_point(setup, &normals, &conditions, SEED + attempt, |_| true);
+    }
     if found.point.is_none() && setup.cx.work_exhausted() {
         return not_shown(
             names,
@@ -115,17 +215,52 @@ pub(super) fn check_inputs(setup: &mut Setup<'_>) -> (InputsReport, Option<Findi
                 .into(),
         );
     }
+    let verified = found.point.as_ref().is_some_and(|point| {
+        quantified
+            .iter()
+            .all(|(var, lo, hi, n)| holds_over_range(setup, point, *var, (lo, hi), n))
+    });
     match found.point {
+        Some(_) if !verified => {
+            let steps: Vec<String> = inputs
+                .iter()
+                .filter_map(|i| i.quantifier.map(|q| format!("step {} ({q})", i.name)))
+                .collect();
+            not_shown(
+                names,
+                format!(
+                    "no point was found at which {} holds over the whole range ({} points \
+                     tried, each decided with exact interval enclosures on {RANGE_PIECES} \
+                     pieces of the range)",
+                    steps.join(" and "),
+                    attempt + 1
+                ),
+            )
+        }
         Some(point) => {
+            // A bound variable has no value of its own.
+            symbols.retain(|name| {
+                !inputs
+                    .iter()
+                    .any(|i| i.quantifier.is_some_and(|q| q.variable.value == *name))
+            });
             let witness = point_values(setup, &point, &symbols);
             let report = InputsReport {
                 status: InputsStatus::Consistent,
                 inputs: names,
                 witness,
-                explanation: "every given step, assume fact and side condition holds at this \
-                              point of the declared domains (decided with exact rational \
-                              intervals)"
-                    .into(),
+                explanation: if quantified.is_empty() {
+                    "every given step, assume fact and side condition holds at this point of \
+                     the declared domains (decided with exact rational intervals)"
+                        .into()
+                } else {
+                    format!(
+                        "every given step, assume fact and side condition holds at this point \
+                         of the declared domains, the quantified ones for every value of their \
+                         range (decided with exact rational intervals, the range in \
+                         {RANGE_PIECES} pieces)"
+                    )
+                },
             };
             (report, None)
         }

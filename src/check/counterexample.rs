@@ -15,10 +15,10 @@ use super::exact_solve::{self, Method, Point, Solved};
 use super::report::Counterexample;
 use super::setup::{Kind, Normal, Setup};
 use crate::algebra::interval::{Interval, PointEvaluator};
-use crate::algebra::lower::Condition;
+use crate::algebra::lower::{Condition, Requirement};
 use crate::algebra::poly::Var;
 use crate::algebra::sign::SignSet;
-use crate::syntax::ast::{Constant, Justification, Step};
+use crate::syntax::ast::{Constant, Expr, ExprKind, Justification, Step};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rug::{Integer, Rational};
@@ -424,8 +424,24 @@ pub fn search(
 }
 
 /// Search for a point where every premise (the step's premises, in order,
-/// as `premises`) holds and `conclusion` fails.
+/// as `premises`) holds and `conclusion` fails; notes in the setup when the
+/// search, not the exact check before it, used up the step's work.
 pub fn search_all(
+    setup: &mut Setup<'_>,
+    premises: &[Normal],
+    conclusion: &Normal,
+    step: &Step,
+) -> Search {
+    let before = setup.cx.work_exhausted();
+    let found = search_within(setup, premises, conclusion, step);
+    if !before && setup.cx.work_exhausted() {
+        setup.search_ran_out = true;
+    }
+    found
+}
+
+/// [`search_all`] without the bookkeeping of the work.
+fn search_within(
     setup: &mut Setup<'_>,
     premises: &[Normal],
     conclusion: &Normal,
@@ -441,6 +457,39 @@ pub fn search_all(
         return Search::default();
     };
     conditions.extend(step_conditions);
+    // A quantified step is claimed for its range only: the point's value
+    // of the bound variable must lie in it.
+    if let Some(q) = &step.quantifier {
+        let mut l = setup.lowerer();
+        let x = l.lower(&Expr {
+            kind: ExprKind::Symbol(q.variable.value.clone()),
+            span: q.variable.span,
+        });
+        let (Ok(x), Ok(lo), Ok(hi)) = (x, l.lower(&q.lo), l.lower(&q.hi)) else {
+            return Search::default();
+        };
+        for (text, value) in [
+            (
+                format!("{} − ({})", q.variable.value, q.lo),
+                setup.cx.sub(&x, &lo),
+            ),
+            (
+                format!("({}) − {}", q.hi, q.variable.value),
+                setup.cx.sub(&hi, &x),
+            ),
+        ] {
+            let Ok(value) = value else {
+                return Search::default();
+            };
+            conditions.push(Condition {
+                requirement: Requirement::Nonnegative,
+                text,
+                span: q.span,
+                certified: SignSet::ALL,
+                value,
+            });
+        }
+    }
     let sides = (
         setup.lowerer().lower(&step.relation.lhs).ok(),
         setup.lowerer().lower(&step.relation.rhs).ok(),

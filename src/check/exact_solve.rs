@@ -70,12 +70,11 @@ impl Method {
 pub(super) fn depends_on(cx: &Context, p: &Poly, v: Var) -> bool {
     p.vars().into_iter().any(|w| {
         w == v
-            || match cx.kind(w) {
-                VarKind::Symbol { .. } => false,
-                VarKind::Sqrt { radicand: inner } | VarKind::Abs { inner } => {
-                    depends_on(cx, inner, v)
-                }
-            }
+            || cx
+                .kind(w)
+                .arguments()
+                .into_iter()
+                .any(|inner| depends_on(cx, inner, v))
     })
 }
 
@@ -88,8 +87,10 @@ pub(super) fn symbols_of(cx: &Context, p: &Poly, out: &mut Vec<Var>) {
                     out.push(w);
                 }
             }
-            VarKind::Sqrt { radicand: inner } | VarKind::Abs { inner } => {
-                symbols_of(cx, inner, out)
+            kind => {
+                for inner in kind.arguments() {
+                    symbols_of(cx, inner, out)
+                }
             }
         }
     }

@@ -448,6 +448,15 @@ fn declaration_dimensions(setup: &Setup<'_>, derivation: &Derivation) -> Vec<Fin
 }
 
 fn mismatch_text(source_of: impl Fn(Span) -> String, m: &Mismatch) -> String {
+    if m.left.0 == m.right.0 {
+        // One expression whose dimension cannot be raised as written.
+        return format!(
+            "{}: `{}` has dimension {}",
+            m.what,
+            source_of(m.left.0),
+            m.left.1
+        );
+    }
     format!(
         "{}: `{}` has dimension {} but `{}` has dimension {}",
         m.what,

@@ -9,6 +9,7 @@ use crate::algebra::poly::Var;
 use crate::algebra::sign::SignSet;
 use crate::syntax::ast::{Derivation, Domain, RelOp, Relation, SignClass, Step, SymbolDecl};
 use crate::syntax::span::Span;
+use rug::Rational;
 use std::collections::{BTreeSet, HashMap};
 
 /// The relation of a normal form `d ⋈ 0`.
@@ -130,6 +131,10 @@ pub struct Setup<'d> {
     /// point (off when re-checking under weakened assumptions, where only the
     /// verdict matters).
     pub search_counterexamples: bool,
+    /// Whether the counterexample search of the step being checked ran into
+    /// the work limit (the exact check before it did not): the step's own
+    /// reason then stands, with a word on the search.
+    pub search_ran_out: bool,
     /// Normal forms of relations already lowered (without substitution),
     /// by the relation's span: a step's conclusion is the next step's
     /// premise, and lowering is the checker's main cost.
@@ -143,6 +148,14 @@ pub struct Setup<'d> {
     pub work: WorkBudget,
 }
 
+/// A quantifier in force (see [`Setup::enter`]).
+#[must_use = "a quantifier in force must be left"]
+pub struct InForce {
+    /// The bound symbol.
+    pub var: Var,
+    declared: SignSet,
+}
+
 impl<'d> Setup<'d> {
     /// Build the context for `derivation` with the declared domains.
     pub fn new(derivation: &'d Derivation) -> Self {
@@ -154,6 +167,10 @@ impl<'d> Setup<'d> {
             let v = cx.add_symbol(&s.name.value, SignSet::of_class(s.domain.value.sign));
             vars.insert(s.name.value.clone(), v);
             decls.insert(v, s);
+            if s.constant.is_some() {
+                // `constant pi` is the only constant there is.
+                cx.set_pi(v);
+            }
             dims.insert(
                 s.name.value.clone(),
                 Dimension::from_units(&s.dimension).unwrap_or_default(),
@@ -172,6 +189,7 @@ impl<'d> Setup<'d> {
             steps,
             decls,
             search_counterexamples: true,
+            search_ran_out: false,
             normals: HashMap::new(),
             assumed: Vec::new(),
             work: WorkBudget::default(),
@@ -247,6 +265,56 @@ impl<'d> Setup<'d> {
         self.normals.retain(|_, c| !c.sign_sensitive.contains(&v));
     }
 
+    /// Put `for all X in [LO, HI]` in force: `X` ranges over `[LO, HI]`
+    /// (and takes the sign the range certifies) until [`Setup::leave`].
+    /// `None` when an end does not lower to a polynomial, the range is not
+    /// certified nonempty, or the symbol is unknown: then nothing is in
+    /// force and the step cannot use the range.
+    pub fn enter(&mut self, q: &crate::syntax::ast::Quantifier) -> Option<InForce> {
+        let &var = self.vars.get(&q.variable.value)?;
+        let mut l = self.lowerer();
+        let lo = l.lower(&q.lo).ok()?;
+        let hi = l.lower(&q.hi).ok()?;
+        let polynomial = |r: &RatFun| {
+            let c = r.den.as_constant()?;
+            Some(r.num.scale(Rational::from(1) / c))
+        };
+        let (lo, hi) = (polynomial(&lo)?, polynomial(&hi)?);
+        let width = RatFun::poly(hi.sub(&lo));
+        if !self.cx.sign(&width).within(SignSet::NONNEG) {
+            return None;
+        }
+        let declared = self.cx.declared_sign(var);
+        let mut sign = declared;
+        let lo_sign = self.cx.sign(&RatFun::poly(lo.clone()));
+        let hi_sign = self.cx.sign(&RatFun::poly(hi.clone()));
+        if lo_sign.within(SignSet::NONNEG) {
+            sign = sign.intersect(if lo_sign == SignSet::POS {
+                SignSet::POS
+            } else {
+                SignSet::NONNEG
+            });
+        }
+        if hi_sign.within(SignSet::NONPOS) {
+            sign = sign.intersect(if hi_sign == SignSet::NEG {
+                SignSet::NEG
+            } else {
+                SignSet::NONPOS
+            });
+        }
+        self.cx.set_symbol_sign(var, sign);
+        self.cx.set_range(var, Some((lo, hi)));
+        self.forget_sign_sensitive(var);
+        Some(InForce { var, declared })
+    }
+
+    /// End what [`Setup::enter`] put in force.
+    pub fn leave(&mut self, in_force: InForce) {
+        self.cx.set_symbol_sign(in_force.var, in_force.declared);
+        self.cx.set_range(in_force.var, None);
+        self.forget_sign_sensitive(in_force.var);
+    }
+
     /// The typeset name of a symbol variable.
     pub fn display(&self, v: Var) -> String {
         self.decls
@@ -266,8 +334,7 @@ impl<'d> Setup<'d> {
                 VarKind::Symbol { .. } => {
                     seen.insert(v);
                 }
-                VarKind::Sqrt { radicand } => stack.extend(radicand.vars()),
-                VarKind::Abs { inner } => stack.extend(inner.vars()),
+                kind => stack.extend(kind.arguments().into_iter().flat_map(|p| p.vars())),
             }
         }
         let mut reasons: Vec<String> = seen

@@ -127,6 +127,10 @@ pub fn rule_words(rule: &Rule) -> String {
         RuleKind::SplitAbs => "split abs".into(),
         RuleKind::SquareBothSides => "square both sides".into(),
         RuleKind::RaiseToPower(n) => format!("raise to power {}", n.value),
+        RuleKind::RaiseToFraction(f) => format!("raise to power {}/{}", f.value.0, f.value.1),
+        RuleKind::WorstCase { variable, value } => {
+            format!("worst case {} = {value}", variable.value)
+        }
         RuleKind::Transitivity => "transitivity".into(),
         RuleKind::Weaken => "weaken".into(),
     }
@@ -158,6 +162,7 @@ pub(super) fn condition_reports(
             requirement: match c.requirement {
                 Requirement::Nonzero => "≠ 0".into(),
                 Requirement::Nonnegative => "≥ 0".into(),
+                Requirement::Positive => "> 0".into(),
             },
             expression: c.text.clone(),
             holds: c.holds(),
@@ -201,10 +206,30 @@ pub fn check_step(setup: &mut Setup<'_>, step: &Step) -> Outcome {
     }
     let allowance = setup.work.allowance();
     setup.cx.set_work_limit(allowance);
-    let mut outcome = check_step_within(setup, step);
+    setup.search_ran_out = false;
+    let mut outcome = match &step.quantifier {
+        None => check_step_within(setup, step),
+        Some(q) => match setup.enter(q) {
+            Some(in_force) => {
+                let outcome = check_step_within(setup, step);
+                setup.leave(in_force);
+                outcome
+            }
+            None => Outcome::unproved(format!(
+                "the range of `{q}` is not certified: its ends must be polynomials (such as \
+                 `0`, `pi`, `pi/2`) with the upper end certified at least the lower"
+            )),
+        },
+    };
     let exhausted = setup.cx.work_exhausted();
     setup.work.spend(setup.cx.work_used());
-    if exhausted && outcome.verdict == Verdict::Unproved {
+    if exhausted && outcome.verdict == Verdict::Unproved && setup.search_ran_out {
+        let reason = outcome.reason.take().unwrap_or_default();
+        outcome.reason = Some(format!(
+            "{reason}; the search for a counterexample stopped at the work limit"
+        ));
+        outcome.too_large = true;
+    } else if exhausted && outcome.verdict == Verdict::Unproved {
         outcome.reason = Some(too_large_reason(allowance));
         outcome.too_large = true;
         outcome.implication = None;
@@ -235,6 +260,13 @@ fn check_step_within(setup: &mut Setup<'_>, step: &Step) -> Outcome {
         RuleKind::SplitAbs => rules::abs::split(setup, step, premise_steps[0]),
         RuleKind::SquareBothSides => rules::power::check(setup, step, premise_steps[0], 2),
         RuleKind::RaiseToPower(n) => rules::power::check(setup, step, premise_steps[0], n.value),
+        RuleKind::WorstCase { variable, value } => {
+            rules::worst_case::check(setup, step, premise_steps[0], &variable.value, value)
+        }
+        RuleKind::RaiseToFraction(f) => {
+            let (p, q) = f.value;
+            rules::fractional_power::check(setup, step, premise_steps[0], p, q)
+        }
         RuleKind::Transitivity => rules::chain::check(setup, step, &premise_steps),
         RuleKind::Weaken => rules::weaken::check(setup, step, premise_steps[0]),
         _ => by_multiplier(setup, step, &premise_steps, rule),
@@ -934,7 +966,7 @@ fn identity(setup: &mut Setup<'_>, step: &Step) -> Outcome {
         o.implication = Some(Implication::Equivalent);
         o.orientation = Some(1);
         o.certificate = Some(Certificate {
-            identity: "lhs − rhs reduces to 0 with √u·√u = u and |u|·|u| = u²".into(),
+            identity: format!("lhs − rhs reduces to 0 with {}", setup.cx.atom_rules()),
             multiplier: SignFact {
                 expression: "1".into(),
                 sign: "> 0".into(),
@@ -987,7 +1019,8 @@ fn identity(setup: &mut Setup<'_>, step: &Step) -> Outcome {
 /// which says what it tried.)
 fn identity_failure(setup: &Setup<'_>, n: &Normal) -> String {
     format!(
-        "lhs − rhs does not reduce to 0: with √u·√u = u and |u|·|u| = u² it reduces to {}",
+        "lhs − rhs does not reduce to 0: with {} it reduces to {}",
+        setup.cx.atom_rules(),
         explain::typeset(setup, &n.d)
     )
 }

@@ -90,6 +90,9 @@ pub enum FormulaError {
     /// A symbol of the result is not declared.
     #[error("the result uses `{0}`, which is not a declared symbol")]
     UnknownSymbol(String),
+    /// The result uses a function the evaluators do not have yet.
+    #[error("the result uses `{0}`, which `eval` cannot evaluate yet (only + − × ÷, integer powers, sqrt and abs)")]
+    Unsupported(String),
 }
 
 /// Why an evaluation gives no number.
@@ -272,6 +275,12 @@ impl Formula {
                 match f.value {
                     Func::Abs => Op::Abs(a),
                     Func::Sqrt => Op::Sqrt(a),
+                    Func::Root(n) => return Err(FormulaError::Unsupported(format!("^(1/{n})"))),
+                    other => {
+                        return Err(FormulaError::Unsupported(
+                            other.name().unwrap_or("function").to_string(),
+                        ))
+                    }
                 }
             }
         };

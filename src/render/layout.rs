@@ -62,6 +62,10 @@ pub enum Node {
     },
     /// `base^n`, `n ≠ 0`.
     Power(Box<Node>, i64),
+    /// `base^(p/q)`, `q ≥ 2`, the fraction in lowest terms.
+    FractionalPower(Box<Node>, i64, u32),
+    /// `sin(x)`, `cos(x)`, `exp(x)`, `log(x)`, by name.
+    Function(&'static str, Box<Node>),
     /// `√x`
     Sqrt(Box<Node>),
     /// `|x|`
@@ -105,10 +109,23 @@ impl Node {
                 Node::product(g)
             }
             ExprKind::Symbol(s) => Node::Symbol(s.clone()),
-            ExprKind::Pow(base, n) => Node::Power(Box::new(Node::of(base)), n.value),
+            ExprKind::Pow(base, n) => match &base.kind {
+                ExprKind::Call(f, x) if matches!(f.value, Func::Root(_)) => {
+                    let Func::Root(q) = f.value else {
+                        unreachable!()
+                    };
+                    Node::FractionalPower(Box::new(Node::of(x)), n.value, q)
+                }
+                _ => Node::Power(Box::new(Node::of(base)), n.value),
+            },
             ExprKind::Call(f, a) => match f.value {
                 Func::Sqrt => Node::Sqrt(Box::new(Node::of(a))),
                 Func::Abs => Node::Abs(Box::new(Node::of(a))),
+                Func::Root(q) => Node::FractionalPower(Box::new(Node::of(a)), 1, q),
+                other => Node::Function(
+                    other.name().expect("a named function"),
+                    Box::new(Node::of(a)),
+                ),
             },
         }
     }
@@ -300,6 +317,13 @@ pub fn width(n: &Node, shown: &dyn Fn(&str) -> f64) -> f64 {
         Node::Power(base, k) => {
             let digits = k.unsigned_abs().to_string().len() as f64 + if *k < 0 { 1.0 } else { 0.0 };
             factor_width(base, true, shown) + em::SCRIPT * em::DIGIT * digits + 0.1
+        }
+        Node::FractionalPower(base, p, q) => {
+            let digits = format!("{p}/{q}").len() as f64;
+            factor_width(base, true, shown) + em::SCRIPT * em::DIGIT * digits + 0.1
+        }
+        Node::Function(name, a) => {
+            name.len() as f64 * 0.5 + 2.0 * em::PARENTHESIS + width(a, shown) + 0.2
         }
         Node::Sqrt(a) => em::RADICAL + width(a, shown),
         Node::Abs(a) | Node::BigO(a) => 2.0 * em::PARENTHESIS + width(a, shown) + 0.3,

@@ -192,7 +192,12 @@ impl<'a> MathMl<'a> {
             } => !below.is_empty() || *denom != 1 || above.iter().any(|f| self.is_tall(f)),
             Node::Symbol(_) => self.is_fraction_symbol(n),
             Node::Sum(terms) => terms.iter().any(|(_, t)| self.is_tall(t)),
-            Node::Power(a, _) | Node::Sqrt(a) | Node::Abs(a) | Node::BigO(a) => self.is_tall(a),
+            Node::Power(a, _)
+            | Node::FractionalPower(a, ..)
+            | Node::Function(_, a)
+            | Node::Sqrt(a)
+            | Node::Abs(a)
+            | Node::BigO(a) => self.is_tall(a),
             Node::Integer(_) | Node::Written(_) | Node::Ellipsis => false,
         }
     }
@@ -241,6 +246,18 @@ impl<'a> MathMl<'a> {
                 };
                 format!("<msup>{}{exponent}</msup>", self.base(base))
             }
+            Node::FractionalPower(base, p, q) => {
+                let minus = if *p < 0 { "<mo>−</mo>" } else { "" };
+                format!(
+                    "<msup>{}<mrow>{minus}<mn>{}</mn><mo>/</mo><mn>{q}</mn></mrow></msup>",
+                    self.base(base),
+                    p.unsigned_abs()
+                )
+            }
+            Node::Function(name, a) => format!(
+                "<mrow><mi>{name}</mi><mo>&#x2061;</mo>{}</mrow>",
+                parenthesised(&self.node(a), self.is_tall(a))
+            ),
             Node::Sqrt(a) => format!("<msqrt>{}</msqrt>", self.node(a)),
             Node::Abs(a) => {
                 let stretch = if self.is_tall(a) {

@@ -617,6 +617,10 @@ impl<'a> Prose<'a> {
                     .collect(),
             },
             Node::Power(b, k) => Node::Power(Box::new(self.restore(*b, written)), k),
+            Node::FractionalPower(b, p, q) => {
+                Node::FractionalPower(Box::new(self.restore(*b, written)), p, q)
+            }
+            Node::Function(name, a) => Node::Function(name, Box::new(self.restore(*a, written))),
             Node::Sqrt(a) => Node::Sqrt(Box::new(self.restore(*a, written))),
             Node::Abs(a) => Node::Abs(Box::new(self.restore(*a, written))),
             Node::BigO(a) => Node::BigO(Box::new(self.restore(*a, written))),

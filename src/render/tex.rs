@@ -113,7 +113,12 @@ impl<'a> Tex<'a> {
             } => !below.is_empty() || *denom != 1 || above.iter().any(|f| self.is_tall(f)),
             Node::Symbol(_) => self.is_fraction_symbol(n),
             Node::Sum(terms) => terms.iter().any(|(_, t)| self.is_tall(t)),
-            Node::Power(a, _) | Node::Sqrt(a) | Node::Abs(a) | Node::BigO(a) => self.is_tall(a),
+            Node::Power(a, _)
+            | Node::FractionalPower(a, ..)
+            | Node::Function(_, a)
+            | Node::Sqrt(a)
+            | Node::Abs(a)
+            | Node::BigO(a) => self.is_tall(a),
             Node::Integer(_) | Node::Written(_) | Node::Ellipsis => false,
         }
     }
@@ -194,6 +199,18 @@ impl<'a> Tex<'a> {
                 let b = if bare { b } else { parenthesised(&b) };
                 format!("{{{b}}}^{{{k}}}")
             }
+            Node::FractionalPower(base, p, q) => {
+                let bare = match &**base {
+                    Node::Integer(_) | Node::Sqrt(_) | Node::Abs(_) => true,
+                    Node::Written(w) => !w.contains(['e', 'E', '-']),
+                    Node::Symbol(_) => !self.is_fraction_symbol(base),
+                    _ => false,
+                };
+                let b = self.node(base);
+                let b = if bare { b } else { parenthesised(&b) };
+                format!("{{{b}}}^{{{p}/{q}}}")
+            }
+            Node::Function(name, a) => format!("\\{name}{}", parenthesised(&self.node(a))),
             Node::Sqrt(a) => format!("\\sqrt{{{}}}", self.node(a)),
             Node::Abs(a) => format!("\\left|{}\\right|", self.node(a)),
             Node::BigO(a) => format!("O{}", parenthesised(&self.node(a))),

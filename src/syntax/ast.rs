@@ -170,6 +170,51 @@ pub enum Func {
     Sqrt,
     /// `abs(x)`
     Abs,
+    /// The nonnegative `n`-th root, `n ≥ 2`, written as the power
+    /// `x^(1/n)`; `x^(p/n)` is this root raised to the integer power `p`.
+    Root(u32),
+    /// `sin(x)`, x in radians.
+    Sin,
+    /// `cos(x)`, x in radians.
+    Cos,
+    /// `exp(x)`
+    Exp,
+    /// `log(x)`, the natural logarithm, for `x > 0`.
+    Log,
+}
+
+impl Func {
+    /// The functions written by name, with their names.
+    pub const NAMED: [(&'static str, Func); 6] = [
+        ("sqrt", Func::Sqrt),
+        ("abs", Func::Abs),
+        ("sin", Func::Sin),
+        ("cos", Func::Cos),
+        ("exp", Func::Exp),
+        ("log", Func::Log),
+    ];
+
+    /// The function called `name` in a derivation file.
+    pub fn named(name: &str) -> Option<Func> {
+        Func::NAMED
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|&(_, f)| f)
+    }
+
+    /// The name written in a file (`None` for a root, written as a power).
+    pub fn name(self) -> Option<&'static str> {
+        Func::NAMED
+            .iter()
+            .find(|(_, f)| *f == self)
+            .map(|&(n, _)| n)
+    }
+
+    /// Whether the function is one of `sin`, `cos`, `exp`, `log`, which
+    /// take a dimensionless argument and give a dimensionless value.
+    pub fn is_transcendental(self) -> bool {
+        matches!(self, Func::Sin | Func::Cos | Func::Exp | Func::Log)
+    }
 }
 
 /// An expression node with its span.
@@ -234,7 +279,7 @@ pub enum ExprKind {
     Div(Box<Expr>, Box<Expr>),
     /// `base ^ n` with an integer exponent (possibly negative).
     Pow(Box<Expr>, Spanned<i64>),
-    /// `sqrt(x)`, `abs(x)`
+    /// `sqrt(x)`, `abs(x)`, `sin(x)`, …, and `x^(1/n)`
     Call(Spanned<Func>, Box<Expr>),
 }
 
@@ -245,12 +290,48 @@ pub struct Step {
     pub id: Spanned<String>,
     /// The note's words introducing the step, if given.
     pub title: Option<Spanned<String>>,
+    /// `for all X in [LO, HI]:` before the relation: the step states the
+    /// relation for every value of `X` in the closed range.
+    pub quantifier: Option<Quantifier>,
     /// What the step states.
     pub relation: Relation,
     /// Why it holds.
     pub justification: Justification,
     /// The whole declaration.
     pub span: Span,
+}
+
+/// `for all X in [LO, HI]`: the bound variable and its closed range.
+#[derive(Clone, Debug)]
+pub struct Quantifier {
+    /// The bound symbol (declared like any other).
+    pub variable: Spanned<String>,
+    /// The lower end of the range.
+    pub lo: Expr,
+    /// The upper end.
+    pub hi: Expr,
+    /// From `for` to the colon.
+    pub span: Span,
+}
+
+impl Quantifier {
+    /// Whether two quantifiers bind the same variable over the same range
+    /// as written.
+    pub fn same_as(&self, other: &Quantifier) -> bool {
+        self.variable.value == other.variable.value
+            && self.lo.to_string() == other.lo.to_string()
+            && self.hi.to_string() == other.hi.to_string()
+    }
+}
+
+impl std::fmt::Display for Quantifier {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "for all {} in [{}, {}]",
+            self.variable.value, self.lo, self.hi
+        )
+    }
 }
 
 /// Why a step holds.
@@ -311,10 +392,22 @@ pub enum RuleKind {
     SquareBothSides,
     /// `raise to power N`: both sides raised to the integer power `N`.
     RaiseToPower(Spanned<i64>),
+    /// `raise to power (p/q)`: both sides raised to the fraction `p/q`
+    /// (`q ≥ 2`, in lowest terms).
+    RaiseToFraction(Spanned<(i64, u32)>),
     /// `transitivity`: `a ⋈ b` and `b ⋈ c` give `a ⋈ c`.
     Transitivity,
     /// `weaken`: a bound replaced by a weaker one, certified as ⇒.
     Weaken,
+    /// `worst case X = V`: from a premise `for all X in [LO, HI]: R(X)`,
+    /// the relation `R(V)` with `V` in the range; an equivalence when
+    /// `R(V)` gives back `R(X)` for every `X` of the range.
+    WorstCase {
+        /// The bound variable.
+        variable: Spanned<String>,
+        /// The value it takes.
+        value: Expr,
+    },
 }
 
 /// The point a limit is taken at.

@@ -11,6 +11,7 @@ fn precedence(e: &Expr) -> u8 {
         ExprKind::Mul(..) | ExprKind::Div(..) => 2,
         ExprKind::Neg(_) => 3,
         ExprKind::Pow(..) => 4,
+        ExprKind::Call(f, _) if matches!(f.value, Func::Root(_)) => 4,
         ExprKind::Number(q) if *q < 0 || *q.denom() != 1 => 3,
         _ => 5,
     }
@@ -54,6 +55,12 @@ impl fmt::Display for Expr {
                 child(f, b, 4)
             }
             ExprKind::Pow(a, n) => {
+                if let ExprKind::Call(root, x) = &a.kind {
+                    if let Func::Root(q) = root.value {
+                        child(f, x, 5)?;
+                        return write!(f, "^({}/{q})", n.value);
+                    }
+                }
                 child(f, a, 5)?;
                 if n.value < 0 {
                     write!(f, "^({})", n.value)
@@ -61,13 +68,16 @@ impl fmt::Display for Expr {
                     write!(f, "^{}", n.value)
                 }
             }
-            ExprKind::Call(func, a) => {
-                let name = match func.value {
-                    Func::Sqrt => "sqrt",
-                    Func::Abs => "abs",
-                };
-                write!(f, "{name}({a})")
-            }
+            ExprKind::Call(func, a) => match func.value {
+                Func::Root(q) => {
+                    child(f, a, 5)?;
+                    write!(f, "^(1/{q})")
+                }
+                other => {
+                    let name = other.name().expect("every function but a root has a name");
+                    write!(f, "{name}({a})")
+                }
+            },
         }
     }
 }

@@ -63,6 +63,10 @@ pub(crate) enum TokenKind {
     LParen,
     /// `)`
     RParen,
+    /// `[`
+    LBracket,
+    /// `]`
+    RBracket,
     /// `,`
     Comma,
     /// `:`
@@ -207,6 +211,8 @@ impl Lexer<'_> {
                         '^' => TokenKind::Caret,
                         '(' => TokenKind::LParen,
                         ')' => TokenKind::RParen,
+                        '[' => TokenKind::LBracket,
+                        ']' => TokenKind::RBracket,
                         ',' => TokenKind::Comma,
                         ':' => TokenKind::Colon,
                         '=' => TokenKind::Eq,

@@ -38,6 +38,7 @@ pub mod span;
 
 mod lexer;
 mod parser;
+mod quantifier;
 mod resolve;
 
 use diagnostic::Diagnostic;

@@ -27,7 +27,8 @@
 //! unit-factor   ::= UNIT [ "^" SIGNED-INT ]
 //! UNIT          ::= "kg" | "m" | "s" | "A" | "K" | "mol" | "cd"
 //! assume        ::= "assume" STRING relation
-//! step          ::= "step" STEP-ID [ STRING ] relation justification
+//! step          ::= "step" STEP-ID [ STRING ] [ quantifier ] relation justification
+//! quantifier    ::= "for" "all" IDENT "in" "[" expr "," expr "]" ":"
 //! justification ::= "given" [ STRING ]
 //!                 | [ "from" STEP-ID { "," STEP-ID } ] "by" rule
 //! rule          ::= "substitute" IDENT { "," IDENT }
@@ -37,6 +38,7 @@
 //!                 | "solve" "for" IDENT | "take" "square" "roots"
 //!                 | "identity" | "split" "abs" | "square" "both" "sides"
 //!                 | "raise" "to" "power" exponent | "transitivity" | "weaken"
+//!                 | "worst" "case" IDENT "=" expr
 //! limit         ::= "limit" STRING ( "lhs" | "rhs" ) "of" STEP-ID
 //!                   "as" IDENT "->" ( "0" | "inf" ) ":" expr [ "order" INT ] [ "error" INT ]
 //! result        ::= "result" ( "lhs" | "rhs" ) "of" STEP-ID   (at most one)
@@ -47,9 +49,12 @@
 //! term          ::= unary { ( "*" | "/" ) unary }
 //! unary         ::= "-" unary | power
 //! power         ::= atom [ "^" exponent ]
-//! exponent      ::= SIGNED-INT | "(" SIGNED-INT ")"
-//! atom          ::= NUMBER | IDENT | ( "sqrt" | "abs" ) "(" expr ")"
-//!                 | "(" expr ")"
+//! exponent      ::= SIGNED-INT | "(" SIGNED-INT [ "/" INT ] ")"
+//!                   (`x^(p/q)` is the q-th root of x to the power p, q <= 64)
+//! atom          ::= NUMBER | IDENT | FUNCTION "(" expr ")" | "(" expr ")"
+//! FUNCTION      ::= "sqrt" | "abs" | "sin" | "cos" | "exp" | "log"
+//!                   (`sin`, `cos`, `exp`, `log` are functions only before
+//!                    `(`; elsewhere they are symbol names)
 //! SIGNED-INT    ::= [ "+" | "-" ] INT          (|value| <= 64)
 //! STEP-ID       ::= part { "." part }          part ::= [A-Za-z0-9_]+
 //! ```
@@ -79,6 +84,8 @@ pub(crate) const MAX_NESTING: usize = 64;
 pub(crate) const MAX_HEIGHT: u32 = 256;
 /// Largest absolute value of an exponent.
 pub(crate) const MAX_POWER: i64 = 64;
+/// Largest denominator of a fractional exponent (the index of a root).
+pub(crate) const MAX_ROOT: u32 = 64;
 /// Largest `order` of a limit expansion.
 const MAX_ORDER: u32 = 64;
 
@@ -99,7 +106,7 @@ const SIGN_WORDS: [&str; 6] = [
     "real",
 ];
 /// The rule names, for suggestions.
-pub(crate) const RULE_WORDS: [&str; 15] = [
+pub(crate) const RULE_WORDS: [&str; 16] = [
     "substitute",
     "multiply",
     "divide",
@@ -115,6 +122,7 @@ pub(crate) const RULE_WORDS: [&str; 15] = [
     "raise",
     "transitivity",
     "weaken",
+    "worst",
 ];
 
 /// What the parser produced: the tree, the errors, and the names of the
@@ -198,6 +206,11 @@ impl<'a> Parser<'a> {
 
     fn peek_kind(&self) -> &TokenKind {
         &self.peek().kind
+    }
+
+    /// The kind of the token `n` places after the next one, if any.
+    fn peek_nth_kind(&self, n: usize) -> Option<&TokenKind> {
+        self.tokens.get(self.pos + n).map(|t| &t.kind)
     }
 
     fn advance(&mut self) -> Token {
@@ -649,17 +662,68 @@ impl<'a> Parser<'a> {
             TokenKind::Str(_) => Some(self.string("")?),
             _ => None,
         };
+        let quantifier = if self.at_keyword("for") {
+            Some(self.quantifier()?)
+        } else {
+            None
+        };
         let relation = self.relation()?;
         let justification = self.justification()?;
         let span = start.to(self.prev_span());
         self.derivation.steps.push(Step {
             id,
             title,
+            quantifier,
             relation,
             justification,
             span,
         });
         Ok(())
+    }
+
+    /// `for all X in [LO, HI]:`
+    fn quantifier(&mut self) -> PResult<Quantifier> {
+        let start = self.advance().span;
+        self.keyword(
+            "all",
+            "`all` after `for`, as in `for all theta in [0, pi]:`",
+        )?;
+        let token = self.peek().clone();
+        let TokenKind::Ident(name) = &token.kind else {
+            return Err(self.expected(
+                "the bound symbol after `for all`",
+                Some("write `for all theta in [0, pi]: RELATION`".into()),
+            ));
+        };
+        self.advance();
+        let variable = Spanned::new(name.clone(), token.span);
+        self.keyword("in", "`in [LO, HI]` after the bound symbol")?;
+        if self.eat(&TokenKind::LBracket).is_none() {
+            return Err(self.expected(
+                "`[` to open the range",
+                Some("the range is closed and written `[LO, HI]`, as in `[0, pi]`".into()),
+            ));
+        }
+        let (lo, _) = self.expr(0)?;
+        if self.eat(&TokenKind::Comma).is_none() {
+            return Err(self.expected("`,` between the ends of the range", None));
+        }
+        let (hi, _) = self.expr(0)?;
+        if self.eat(&TokenKind::RBracket).is_none() {
+            return Err(self.expected("`]` to close the range", None));
+        }
+        let Some(colon) = self.eat(&TokenKind::Colon) else {
+            return Err(self.expected(
+                "`:` after the range",
+                Some("write `for all theta in [0, pi]: RELATION`".into()),
+            ));
+        };
+        Ok(Quantifier {
+            variable,
+            lo,
+            hi,
+            span: start.to(colon.span),
+        })
     }
 
     fn justification(&mut self) -> PResult<Justification> {
@@ -787,7 +851,7 @@ impl<'a> Parser<'a> {
                 self.advance();
                 self.keyword("to", "`to power N` after `raise`")?;
                 self.keyword("power", "`power N` after `raise to`")?;
-                RuleKind::RaiseToPower(self.rule_exponent()?)
+                self.rule_exponent()?
             }
             "transitivity" => {
                 self.advance();
@@ -796,6 +860,27 @@ impl<'a> Parser<'a> {
             "weaken" => {
                 self.advance();
                 RuleKind::Weaken
+            }
+            "worst" => {
+                self.advance();
+                self.keyword("case", "`case X = V` after `worst`")?;
+                let token = self.peek().clone();
+                let TokenKind::Ident(name) = &token.kind else {
+                    return Err(self.expected(
+                        "the bound symbol after `worst case`",
+                        Some("write `worst case theta = pi`".into()),
+                    ));
+                };
+                self.advance();
+                let variable = Spanned::new(name.clone(), token.span);
+                if self.eat(&TokenKind::Eq).is_none() {
+                    return Err(self.expected(
+                        "`=` after the bound symbol",
+                        Some("write `worst case theta = pi`".into()),
+                    ));
+                }
+                let (value, _) = self.expr(0)?;
+                RuleKind::WorstCase { variable, value }
             }
             other => {
                 let mut d = Diagnostic::error(
@@ -818,26 +903,32 @@ impl<'a> Parser<'a> {
     }
 
     /// The exponent of `raise to power N`: a nonzero integer, bare or in
-    /// parentheses, within ±[`MAX_POWER`].
-    fn rule_exponent(&mut self) -> PResult<Spanned<i64>> {
-        let what = "an integer exponent after `raise to power`, such as `2` or `-1`";
-        let value = if let Some(open) = self.eat(&TokenKind::LParen) {
+    /// parentheses, within ±[`MAX_POWER`], or a fraction `(p/q)`.
+    fn rule_exponent(&mut self) -> PResult<RuleKind> {
+        let what = "an exponent after `raise to power`, such as `2`, `-1` or `(1/3)`";
+        let (value, denom, span) = if let Some(open) = self.eat(&TokenKind::LParen) {
             let value = self.signed_int(what)?;
+            let denom = if self.eat(&TokenKind::Slash).is_some() {
+                self.root_index()?
+            } else {
+                1
+            };
             let Some(close) = self.eat(&TokenKind::RParen) else {
                 return Err(self.expected(
                     "`)` after the exponent",
-                    Some("a parenthesised exponent is a single integer, as in `(-1)`".into()),
+                    Some("a parenthesised exponent is an integer or a fraction, as in `(-1)` or `(1/3)`".into()),
                 ));
             };
-            Spanned::new(value.value, open.span.to(close.span))
+            (value.value, denom, open.span.to(close.span))
         } else {
-            self.signed_int(what)?
+            let value = self.signed_int(what)?;
+            (value.value, 1, value.span)
         };
-        if value.value == 0 {
+        if value == 0 {
             self.error(
                 Diagnostic::error(
                     "zero-power",
-                    value.span,
+                    span,
                     "raising both sides to the power 0 makes them both 1",
                 )
                 .with_label("exponent 0")
@@ -845,7 +936,13 @@ impl<'a> Parser<'a> {
             );
             return Err(Recover);
         }
-        Ok(value)
+        let g = gcd(value.unsigned_abs(), u64::from(denom));
+        let (value, denom) = (value / g as i64, denom / g as u32);
+        Ok(if denom == 1 {
+            RuleKind::RaiseToPower(Spanned::new(value, span))
+        } else {
+            RuleKind::RaiseToFraction(Spanned::new((value, denom), span))
+        })
     }
 
     /// `lhs` or `rhs`, for a limit or the result.
@@ -1035,7 +1132,7 @@ impl<'a> Parser<'a> {
         let TokenKind::Number(n) = &token.kind else {
             return Err(self.expected(
                 what,
-                Some("exponents must be integer literals such as `2` or `-1`; for a square root write `sqrt(x)`".into()),
+                Some("exponents are integer literals such as `2` or `-1`, or fractions in parentheses such as `(3/2)`".into()),
             ));
         };
         self.advance();
@@ -1048,7 +1145,7 @@ impl<'a> Parser<'a> {
                     format!("exponent `{}` is not an integer", shorten(self.text(span))),
                 )
                 .with_label("not an integer")
-                .with_hint("exponents must be integers; write `sqrt(x)` for x^0.5"),
+                .with_hint("write a fractional exponent as a fraction in parentheses: `x^(1/2)`, `H^(3/2)`"),
             );
             return Err(Recover);
         }
@@ -1250,19 +1347,29 @@ impl<'a> Parser<'a> {
         let Some(caret) = self.eat(&TokenKind::Caret) else {
             return Ok((base, h));
         };
-        let exponent = if let Some(open) = self.eat(&TokenKind::LParen) {
-            let value = self.signed_int("an integer exponent after `(`")?;
+        let (numer, denom, exponent_span) = if let Some(open) = self.eat(&TokenKind::LParen) {
+            let value = self.signed_int("an integer or a fraction `p/q` after `(`")?;
+            let denom = if self.eat(&TokenKind::Slash).is_some() {
+                self.root_index()?
+            } else {
+                1
+            };
             let Some(close) = self.eat(&TokenKind::RParen) else {
                 return Err(self.expected(
                     "`)` after the exponent",
-                    Some("a parenthesised exponent is a single integer, as in `x^(-2)`".into()),
+                    Some(
+                        "a parenthesised exponent is an integer or a fraction of two integers, \
+                         as in `x^(-2)` or `H^(3/2)`"
+                            .into(),
+                    ),
                 ));
             };
-            Spanned::new(value.value, open.span.to(close.span))
+            (value.value, denom, open.span.to(close.span))
         } else {
-            self.signed_int("an integer exponent after `^`")?
+            let value = self.signed_int("an integer exponent after `^`")?;
+            (value.value, 1, value.span)
         };
-        let span = base.span.to(exponent.span);
+        let span = base.span.to(exponent_span);
         if let Some(second) = self.eat(&TokenKind::Caret) {
             self.error(
                 Diagnostic::error(
@@ -1280,13 +1387,58 @@ impl<'a> Parser<'a> {
             return Err(Recover);
         }
         let height = self.height(h + 1, span)?;
+        // p/q in lowest terms: x^(p/q) is the q-th root of x raised to p.
+        let g = gcd(numer.unsigned_abs(), u64::from(denom));
+        let (numer, denom) = (numer / g as i64, denom / g as u32);
+        let base = if denom == 1 {
+            base
+        } else {
+            let root = Spanned::new(Func::Root(denom), exponent_span);
+            let kind = ExprKind::Call(root, Box::new(base));
+            if numer == 1 {
+                return Ok((Expr { kind, span }, height));
+            }
+            Expr { kind, span }
+        };
         Ok((
             Expr {
-                kind: ExprKind::Pow(Box::new(base), exponent),
+                kind: ExprKind::Pow(Box::new(base), Spanned::new(numer, exponent_span)),
                 span,
             },
             height,
         ))
+    }
+
+    /// The denominator `q` of a fractional exponent `p/q`: 2 ≤ q ≤ MAX_ROOT.
+    fn root_index(&mut self) -> PResult<u32> {
+        let token = self.peek().clone();
+        let index = match &token.kind {
+            TokenKind::Number(n) if n.is_integer() => n.numer().to_u32(),
+            _ => None,
+        };
+        match index {
+            Some(q) if (1..=MAX_ROOT).contains(&q) => {
+                self.advance();
+                Ok(q)
+            }
+            _ => {
+                self.error(
+                    Diagnostic::error(
+                        "bad-root-index",
+                        token.span,
+                        format!(
+                            "`{}` is not the denominator of an exponent",
+                            shorten(self.text(token.span))
+                        ),
+                    )
+                    .with_label(format!("a whole number from 1 to {MAX_ROOT}"))
+                    .with_hint(
+                        "write a fractional exponent as `x^(p/q)`, e.g. `H^(3/2)` or `x^(1/3)`",
+                    ),
+                );
+                Err(Recover)
+            }
+        }
     }
 
     fn atom(&mut self, depth: usize) -> PResult<Measured> {
@@ -1302,12 +1454,12 @@ impl<'a> Parser<'a> {
                     1,
                 ))
             }
-            TokenKind::Ident(name) if name == "sqrt" || name == "abs" => {
-                let func = if name == "sqrt" {
-                    Func::Sqrt
-                } else {
-                    Func::Abs
-                };
+            TokenKind::Ident(name)
+                if Func::named(name).is_some()
+                    && (matches!(name.as_str(), "sqrt" | "abs")
+                        || matches!(self.peek_nth_kind(1), Some(TokenKind::LParen))) =>
+            {
+                let func = Func::named(name).expect("checked above");
                 self.advance();
                 let inner_depth = self.nest(depth)?;
                 let Some(open) = self.eat(&TokenKind::LParen) else {
@@ -1500,4 +1652,11 @@ fn derived_unit(unit: &str) -> Option<&'static str> {
         "degC" | "C" | "celsius" => "K",
         _ => return None,
     })
+}
+
+fn gcd(mut a: u64, mut b: u64) -> u64 {
+    while b != 0 {
+        (a, b) = (b, a % b);
+    }
+    a.max(1)
 }

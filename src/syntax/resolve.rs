@@ -15,9 +15,13 @@ use std::collections::{HashMap, HashSet};
 
 /// Words of the grammar that cannot name a symbol: a symbol so named would be
 /// read as the keyword in some position, or as a function.
-const RESERVED: [&str; 29] = [
+const RESERVED: [&str; 33] = [
     "sqrt",
     "abs",
+    "sin",
+    "cos",
+    "exp",
+    "log",
     "display",
     "sign",
     "stated",
@@ -65,6 +69,7 @@ pub(crate) fn resolve(parsed: &Parsed) -> Vec<Diagnostic> {
     let symbols = check_symbols(derivation, &mut errors);
     check_uses(derivation, &symbols, &parsed.broken_symbols, &mut errors);
     check_steps(derivation, &parsed.broken_steps, &mut errors);
+    super::quantifier::check(derivation, &mut errors);
     errors
 }
 
@@ -120,6 +125,11 @@ fn collect_uses(derivation: &Derivation) -> Vec<(&str, Span)> {
         relation_uses(&assumption.relation, &mut uses);
     }
     for step in &derivation.steps {
+        if let Some(q) = &step.quantifier {
+            uses.push((q.variable.value.as_str(), q.variable.span));
+            expr_uses(&q.lo, &mut uses);
+            expr_uses(&q.hi, &mut uses);
+        }
         relation_uses(&step.relation, &mut uses);
         if let Justification::Derived { rule, .. } = &step.justification {
             match &rule.kind {
@@ -131,6 +141,10 @@ fn collect_uses(derivation: &Derivation) -> Vec<(&str, Span)> {
                 | RuleKind::Add(e)
                 | RuleKind::Subtract(e) => expr_uses(e, &mut uses),
                 RuleKind::Solve(x) => uses.push((x.value.as_str(), x.span)),
+                RuleKind::WorstCase { variable, value } => {
+                    uses.push((variable.value.as_str(), variable.span));
+                    expr_uses(value, &mut uses);
+                }
                 RuleKind::Rearrange
                 | RuleKind::CompleteSquare
                 | RuleKind::TakeSquareRoots
@@ -138,6 +152,7 @@ fn collect_uses(derivation: &Derivation) -> Vec<(&str, Span)> {
                 | RuleKind::SplitAbs
                 | RuleKind::SquareBothSides
                 | RuleKind::RaiseToPower(_)
+                | RuleKind::RaiseToFraction(_)
                 | RuleKind::Transitivity
                 | RuleKind::Weaken => {}
             }
@@ -391,9 +406,12 @@ fn check_arity(
         RuleKind::TakeSquareRoots => ("take square roots", n == 1, "exactly one premise"),
         RuleKind::SplitAbs => ("split abs", n == 1, "exactly one premise, `abs(x) < y`"),
         RuleKind::SquareBothSides => ("square both sides", n == 1, "exactly one premise"),
-        RuleKind::RaiseToPower(_) => ("raise to power", n == 1, "exactly one premise"),
+        RuleKind::RaiseToPower(_) | RuleKind::RaiseToFraction(_) => {
+            ("raise to power", n == 1, "exactly one premise")
+        }
         RuleKind::Transitivity => ("transitivity", n == 2, "exactly two premises, `a ⋈ b` and `b ⋈ c`"),
         RuleKind::Weaken => ("weaken", n == 1, "exactly one premise, the bound to weaken"),
+        RuleKind::WorstCase { .. } => ("worst case", n == 1, "exactly one premise, quantified with `for all`"),
     };
     if ok {
         return None;

@@ -324,7 +324,7 @@ pub(super) fn cross_check(
     let (mut evaluated, mut holds, mut max_residual) = (0, true, f64::NEG_INFINITY);
     for i in 0..options.points {
         let admissible = (0..ASSUMPTION_ATTEMPTS).any(|_| {
-            sample(derivation, &mut rng, i % 2 == 1, &mut env);
+            sample(derivation, step, &mut rng, i % 2 == 1, &mut env);
             assumed
                 .iter()
                 .all(|a| satisfies(&mut ev.machine, a, &env, &mut d))

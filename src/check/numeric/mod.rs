@@ -142,7 +142,45 @@ fn log_relative(v: &Float, log_scale: f64) -> f64 {
     log2_abs(v) - log_scale
 }
 
-fn sample(derivation: &Derivation, rng: &mut ChaCha8Rng, extreme: bool, env: &mut [Float]) {
+/// A random point of the symbols' domains; for a step quantified `for all
+/// X in [LO, HI]`, `X` drawn in the range at that point (its ends included).
+fn sample(
+    derivation: &Derivation,
+    step: &Step,
+    rng: &mut ChaCha8Rng,
+    extreme: bool,
+    env: &mut [Float],
+) {
+    sample_domains(derivation, rng, extreme, env);
+    let Some(q) = &step.quantifier else { return };
+    let slot = |name: &str| derivation.symbols.iter().position(|d| d.name.value == name);
+    let Some(x) = slot(&q.variable.value) else {
+        return;
+    };
+    let (Some(lo), Some(hi)) = (
+        Program::compile(&q.lo, &slot),
+        Program::compile(&q.hi, &slot),
+    ) else {
+        return;
+    };
+    let prec = env[x].prec();
+    let mut machine = Machine::new(prec);
+    let Some(lo) = machine.run(&lo, env).map(|n| n.value.clone()) else {
+        return;
+    };
+    let Some(hi) = machine.run(&hi, env).map(|n| n.value.clone()) else {
+        return;
+    };
+    let t: f64 = match rng.random_range(0..8) {
+        0 => 0.0,
+        1 => 1.0,
+        _ => rng.random_range(0.0..1.0),
+    };
+    let width = Float::with_val(prec, &hi - &lo);
+    env[x].assign(&lo + width * t);
+}
+
+fn sample_domains(derivation: &Derivation, rng: &mut ChaCha8Rng, extreme: bool, env: &mut [Float]) {
     for (d, v) in derivation.symbols.iter().zip(env.iter_mut()) {
         if let Some(c) = &d.constant {
             match c.value {
@@ -393,7 +431,7 @@ pub fn cross_check(
         // Points must satisfy the `assume` facts too; a fact that random
         // points never meet (an equation) leaves the step unevaluated.
         let admissible = (0..ASSUMPTION_ATTEMPTS).any(|_| {
-            sample(derivation, &mut rng, i % 2 == 1, &mut env);
+            sample(derivation, step, &mut rng, i % 2 == 1, &mut env);
             assumed
                 .iter()
                 .all(|a| satisfies(&mut ev.machine, a, &env, &mut d))

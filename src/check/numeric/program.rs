@@ -33,6 +33,11 @@ enum Op {
     Pow(Reg, i32),
     Abs(Reg),
     Sqrt(Reg),
+    Root(Reg, u32),
+    Sin(Reg),
+    Cos(Reg),
+    Exp(Reg),
+    Log(Reg),
 }
 
 /// An expression as a straight-line program; its value is the last register.
@@ -70,6 +75,11 @@ fn emit(e: &Expr, slot: &impl Fn(&str) -> Option<usize>, ops: &mut Vec<Op>) -> O
             match f.value {
                 Func::Abs => Op::Abs(a),
                 Func::Sqrt => Op::Sqrt(a),
+                Func::Root(n) => Op::Root(a, n),
+                Func::Sin => Op::Sin(a),
+                Func::Cos => Op::Cos(a),
+                Func::Exp => Op::Exp(a),
+                Func::Log => Op::Log(a),
             }
         }
     };
@@ -186,6 +196,37 @@ impl Machine {
                     }
                     out.assign(before[a].sqrt_ref());
                     m[a] / 2.0
+                }
+                Op::Root(a, n) => {
+                    if before[a].is_sign_negative() && !before[a].is_zero() {
+                        return None;
+                    }
+                    out.assign(before[a].root_ref(n));
+                    m[a] / f64::from(n)
+                }
+                // The error of sin x, cos x is at most that of x (their
+                // slopes are at most 1), and the value at most 1.
+                Op::Sin(a) => {
+                    out.assign(before[a].sin_ref());
+                    m[a].max(0.0)
+                }
+                Op::Cos(a) => {
+                    out.assign(before[a].cos_ref());
+                    m[a].max(0.0)
+                }
+                // exp(x ± e) = exp(x)·(1 ± e…): the error scales with the value.
+                Op::Exp(a) => {
+                    out.assign(before[a].exp_ref());
+                    log2_abs(out) + m[a].max(0.0)
+                }
+                // log(x ± e) = log x ± e/x.
+                Op::Log(a) => {
+                    if before[a].is_sign_negative() || before[a].is_zero() {
+                        return None;
+                    }
+                    let slope = m[a] - log2_abs(&before[a]);
+                    out.assign(before[a].ln_ref());
+                    log2_abs(out).max(slope)
                 }
             };
             m[i] = mag;

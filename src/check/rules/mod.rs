@@ -16,12 +16,14 @@
 pub mod abs;
 pub mod chain;
 pub mod factor;
+pub mod fractional_power;
 pub mod identity;
 pub mod power;
 pub mod roots;
 pub mod square_substitute;
 pub mod unequal;
 pub mod weaken;
+pub mod worst_case;
 
 use super::counterexample;
 use super::report::{Certificate, SignFact, Verdict};
