@@ -478,3 +478,226 @@ fn unicode_relations_and_the_middle_dot_read_as_their_ascii_forms() {
     assert_eq!(relations(&ascii), relations(&unicode));
     assert_eq!(relations(&unicode)[1], "y >= 2*z");
 }
+
+const ANGLES: &str = "symbol pi \"π\" sign positive dim 1 constant pi\n\
+                      symbol r \"r\" sign positive dim 1\n\
+                      symbol t \"t\" sign real dim 1\n\
+                      symbol theta \"θ\" sign real dim 1\n\
+                      symbol x \"x\" sign positive dim 1\n\
+                      symbol y \"y\" sign positive dim 1";
+
+#[test]
+fn fractional_powers_raise_both_sides_with_their_signs() {
+    table(
+        ANGLES,
+        &[
+            (
+                "step p1 y = x^(3/2) given\nstep s y^(2/3) = x from p1 by raise to power (2/3)",
+                Certified(Iff),
+            ),
+            (
+                "step p1 y = x^(3/2) given\nstep s x^(-1/2) = y^(-1/3) from p1 by raise to power (-1/3)",
+                Certified(Iff),
+            ),
+            (
+                "step p1 y^2 < x^3 given\nstep s y < x^(3/2) from p1 by raise to power (1/2)",
+                Certified(Iff),
+            ),
+            // A negative power reverses the relation.
+            (
+                "step p1 y < x given\nstep s x^(-1/3) < y^(-1/3) from p1 by raise to power (-1/3)",
+                Certified(Iff),
+            ),
+            (
+                "step p1 y < x given\nstep s y^(-1/3) < x^(-1/3) from p1 by raise to power (-1/3)",
+                Refuted("decreasing"),
+            ),
+            // Both sides must be certified nonnegative.
+            (
+                "step p1 t < x given\nstep s t^(1/3) < x^(1/3) from p1 by raise to power (1/3)",
+                NotCertified("not certified ≥ 0"),
+            ),
+            (
+                "step p1 y = x^(3/2) given\nstep s y^(2/3) = 2*x from p1 by raise to power (2/3)",
+                Refuted("not those of (p1) raised"),
+            ),
+            (
+                "step s (8*x^3)^(1/3) = 2*x by identity",
+                Certified(Iff),
+            ),
+            (
+                "step s x^(1/3)*x^(2/3) = x by identity",
+                Certified(Iff),
+            ),
+        ],
+    );
+}
+
+#[test]
+fn sines_and_cosines_have_their_identities_values_and_signs() {
+    table(
+        ANGLES,
+        &[
+            ("step s sin(t)^2 + cos(t)^2 = 1 by identity", Certified(Iff)),
+            ("step s sin(pi/6) = 1/2 by identity", Certified(Iff)),
+            ("step s cos(pi) = -1 by identity", Certified(Iff)),
+            ("step s sin(-t) = -sin(t) by identity", Certified(Iff)),
+            ("step s exp(t) > 0 by identity", Certified(Iff)),
+            ("step s cos(t)^2 <= 1 by identity", Certified(Iff)),
+            ("step s sin(t) = cos(t) by identity", Refuted("")),
+            ("step s sin(t) >= 0 by identity", Refuted("")),
+        ],
+    );
+}
+
+#[test]
+fn a_quantified_step_is_checked_pointwise_in_its_range() {
+    let von_neumann = "step p1 for all theta in [0, pi]: abs(1 - 4*r*sin(theta/2)^2) <= 1 given\n\
+                       step p2 for all theta in [0, pi]: -1 <= 1 - 4*r*sin(theta/2)^2 from p1 by split abs\n\
+                       step p3 for all theta in [0, pi]: r*sin(theta/2)^2 <= 1/2 from p2 by rearrange\n";
+    table(
+        ANGLES,
+        &[
+            // The sign of sin(θ/2) comes from the range.
+            (
+                "step s for all theta in [0, pi]: sin(theta/2) >= 0 by identity",
+                Certified(Iff),
+            ),
+            (
+                "step s for all theta in [0, pi]: sin(theta) >= 1/2 by identity",
+                Refuted(""),
+            ),
+            // θ = π is the worst mode: ⇔.
+            (
+                &format!("{von_neumann}step s r <= 1/2 from p3 by worst case theta = pi"),
+                Certified(Iff),
+            ),
+            // θ = π/2 is a mode, not the worst: ⇒ only.
+            (
+                &format!("{von_neumann}step s r <= 1 from p3 by worst case theta = pi/2"),
+                Certified(Implies),
+            ),
+            (
+                &format!("{von_neumann}step s r <= 1/2 from p3 by worst case theta = 2*pi"),
+                NotCertified("not certified to lie in the range"),
+            ),
+            (
+                "step p1 for all theta in [0, pi]: -1 <= 1 - 4*r*sin(theta/2)^2 given\n\
+                 step s for all theta in [0, pi]: r*sin(theta/2)^2 <= 1/4 from p1 by rearrange",
+                Refuted(""),
+            ),
+        ],
+    );
+}
+
+#[test]
+fn a_bound_variable_only_occurs_under_its_quantifier() {
+    let errors = |body: &str| -> Vec<String> {
+        let source = format!("{ANGLES}\n{body}\n");
+        match dtcheck::syntax::parse(&source) {
+            Ok(_) => Vec::new(),
+            Err(es) => es.iter().map(|e| e.code.to_string()).collect(),
+        }
+    };
+    let given = "step p1 for all theta in [0, pi]: sin(theta) >= 0 given\n";
+    assert!(errors(&format!(
+        "{given}step s sin(theta) >= 0 from p1 by rearrange"
+    ))
+    .contains(&"unbound-variable".to_string()));
+    assert!(errors(&format!(
+        "{given}step s for all theta in [0, pi/2]: sin(theta) >= 0 from p1 by rearrange"
+    ))
+    .contains(&"quantifier-mismatch".to_string()));
+    assert!(
+        errors(&format!("{given}step s r >= 0 from p1 by rearrange"))
+            .contains(&"quantifier-mismatch".to_string())
+    );
+    assert!(
+        errors("step s for all theta in [0, theta]: sin(theta) >= 0 by identity")
+            .contains(&"range-mentions-variable".to_string())
+    );
+    assert!(errors(&format!(
+        "{given}step s 0 >= 0 from p1 by worst case theta = pi/2"
+    ))
+    .is_empty());
+}
+
+#[test]
+fn coefficients_of_an_identity_over_a_range_are_compared() {
+    let r = report(
+        "symbol x \"x\" sign real dim 1\nsymbol A \"A\" sign real dim 1\nsymbol B \"B\" sign real dim 1",
+        "step p1 for all x in [0, 1]: A*x + B = 2*x + 3 given\n\
+         step a A = 2 from p1 by compare coefficients of x\n\
+         step b B - 3 = 0 from p1 by compare coefficients of x\n\
+         step c B = 2 from p1 by compare coefficients of x\n\
+         step d for all x in [0, 1]: A*x = 2*x given\n\
+         step e for all x in [1, 1]: B*x = 3*x given\n\
+         step f B = 3 from e by compare coefficients of x",
+    );
+    assert_eq!(step(&r, "a").verdict, Verdict::Certified);
+    assert_eq!(step(&r, "a").implication, Some(Implies));
+    assert_eq!(step(&r, "b").verdict, Verdict::Certified);
+    let c = step(&r, "c");
+    assert_ne!(c.verdict, Verdict::Certified);
+    assert!(c
+        .reason
+        .as_deref()
+        .unwrap_or_default()
+        .contains("x^0: B - 3 = 0"));
+    // A range of one point says nothing about the coefficients.
+    let f = step(&r, "f");
+    assert_ne!(f.verdict, Verdict::Certified);
+    assert!(f
+        .reason
+        .as_deref()
+        .unwrap_or_default()
+        .contains("more than one point"));
+}
+
+#[test]
+fn linear_inputs_that_contradict_each_other_are_found_exactly() {
+    let r = report(
+        "symbol x \"x\" sign real dim 1\nsymbol y \"y\" sign positive dim 1",
+        "step p1 x >= 1 given\nstep p2 x + y <= 0 given\nstep s y <= -x from p2 by rearrange",
+    );
+    assert!(
+        r.findings
+            .iter()
+            .any(|f| f.kind == FindingKind::Inputs && f.message.contains("Fourier–Motzkin")),
+        "{:?}",
+        r.findings
+    );
+    // Without the sign of y the same inputs are consistent.
+    let r = report(
+        "symbol x \"x\" sign real dim 1\nsymbol y \"y\" sign real dim 1",
+        "step p1 x >= 1 given\nstep p2 x + y <= 0 given\nstep s y <= -x from p2 by rearrange",
+    );
+    assert!(!r.findings.iter().any(|f| f.kind == FindingKind::Inputs));
+}
+
+#[test]
+fn a_quantified_given_is_consistent_only_over_its_whole_range() {
+    let r = report(
+        ANGLES,
+        "step p1 for all theta in [0, pi]: abs(1 - 4*r*sin(theta/2)^2) <= 1 given\n\
+         step s for all theta in [0, pi]: -1 <= 1 - 4*r*sin(theta/2)^2 from p1 by split abs",
+    );
+    assert!(
+        !r.findings.iter().any(|f| f.kind == FindingKind::Inputs),
+        "{:?}",
+        r.findings
+    );
+    // sin θ ≥ 1/2 fails at θ = 0 whatever the other symbols: never shown.
+    let r = report(
+        ANGLES,
+        "step p1 for all theta in [0, pi]: sin(theta) >= 1/2 given\n\
+         step s for all theta in [0, pi]: 2*sin(theta) >= 1 from p1 by rearrange",
+    );
+    assert!(
+        r.findings
+            .iter()
+            .any(|f| f.kind == FindingKind::Inputs && f.message.contains("over the whole range")),
+        "{:?}",
+        r.findings
+    );
+}

@@ -12,11 +12,12 @@ const BIN: &str = env!("CARGO_BIN_EXE_dtcheck");
 const DIR: &str = "derivation/examples";
 
 /// The derivations written for the moves, each with a wrong twin.
-const WITH_TWINS: [&str; 4] = [
+const WITH_TWINS: [&str; 5] = [
     "explicit-viscous-limit",
     "cfl-advection",
     "weaker-bound-corollary",
     "capillary-time-step",
+    "ftcs-diffusion",
 ];
 
 fn verify_json(stem: &str) -> (Option<i32>, Value) {

@@ -45,8 +45,12 @@ fn the_note_passes_its_mutation_self_test() {
         assert!(!s.why.trim().is_empty(), "no reason for {s:?}");
         assert!(!s.mutated.is_empty());
     }
-    // Every operator and every step is exercised.
-    assert!(report.by_operator.iter().all(|t| t.mutants > 0));
+    // Every operator and every step is exercised, but `swap-function`: the
+    // note has no sin, cos, exp, log or fractional power.
+    assert!(report
+        .by_operator
+        .iter()
+        .all(|t| t.mutants > 0 || t.name == "swap-function"));
     assert_eq!(report.by_step.len(), 19);
     assert!(report.by_step.iter().all(|t| t.counts.mutants > 0));
     // A caught mutant names where it was caught.

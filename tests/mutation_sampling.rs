@@ -73,15 +73,16 @@ fn a_2000_step_derivation_is_sampled_across_the_whole_file_and_every_operator() 
     assert_eq!(sample["complete"], false);
     assert_eq!(sample["steps"], 2000);
     assert_eq!(sample["steps_sampled"], 400);
-    // Every operator but `drop-abs`, which finds no `abs` here.
+    // Every operator but `drop-abs` and `swap-function`, which find no
+    // `abs` and no function here.
     assert_eq!(sample["operators"], 9);
     assert_eq!(sample["operators_sampled"], 9);
 
     // Every operator is checked, and no operator takes most of the sample.
     for t in v["by_operator"].as_array().expect("by_operator[]") {
         let n = t["mutants"].as_u64().expect("a count");
-        if t["name"] == "drop-abs" {
-            assert_eq!(n, 0, "no `abs` to drop");
+        if t["name"] == "drop-abs" || t["name"] == "swap-function" {
+            assert_eq!(n, 0, "no `abs` or function to change");
             continue;
         }
         assert!((20..=80).contains(&n), "{}: {n} of 400", t["name"]);

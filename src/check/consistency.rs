@@ -14,15 +14,18 @@
 //! were not shown consistent; it is never silent.
 
 use super::counterexample::{find_point, point_values};
+use super::linear::{infeasible, Fact};
 use super::report::{Finding, FindingKind, InputsReport, InputsStatus};
+use super::setup::Kind;
 use super::setup::{Normal, Setup, STEP_WORK};
-use crate::algebra::context::RatFun;
+use crate::algebra::context::{RatFun, VarKind};
 use crate::algebra::interval::{Interval, PointEvaluator};
 use crate::algebra::lower::Condition;
 use crate::algebra::poly::Var;
 use crate::algebra::sign::SignSet;
 use crate::syntax::ast::{Justification, Quantifier, RelOp, Relation};
 use rug::Rational;
+use std::collections::BTreeMap;
 use std::collections::HashMap;
 
 /// The seed of the witness search (any fixed value: reports are
@@ -45,6 +48,97 @@ const QUANTIFIED_ATTEMPTS: u64 = 24;
 
 /// Pieces the range of a `for all` is cut into to enclose its relation.
 const RANGE_PIECES: u32 = 64;
+
+/// `d ⋈ 0` as a linear fact in the symbols, when it is one: the numerator
+/// of degree at most 1 in symbols only, over a constant denominator.
+fn linear_fact(setup: &Setup<'_>, n: &Normal) -> Option<Fact> {
+    if n.kind == Kind::Ne {
+        return None;
+    }
+    let den = n.d.den.as_constant()?;
+    let scale = if den < 0 {
+        Rational::from(-1)
+    } else {
+        Rational::from(1)
+    };
+    let mut coefficients = BTreeMap::new();
+    let mut constant = Rational::new();
+    for (m, c) in n.d.num.terms() {
+        let c = &scale * c.to_rational();
+        match m.factors() {
+            [] => constant = c,
+            [(v, 1)] if matches!(setup.cx.kind(*v), VarKind::Symbol { .. }) => {
+                coefficients.insert(*v, c);
+            }
+            _ => return None,
+        }
+    }
+    Some(Fact {
+        coefficients,
+        constant,
+        strict: n.kind == Kind::Lt,
+        equation: n.kind == Kind::Eq,
+    })
+}
+
+/// Why the linear inputs, with the signs of their symbols, have no common
+/// solution, when Fourier–Motzkin elimination shows it.
+fn linear_contradiction(setup: &Setup<'_>, linear: &[(String, Fact)]) -> Option<String> {
+    // Alone, each fact was already checked against the signs.
+    if linear.len() < 2 {
+        return None;
+    }
+    let mut facts: Vec<Fact> = linear.iter().map(|(_, f)| f.clone()).collect();
+    let mut symbols: Vec<Var> = facts
+        .iter()
+        .flat_map(|f| f.coefficients.keys().copied())
+        .collect();
+    symbols.sort_unstable();
+    symbols.dedup();
+    let mut signs = Vec::new();
+    for &v in &symbols {
+        let sign = setup.cx.declared_sign(v);
+        let (coefficient, strict, equation) = if sign == SignSet::ZERO {
+            (1, false, true)
+        } else if sign.within(SignSet::NONNEG) {
+            (-1, sign == SignSet::POS, false)
+        } else if sign.within(SignSet::NONPOS) {
+            (1, sign == SignSet::NEG, false)
+        } else {
+            continue;
+        };
+        facts.push(Fact {
+            coefficients: BTreeMap::from([(v, Rational::from(coefficient))]),
+            constant: Rational::new(),
+            strict,
+            equation,
+        });
+        signs.push(format!("{} {sign}", setup.display(v)));
+    }
+    if !infeasible(&facts) {
+        return None;
+    }
+    let names: Vec<String> = linear
+        .iter()
+        .map(|(n, _)| {
+            if n.starts_with("the assumption") {
+                n.clone()
+            } else {
+                format!("step {n}")
+            }
+        })
+        .collect();
+    Some(format!(
+        "no admissible point satisfies {}{}: eliminating the symbols one at a time \
+         (Fourier–Motzkin, exact) ends in a false relation between numbers",
+        names.join(", "),
+        if signs.is_empty() {
+            String::new()
+        } else {
+            format!(" with {}", signs.join(", "))
+        }
+    ))
+}
 
 /// The signs the values of `x` take.
 fn signs_of(x: &Interval) -> SignSet {
@@ -147,6 +241,7 @@ pub(super) fn check_inputs(setup: &mut Setup<'_>) -> (InputsReport, Option<Findi
     let mut symbols = Vec::new();
     // A relation given twice constrains the point once.
     let mut seen: Vec<String> = Vec::new();
+    let mut linear: Vec<(String, Fact)> = Vec::new();
     for input in &inputs {
         let text = input.relation.to_string();
         if seen.contains(&text) {
@@ -163,6 +258,11 @@ pub(super) fn check_inputs(setup: &mut Setup<'_>) -> (InputsReport, Option<Findi
         if let Some(reason) = contradiction(setup, input, &normal, &cs) {
             return inconsistent(names, reason);
         }
+        if input.quantifier.is_none() {
+            if let Some(fact) = linear_fact(setup, &normal) {
+                linear.push((input.name.clone(), fact));
+            }
+        }
         // The `assume` facts in the context are checked by the point search
         // itself; the rest are relations the point must satisfy.
         // A quantified step must hold for every value of its variable: a
@@ -173,6 +273,9 @@ pub(super) fn check_inputs(setup: &mut Setup<'_>) -> (InputsReport, Option<Findi
             given_names.push(input.name.clone());
         }
         conditions.extend(cs);
+    }
+    if let Some(reason) = linear_contradiction(setup, &linear) {
+        return inconsistent(names, reason);
     }
     // A quantified input is decided over its whole range at a point the
     // search found for the others; several points are tried.

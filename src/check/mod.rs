@@ -14,6 +14,7 @@ mod exact_solve;
 mod explain;
 pub mod findings;
 pub mod limits;
+mod linear;
 pub mod numeric;
 pub mod report;
 mod rules;

@@ -131,6 +131,7 @@ pub fn rule_words(rule: &Rule) -> String {
         RuleKind::WorstCase { variable, value } => {
             format!("worst case {} = {value}", variable.value)
         }
+        RuleKind::CompareCoefficients(x) => format!("compare coefficients of {}", x.value),
         RuleKind::Transitivity => "transitivity".into(),
         RuleKind::Weaken => "weaken".into(),
     }
@@ -262,6 +263,9 @@ fn check_step_within(setup: &mut Setup<'_>, step: &Step) -> Outcome {
         RuleKind::RaiseToPower(n) => rules::power::check(setup, step, premise_steps[0], n.value),
         RuleKind::WorstCase { variable, value } => {
             rules::worst_case::check(setup, step, premise_steps[0], &variable.value, value)
+        }
+        RuleKind::CompareCoefficients(x) => {
+            rules::coefficients::check(setup, step, premise_steps[0], &x.value)
         }
         RuleKind::RaiseToFraction(f) => {
             let (p, q) = f.value;

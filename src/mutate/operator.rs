@@ -40,11 +40,15 @@ pub enum Operator {
     /// `abs(x) → x`: an absolute value dropped (what `split abs` and
     /// `take square roots` must notice).
     DropAbs,
+    /// `sin ↔ cos`, `exp ↔ log`, `x^(1/q) → x^(1/(q+1))`: the wrong
+    /// function (what the identities of the functions and the fractional
+    /// powers must get right).
+    SwapFunction,
 }
 
 impl Operator {
     /// Every operator, in the order mutants are generated.
-    pub const ALL: [Operator; 10] = [
+    pub const ALL: [Operator; 11] = [
         Operator::FlipSign,
         Operator::Exponent,
         Operator::DropFactor,
@@ -55,6 +59,7 @@ impl Operator {
         Operator::PlusOne,
         Operator::Strictness,
         Operator::DropAbs,
+        Operator::SwapFunction,
     ];
 
     /// The operator's position in [`Operator::ALL`].
@@ -78,6 +83,7 @@ impl Operator {
             Operator::PlusOne => "plus-one",
             Operator::Strictness => "strictness",
             Operator::DropAbs => "drop-abs",
+            Operator::SwapFunction => "swap-function",
         }
     }
 }
@@ -306,6 +312,17 @@ fn local(e: &Expr, op: Operator) -> Vec<Expr> {
         }
         (Operator::Constant, ExprKind::Number(q)) => vec![node(ExprKind::Number(next_constant(q)))],
         (Operator::DropAbs, ExprKind::Call(f, a)) if f.value == Func::Abs => vec![(**a).clone()],
+        (Operator::SwapFunction, ExprKind::Call(f, a)) => {
+            let other = match f.value {
+                Func::Sin => Func::Cos,
+                Func::Cos => Func::Sin,
+                Func::Exp => Func::Log,
+                Func::Log => Func::Exp,
+                Func::Root(q) => Func::Root(q + 1),
+                Func::Sqrt | Func::Abs => return Vec::new(),
+            };
+            vec![node(ExprKind::Call(Spanned::new(other, f.span), boxed(a)))]
+        }
         (Operator::PlusOne, ExprKind::Symbol(_)) => vec![node(ExprKind::Add(
             Box::new(e.clone()),
             Box::new(node(ExprKind::Number(Rational::from(1)))),

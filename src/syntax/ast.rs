@@ -399,6 +399,9 @@ pub enum RuleKind {
     Transitivity,
     /// `weaken`: a bound replaced by a weaker one, certified as ⇒.
     Weaken,
+    /// `compare coefficients of X`: from `for all X in [LO, HI]: P = Q`, a
+    /// polynomial identity in `X`, one of its coefficient equations.
+    CompareCoefficients(Spanned<String>),
     /// `worst case X = V`: from a premise `for all X in [LO, HI]: R(X)`,
     /// the relation `R(V)` with `V` in the range; an equivalence when
     /// `R(V)` gives back `R(X)` for every `X` of the range.

@@ -38,7 +38,7 @@
 //!                 | "solve" "for" IDENT | "take" "square" "roots"
 //!                 | "identity" | "split" "abs" | "square" "both" "sides"
 //!                 | "raise" "to" "power" exponent | "transitivity" | "weaken"
-//!                 | "worst" "case" IDENT "=" expr
+//!                 | "worst" "case" IDENT "=" expr | "compare" "coefficients" "of" IDENT
 //! limit         ::= "limit" STRING ( "lhs" | "rhs" ) "of" STEP-ID
 //!                   "as" IDENT "->" ( "0" | "inf" ) ":" expr [ "order" INT ] [ "error" INT ]
 //! result        ::= "result" ( "lhs" | "rhs" ) "of" STEP-ID   (at most one)
@@ -106,7 +106,7 @@ const SIGN_WORDS: [&str; 6] = [
     "real",
 ];
 /// The rule names, for suggestions.
-pub(crate) const RULE_WORDS: [&str; 16] = [
+pub(crate) const RULE_WORDS: [&str; 17] = [
     "substitute",
     "multiply",
     "divide",
@@ -123,6 +123,7 @@ pub(crate) const RULE_WORDS: [&str; 16] = [
     "transitivity",
     "weaken",
     "worst",
+    "compare",
 ];
 
 /// What the parser produced: the tree, the errors, and the names of the
@@ -777,7 +778,7 @@ impl<'a> Parser<'a> {
         let token = self.peek().clone();
         let rule_hint = "rules are `substitute X`, `multiply by E`, `divide by E`, `add E`, `subtract E`, \
                          `rearrange`, `complete the square`, `solve for X`, `take square roots`, `identity`, \
-                         `split abs`, `square both sides`, `raise to power N`, `transitivity`, `weaken`";
+                         `split abs`, `square both sides`, `raise to power N` (or `(p/q)`), `transitivity`, `weaken`, `worst case X = V`, `compare coefficients of X`";
         let TokenKind::Ident(word) = &token.kind else {
             return Err(self.expected("a rule after `by`", Some(rule_hint.into())));
         };
@@ -860,6 +861,20 @@ impl<'a> Parser<'a> {
             "weaken" => {
                 self.advance();
                 RuleKind::Weaken
+            }
+            "compare" => {
+                self.advance();
+                self.keyword("coefficients", "`coefficients of X` after `compare`")?;
+                self.keyword("of", "`of X` after `compare coefficients`")?;
+                let token = self.peek().clone();
+                let TokenKind::Ident(name) = &token.kind else {
+                    return Err(self.expected(
+                        "the symbol after `compare coefficients of`",
+                        Some("write `compare coefficients of x`".into()),
+                    ));
+                };
+                self.advance();
+                RuleKind::CompareCoefficients(Spanned::new(name.clone(), token.span))
             }
             "worst" => {
                 self.advance();

@@ -98,7 +98,18 @@ pub(super) fn check(derivation: &Derivation, errors: &mut Vec<Diagnostic>) {
 /// Why `premise` cannot be used by `step` with `rule`, as a message and a
 /// hint.
 fn mismatch(step: &Step, premise: &Step, rule: &Rule) -> Option<(String, String)> {
-    if let RuleKind::WorstCase { variable, .. } = &rule.kind {
+    let dropping = match &rule.kind {
+        RuleKind::WorstCase { variable, .. } | RuleKind::CompareCoefficients(variable) => {
+            Some(variable)
+        }
+        _ => None,
+    };
+    if let Some(variable) = dropping {
+        let rule_name = if matches!(rule.kind, RuleKind::WorstCase { .. }) {
+            format!("worst case {}", variable.value)
+        } else {
+            format!("compare coefficients of {}", variable.value)
+        };
         let quantified = premise
             .quantifier
             .as_ref()
@@ -106,8 +117,8 @@ fn mismatch(step: &Step, premise: &Step, rule: &Rule) -> Option<(String, String)
         if !quantified {
             return Some((
                 format!(
-                    "`worst case {}` needs a premise quantified over `{}`; step {} is not",
-                    variable.value, variable.value, premise.id.value
+                    "`{rule_name}` needs a premise quantified over `{}`; step {} is not",
+                    variable.value, premise.id.value
                 ),
                 format!(
                     "write step {} as `for all {} in [LO, HI]: …`",
@@ -121,10 +132,7 @@ fn mismatch(step: &Step, premise: &Step, rule: &Rule) -> Option<(String, String)
             .is_some_and(|q| q.variable.value == variable.value)
         {
             return Some((
-                format!(
-                    "`worst case {}` drops the quantifier: the step must not keep it",
-                    variable.value
-                ),
+                format!("`{rule_name}` drops the quantifier: the step must not keep it"),
                 "remove `for all …:` from this step".into(),
             ));
         }

@@ -141,6 +141,7 @@ fn collect_uses(derivation: &Derivation) -> Vec<(&str, Span)> {
                 | RuleKind::Add(e)
                 | RuleKind::Subtract(e) => expr_uses(e, &mut uses),
                 RuleKind::Solve(x) => uses.push((x.value.as_str(), x.span)),
+                RuleKind::CompareCoefficients(x) => uses.push((x.value.as_str(), x.span)),
                 RuleKind::WorstCase { variable, value } => {
                     uses.push((variable.value.as_str(), variable.span));
                     expr_uses(value, &mut uses);
@@ -412,6 +413,7 @@ fn check_arity(
         RuleKind::Transitivity => ("transitivity", n == 2, "exactly two premises, `a ⋈ b` and `b ⋈ c`"),
         RuleKind::Weaken => ("weaken", n == 1, "exactly one premise, the bound to weaken"),
         RuleKind::WorstCase { .. } => ("worst case", n == 1, "exactly one premise, quantified with `for all`"),
+        RuleKind::CompareCoefficients(_) => ("compare coefficients", n == 1, "exactly one premise, an equation quantified with `for all`"),
     };
     if ok {
         return None;

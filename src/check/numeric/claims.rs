@@ -286,6 +286,11 @@ pub(super) fn cross_check(
     options: &Options,
     slot: &impl Fn(&str) -> Option<usize>,
 ) -> Option<NumericReport> {
+    // Nothing a point can test (a premise that holds for every value of a
+    // range): no numeric report rather than an empty one.
+    if claims.facts.is_empty() && !claims.implication {
+        return None;
+    }
     let facts: Vec<Fact> = claims
         .facts
         .iter()

@@ -117,7 +117,18 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise_step: &Step, p: i64, q:
     };
     let symmetric = matches!(ps.kind, Kind::Eq | Kind::Ne);
     let in_order = same(0, 2) && same(1, 3);
-    let swapped = symmetric && same(0, 3) && same(1, 2);
+    let reversed = same(0, 3) && same(1, 2);
+    let swapped = symmetric && reversed;
+    if reversed && !symmetric && !in_order {
+        let reason = format!(
+            "x^({p}/{q}) is {} on the sides' domain, so the relation must be {}: expected \
+             `{want_lo} {} {want_hi}`",
+            if p < 0 { "decreasing" } else { "increasing" },
+            if p < 0 { "reversed" } else { "kept" },
+            kind_symbol(ps.kind),
+        );
+        return refuse(setup, &conditions, reason);
+    }
     if !(in_order || swapped) {
         let reason = format!(
             "the step's sides are not those of ({}) raised to the power {p}/{q}: expected \

@@ -15,6 +15,7 @@
 
 pub mod abs;
 pub mod chain;
+pub mod coefficients;
 pub mod factor;
 pub mod fractional_power;
 pub mod identity;
