@@ -623,8 +623,14 @@ impl Context {
             }
             let t = Poly::var(atom);
             let conjugate = cs[0].sub(&cs[1].mul(&t));
+            let rationalised = self.mul_reduced(&den, &conjugate)?;
+            // u − |u| times u + |u| is u² − u² = 0: the conjugate vanishes
+            // somewhere the denominator need not; keep the denominator.
+            if rationalised.is_zero() {
+                break;
+            }
             num = self.mul_reduced(&num, &conjugate)?;
-            den = self.mul_reduced(&den, &conjugate)?;
+            den = rationalised;
         }
         if let Some(c) = den.as_constant() {
             return Ok(RatFun::poly(num.scale(1 / c)));
