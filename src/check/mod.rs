@@ -252,7 +252,11 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
         steps.push(StepReport {
             id: s.id.value.clone(),
             title: s.title.as_ref().map(|t| t.value.clone()),
-            relation: s.relation.to_string(),
+            relation: std::iter::once(&s.relation)
+                .chain(&s.cases)
+                .map(|r| r.to_string())
+                .collect::<Vec<_>>()
+                .join(" or "),
             verdict: outcome.verdict,
             implication: outcome.implication,
             rule,
@@ -267,6 +271,18 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
             numeric,
         });
     }
+    mark_uncertified_premises(&mut steps);
+    rules::instance::refuse_unproved_laws(&mut steps, |id| {
+        derivation.steps.iter().any(|s| {
+            s.id.value == id
+                && matches!(
+                    &s.justification,
+                    Justification::Derived { rule, .. } if matches!(rule.kind, RuleKind::Instance(_))
+                )
+        })
+    });
+    // An instance refused for its premise is itself uncertified for the
+    // steps that use it.
     mark_uncertified_premises(&mut steps);
     let result = result_report(derivation, &steps);
     findings.extend(inputs_finding);
@@ -461,6 +477,15 @@ fn mismatch_text(source_of: impl Fn(Span) -> String, m: &Mismatch) -> String {
 /// The dimensional check of a step: both sides, every sum inside them, and
 /// for `add`/`subtract` the added term.
 fn dimension_report(setup: &Setup<'_>, s: &Step) -> DimensionReport {
+    if let Some(unit) = &s.relation.unit {
+        return unit_dimension(setup, &s.relation, unit);
+    }
+    for case in &s.cases {
+        let report = relation_dimension(setup, &case.lhs, &case.rhs, None, "the two sides");
+        if !report.consistent {
+            return report;
+        }
+    }
     let added = match &s.justification {
         Justification::Derived { rule, .. } => match &rule.kind {
             RuleKind::Add(x) | RuleKind::Subtract(x) => Some(x),
@@ -475,6 +500,45 @@ fn dimension_report(setup: &Setup<'_>, s: &Step) -> DimensionReport {
         added,
         "the two sides",
     )
+}
+
+/// The dimensional check of a relation whose number on one side carries a
+/// unit: the other side must have the unit's dimension.
+fn unit_dimension(
+    setup: &Setup<'_>,
+    r: &crate::syntax::ast::Relation,
+    unit: &crate::syntax::ast::UnitSuffix,
+) -> DimensionReport {
+    use crate::syntax::ast::Side;
+    let want = Dimension::from_units(&unit.dimension).unwrap_or_default();
+    let other = if unit.side == Side::Lhs {
+        &r.rhs
+    } else {
+        &r.lhs
+    };
+    match dimension_of(other, &setup.dims) {
+        Ok(d) if d == want => DimensionReport {
+            consistent: true,
+            dimension: Some(d.to_string()),
+            mismatch: None,
+        },
+        Ok(d) => DimensionReport {
+            consistent: false,
+            dimension: None,
+            mismatch: Some(format!(
+                "the two sides: `{other}` has dimension {d} but the unit `{}` is {want}",
+                crate::syntax::display::unit_text(&unit.dimension)
+            )),
+        },
+        Err(m) => DimensionReport {
+            consistent: false,
+            dimension: None,
+            mismatch: Some(mismatch_text(
+                |span| find_expr(other, span).unwrap_or_default(),
+                &m,
+            )),
+        },
+    }
 }
 
 /// The dimensional check of two expressions that must agree (the sides of

@@ -315,7 +315,9 @@ pub fn normal_with(l: &mut Lowerer<'_>, r: &Relation) -> Result<Normal, LowerErr
     let lhs = l.lower(&r.lhs)?;
     let rhs = l.lower(&r.rhs)?;
     let (a, b, kind) = match r.op.value {
-        RelOp::Eq => (lhs, rhs, Kind::Eq),
+        // `≈` is read as `=` for the dimensional check and the reports
+        // only: no rule but `evaluate` takes it (`rules::evaluate`).
+        RelOp::Eq | RelOp::Approx => (lhs, rhs, Kind::Eq),
         RelOp::Lt => (lhs, rhs, Kind::Lt),
         RelOp::Le => (lhs, rhs, Kind::Le),
         RelOp::Gt => (rhs, lhs, Kind::Lt),

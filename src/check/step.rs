@@ -129,6 +129,13 @@ pub fn rule_words(rule: &Rule) -> String {
         RuleKind::RaiseToPower(n) => format!("raise to power {}", n.value),
         RuleKind::Transitivity => "transitivity".into(),
         RuleKind::Weaken => "weaken".into(),
+        RuleKind::Instance(renamings) => {
+            format!("instance with {}", rules::instance::words(renamings))
+        }
+        RuleKind::SubstituteExpr(e) => format!("substitute {e}"),
+        RuleKind::CombineRoots => "combine roots".into(),
+        RuleKind::Evaluate(None) => "evaluate".into(),
+        RuleKind::Evaluate(Some(t)) => format!("evaluate within {}", t.value),
     }
 }
 
@@ -223,10 +230,17 @@ fn check_step_within(setup: &mut Setup<'_>, step: &Step) -> Outcome {
     if premise_steps.len() != premises.len() {
         return Outcome::unproved("a premise is missing");
     }
+    if let Some(refused) = rules::evaluate::refuse_approximate(step, &premise_steps, rule) {
+        return refused;
+    }
+    if let Some(refused) = rules::cases::refuse_cases(step, &premise_steps, rule) {
+        return refused;
+    }
     if let Some(refused) = rules::unequal::refuse_unsupported(step, &premise_steps, rule) {
         return refused;
     }
     let mut outcome = match &rule.kind {
+        _ if !step.cases.is_empty() => rules::cases::check(setup, step, premise_steps[0]),
         RuleKind::TakeSquareRoots if !rules::roots::is_classic(step) => {
             rules::roots::check(setup, step, premise_steps[0])
         }
@@ -237,6 +251,18 @@ fn check_step_within(setup: &mut Setup<'_>, step: &Step) -> Outcome {
         RuleKind::RaiseToPower(n) => rules::power::check(setup, step, premise_steps[0], n.value),
         RuleKind::Transitivity => rules::chain::check(setup, step, &premise_steps),
         RuleKind::Weaken => rules::weaken::check(setup, step, premise_steps[0]),
+        RuleKind::Instance(renamings) => {
+            rules::instance::check(setup, step, premise_steps[0], renamings)
+        }
+        RuleKind::SubstituteExpr(e) => {
+            rules::substitute_expr::check(setup, step, &premise_steps, e)
+        }
+        RuleKind::CombineRoots => {
+            rules::combine_roots::check(setup, step, premise_steps.first().copied())
+        }
+        RuleKind::Evaluate(tolerance) => {
+            rules::evaluate::check(setup, step, &premise_steps, tolerance.as_ref())
+        }
         _ => by_multiplier(setup, step, &premise_steps, rule),
     };
     if outcome.verdict == Verdict::Certified {

@@ -135,7 +135,7 @@ fn mutate_relation(r: &Relation, op: Operator) -> Vec<(Relation, String)> {
     match op {
         Operator::ReverseInequality => {
             let reversed = match r.op.value {
-                RelOp::Eq | RelOp::Ne => return Vec::new(),
+                RelOp::Eq | RelOp::Ne | RelOp::Approx => return Vec::new(),
                 RelOp::Lt => RelOp::Gt,
                 RelOp::Gt => RelOp::Lt,
                 RelOp::Le => RelOp::Ge,
@@ -148,7 +148,7 @@ fn mutate_relation(r: &Relation, op: Operator) -> Vec<(Relation, String)> {
         }
         Operator::Strictness => {
             let changed = match r.op.value {
-                RelOp::Eq | RelOp::Ne => return Vec::new(),
+                RelOp::Eq | RelOp::Ne | RelOp::Approx => return Vec::new(),
                 RelOp::Lt => RelOp::Le,
                 RelOp::Le => RelOp::Lt,
                 RelOp::Gt => RelOp::Ge,

@@ -55,6 +55,7 @@ pub fn relation_operator(op: RelOp) -> (&'static str, &'static str, &'static str
         RelOp::Gt => ("&gt;", ">", ">"),
         RelOp::Ge => ("≥", ">=", "\\ge"),
         RelOp::Ne => ("≠", "!=", "\\ne"),
+        RelOp::Approx => ("≈", "~=", "\\approx"),
     }
 }
 

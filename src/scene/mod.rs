@@ -34,7 +34,7 @@ mod report;
 mod schema;
 mod terms;
 mod text;
-mod units;
+pub(crate) mod units;
 
 pub use cost::ns_per_eval;
 pub use diagnostic::{line_column, render_errors};

@@ -148,6 +148,9 @@ pub enum RelOp {
     Ge,
     /// `!=` (also written `≠`)
     Ne,
+    /// `≈` (also written `~=`): equal to within the relative tolerance the
+    /// step's `evaluate within TOL` declares.
+    Approx,
 }
 
 /// `lhs OP rhs`
@@ -160,6 +163,20 @@ pub struct Relation {
     /// Right-hand side.
     pub rhs: Expr,
     /// The whole relation.
+    pub span: Span,
+    /// A unit written after a number on one side (`g = 9.81 m s^-2`): the
+    /// number is then in SI units, this the unit's dimension.
+    pub unit: Option<UnitSuffix>,
+}
+
+/// A unit written after the number on one side of a relation.
+#[derive(Clone, Debug)]
+pub struct UnitSuffix {
+    /// The side whose number it qualifies.
+    pub side: Side,
+    /// The unit's dimension, in SI base units (`kg m s^-2` for `N`).
+    pub dimension: Vec<UnitFactor>,
+    /// Where the unit was written.
     pub span: Span,
 }
 
@@ -247,6 +264,9 @@ pub struct Step {
     pub title: Option<Spanned<String>>,
     /// What the step states.
     pub relation: Relation,
+    /// Further results, for a step that states several joined by `or`
+    /// (`x = a or x = b`): the step holds when one of them does.
+    pub cases: Vec<Relation>,
     /// Why it holds.
     pub justification: Justification,
     /// The whole declaration.
@@ -315,6 +335,31 @@ pub enum RuleKind {
     Transitivity,
     /// `weaken`: a bound replaced by a weaker one, certified as ⇒.
     Weaken,
+    /// `instance of STEP with x -> e, …`: the premise, read as a law that
+    /// holds for every admissible value of the renamed symbols, with each
+    /// `x` replaced by `e` at once (the premise is the step's only one).
+    Instance(Vec<Renaming>),
+    /// `substitute EXPR`: a compound expression (or one occurrence of it)
+    /// replaced by what the second premise, an equation `EXPR = r`, says it
+    /// equals; certified after eliminating a symbol that equation
+    /// determines.
+    SubstituteExpr(Expr),
+    /// `combine roots`: `√a·√b → √(ab)` and `√a/√b → √(a/b)` in the step
+    /// (and its premise, if any), for certified nonnegative radicands.
+    CombineRoots,
+    /// `evaluate [within TOL]`: the step's side evaluated at the exact
+    /// values the premises give its symbols; with `within`, a `≈` step
+    /// holds to the relative tolerance `TOL`.
+    Evaluate(Option<Spanned<Rational>>),
+}
+
+/// One `x -> e` of an `instance` justification.
+#[derive(Clone, Debug)]
+pub struct Renaming {
+    /// The symbol of the law that is renamed.
+    pub symbol: Spanned<String>,
+    /// What replaces it.
+    pub value: Expr,
 }
 
 /// The point a limit is taken at.

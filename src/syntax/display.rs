@@ -1,7 +1,7 @@
 //! Printing syntax trees back as plain text with as few parentheses as the
 //! precedence rules allow, using the symbols' names as written.
 
-use super::ast::{Expr, ExprKind, Func, RelOp, Relation};
+use super::ast::{Expr, ExprKind, Func, RelOp, Relation, Side, UnitFactor};
 use std::fmt;
 
 /// Binding strength: sums 1, products 2, unary minus 3, powers 4, atoms 5.
@@ -82,12 +82,37 @@ impl RelOp {
             RelOp::Gt => ">",
             RelOp::Ge => ">=",
             RelOp::Ne => "!=",
+            RelOp::Approx => "~=",
         }
     }
 }
 
 impl fmt::Display for Relation {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{} {} {}", self.lhs, self.op.value.ascii(), self.rhs)
+        let unit = |side: Side| match &self.unit {
+            Some(u) if u.side == side => format!(" {}", unit_text(&u.dimension)),
+            _ => String::new(),
+        };
+        write!(
+            f,
+            "{}{} {} {}{}",
+            self.lhs,
+            unit(Side::Lhs),
+            self.op.value.ascii(),
+            self.rhs,
+            unit(Side::Rhs)
+        )
     }
+}
+
+/// SI base units as a derivation writes them: `kg m s^-2`.
+pub fn unit_text(factors: &[UnitFactor]) -> String {
+    factors
+        .iter()
+        .map(|f| match f.exponent {
+            1 => f.unit.clone(),
+            e => format!("{}^{e}", f.unit),
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
 }

@@ -81,6 +81,8 @@ pub(crate) enum TokenKind {
     Ne,
     /// `->`
     Arrow,
+    /// `≈` or `~=`
+    Approx,
     /// Something the lexer already reported as an error.
     Invalid,
     /// The end of the input.
@@ -192,6 +194,7 @@ impl Lexer<'_> {
                         ('>', Some('=')) => Some(TokenKind::Ge),
                         ('-', Some('>')) => Some(TokenKind::Arrow),
                         ('!', Some('=')) => Some(TokenKind::Ne),
+                        ('~', Some('=')) => Some(TokenKind::Approx),
                         _ => None,
                     };
                     if let Some(kind) = kind {
@@ -215,6 +218,7 @@ impl Lexer<'_> {
                         '≤' => TokenKind::Le,
                         '≥' => TokenKind::Ge,
                         '≠' => TokenKind::Ne,
+                        '≈' => TokenKind::Approx,
                         '·' => TokenKind::Star,
                         _ => {
                             self.unknown_char(c, start);

@@ -27,22 +27,29 @@
 //! unit-factor   ::= UNIT [ "^" SIGNED-INT ]
 //! UNIT          ::= "kg" | "m" | "s" | "A" | "K" | "mol" | "cd"
 //! assume        ::= "assume" STRING relation
-//! step          ::= "step" STEP-ID [ STRING ] relation justification
+//! step          ::= "step" STEP-ID [ STRING ] relation { "or" relation }
+//!                   justification
 //! justification ::= "given" [ STRING ]
 //!                 | [ "from" STEP-ID { "," STEP-ID } ] "by" rule
-//! rule          ::= "substitute" IDENT { "," IDENT }
+//!                 | "instance" "of" STEP-ID "with" renaming { "," renaming }
+//! renaming      ::= IDENT "->" expr
+//! rule          ::= "substitute" IDENT { "," IDENT } | "substitute" expr
 //!                 | "multiply" "by" expr | "divide" "by" expr
 //!                 | "add" expr | "subtract" expr
 //!                 | "rearrange" | "complete" "the" "square"
 //!                 | "solve" "for" IDENT | "take" "square" "roots"
 //!                 | "identity" | "split" "abs" | "square" "both" "sides"
 //!                 | "raise" "to" "power" exponent | "transitivity" | "weaken"
+//!                 | "combine" "roots" | "evaluate" [ "within" NUMBER ]
 //! limit         ::= "limit" STRING ( "lhs" | "rhs" ) "of" STEP-ID
 //!                   "as" IDENT "->" ( "0" | "inf" ) ":" expr [ "order" INT ] [ "error" INT ]
 //! result        ::= "result" ( "lhs" | "rhs" ) "of" STEP-ID   (at most one)
-//! relation      ::= expr ( "=" | "<" | "<=" | ">" | ">=" | "!=" ) expr
-//!                   (`≤`, `≥`, `≠` are the same as `<=`, `>=`, `!=`, and `·`
-//!                    is `*`)
+//! relation      ::= expr [ unit ] relop expr [ unit ]   (at most one unit)
+//! relop         ::= "=" | "<" | "<=" | ">" | ">=" | "!=" | "~="
+//!                   (`≤`, `≥`, `≠`, `≈` are the same as `<=`, `>=`, `!=`,
+//!                    `~=`, and `·` is `*`)
+//! unit          ::= the unit syntax of src/scene/units.rs, after a side
+//!                   with no symbol (`9.81 m s^-2`, `6371 km`)
 //! expr          ::= term { ( "+" | "-" ) term }
 //! term          ::= unary { ( "*" | "/" ) unary }
 //! unary         ::= "-" unary | power
@@ -86,7 +93,7 @@ const MAX_ORDER: u32 = 64;
 pub(crate) const STATEMENT_KEYWORDS: [&str; 6] =
     ["title", "symbol", "assume", "step", "limit", "result"];
 /// Keywords that may follow a relation, and so never start an expression.
-const JUSTIFICATION_KEYWORDS: [&str; 3] = ["given", "from", "by"];
+const JUSTIFICATION_KEYWORDS: [&str; 5] = ["given", "from", "by", "instance", "or"];
 const ATTRIBUTE_KEYWORDS: [&str; 5] = ["display", "sign", "stated", "dim", "constant"];
 /// The SI base units a `dim` attribute may name.
 pub(crate) const SI_UNITS: [&str; 7] = ["kg", "m", "s", "A", "K", "mol", "cd"];
@@ -99,7 +106,7 @@ const SIGN_WORDS: [&str; 6] = [
     "real",
 ];
 /// The rule names, for suggestions.
-pub(crate) const RULE_WORDS: [&str; 15] = [
+pub(crate) const RULE_WORDS: [&str; 18] = [
     "substitute",
     "multiply",
     "divide",
@@ -115,6 +122,9 @@ pub(crate) const RULE_WORDS: [&str; 15] = [
     "raise",
     "transitivity",
     "weaken",
+    "instance",
+    "combine",
+    "evaluate",
 ];
 
 /// What the parser produced: the tree, the errors, and the names of the
@@ -626,6 +636,20 @@ impl<'a> Parser<'a> {
     fn assume(&mut self, start: Span) -> PResult<()> {
         let name = self.string("the assumption's name in quotes, as in `assume \"name\" x > 0`")?;
         let relation = self.relation()?;
+        if relation.op.value == RelOp::Approx {
+            self.error(
+                Diagnostic::error(
+                    "approximate-assumption",
+                    relation.op.span,
+                    "an assumption is an exact fact, not an approximation",
+                )
+                .with_label("`≈` here")
+                .with_hint(
+                    "state the value as a given step and evaluate with `evaluate within TOL`",
+                ),
+            );
+            return Err(Recover);
+        }
         let span = start.to(self.prev_span());
         self.derivation.assumptions.push(Assumption {
             name,
@@ -650,12 +674,30 @@ impl<'a> Parser<'a> {
             _ => None,
         };
         let relation = self.relation()?;
+        let mut cases = Vec::new();
+        while self.at_keyword("or") {
+            self.advance();
+            cases.push(self.relation()?);
+        }
         let justification = self.justification()?;
+        if let (Some(case), Justification::Given { .. }) = (cases.first(), &justification) {
+            self.error(
+                Diagnostic::error(
+                    "given-cases",
+                    case.span,
+                    "a given step states one relation, not several cases",
+                )
+                .with_label("a second result")
+                .with_hint("cases are derived, by `solve for X` or `take square roots`"),
+            );
+            return Err(Recover);
+        }
         let span = start.to(self.prev_span());
         self.derivation.steps.push(Step {
             id,
             title,
             relation,
+            cases,
             justification,
             span,
         });
@@ -670,6 +712,9 @@ impl<'a> Parser<'a> {
                 _ => None,
             };
             return Ok(Justification::Given { reason, span });
+        }
+        if self.at_keyword("instance") {
+            return self.instance();
         }
         let mut premises = Vec::new();
         if self.at_keyword("from") {
@@ -709,22 +754,73 @@ impl<'a> Parser<'a> {
         Ok(Justification::Derived { premises, rule })
     }
 
+    /// `instance of STEP with x -> e, …`: the premise is named in the
+    /// justification itself, since an instance has exactly one.
+    fn instance(&mut self) -> PResult<Justification> {
+        let start = self.advance().span;
+        self.keyword("of", "`of STEP` after `instance`")?;
+        let law = self.step_id("the step id of the law after `instance of`")?;
+        if !self.at_keyword("with") {
+            return Err(self.expected(
+                "`with` after the law's step id",
+                Some("write `instance of 1.1 with m -> m_1, a -> a_1`".into()),
+            ));
+        }
+        self.advance();
+        let mut renamings = Vec::new();
+        loop {
+            let symbol = self.ident(
+                "the symbol of the law to rename",
+                Some("write `x -> e`: the law's symbol `x`, then what replaces it".into()),
+            )?;
+            if self.eat(&TokenKind::Arrow).is_none() {
+                return Err(self.expected(
+                    "`->` after the renamed symbol",
+                    Some(format!("write `{} -> e`", symbol.value)),
+                ));
+            }
+            let (value, _) = self.expr(0)?;
+            renamings.push(Renaming { symbol, value });
+            if self.eat(&TokenKind::Comma).is_none() {
+                break;
+            }
+        }
+        Ok(Justification::Derived {
+            premises: vec![law],
+            rule: Rule {
+                kind: RuleKind::Instance(renamings),
+                span: start.to(self.prev_span()),
+            },
+        })
+    }
+
     fn rule(&mut self) -> PResult<Rule> {
         let token = self.peek().clone();
         let rule_hint = "rules are `substitute X`, `multiply by E`, `divide by E`, `add E`, `subtract E`, \
                          `rearrange`, `complete the square`, `solve for X`, `take square roots`, `identity`, \
-                         `split abs`, `square both sides`, `raise to power N`, `transitivity`, `weaken`";
+                         `split abs`, `square both sides`, `raise to power N`, `transitivity`, `weaken`, `combine roots`, `evaluate within TOL`; \
+                         or justify with `instance of STEP with x -> e`";
         let TokenKind::Ident(word) = &token.kind else {
             return Err(self.expected("a rule after `by`", Some(rule_hint.into())));
         };
         let kind = match word.as_str() {
             "substitute" => {
                 self.advance();
-                let mut names = vec![self.ident("the name of the symbol to substitute", None)?];
-                while self.eat(&TokenKind::Comma).is_some() {
-                    names.push(self.ident("the name of a symbol to substitute after `,`", None)?);
+                // `substitute X, Y` names symbols; any other expression is
+                // a compound substitution.
+                let (first, _) = self.expr(0)?;
+                match first.kind {
+                    ExprKind::Symbol(name) => {
+                        let mut names = vec![Spanned::new(name, first.span)];
+                        while self.eat(&TokenKind::Comma).is_some() {
+                            names.push(
+                                self.ident("the name of a symbol to substitute after `,`", None)?,
+                            );
+                        }
+                        RuleKind::Substitute(names)
+                    }
+                    _ => RuleKind::SubstituteExpr(first),
                 }
-                RuleKind::Substitute(names)
             }
             "multiply" | "divide" => {
                 let multiply = word == "multiply";
@@ -792,6 +888,41 @@ impl<'a> Parser<'a> {
             "transitivity" => {
                 self.advance();
                 RuleKind::Transitivity
+            }
+            "evaluate" => {
+                self.advance();
+                let tolerance = if self.at_keyword("within") {
+                    self.advance();
+                    let token = self.peek().clone();
+                    let TokenKind::Number(q) = token.kind else {
+                        return Err(self.expected(
+                            "a relative tolerance after `within`, such as `1e-3`",
+                            None,
+                        ));
+                    };
+                    self.advance();
+                    if q <= 0 || q >= 1 {
+                        self.error(
+                            Diagnostic::error(
+                                "tolerance-range",
+                                token.span,
+                                "a relative tolerance lies strictly between 0 and 1",
+                            )
+                            .with_label("not in (0, 1)")
+                            .with_hint("write the relative error allowed, such as `1e-3`"),
+                        );
+                        return Err(Recover);
+                    }
+                    Some(Spanned::new(q, token.span))
+                } else {
+                    None
+                };
+                RuleKind::Evaluate(tolerance)
+            }
+            "combine" => {
+                self.advance();
+                self.keyword("roots", "`roots` after `combine`")?;
+                RuleKind::CombineRoots
             }
             "weaken" => {
                 self.advance();
@@ -1077,7 +1208,8 @@ impl<'a> Parser<'a> {
     // ---- relations and expressions ------------------------------------
 
     fn relation(&mut self) -> PResult<Relation> {
-        let (lhs, _) = self.expr(0)?;
+        let (mut lhs, _) = self.expr(0)?;
+        let mut unit = self.unit_suffix(&mut lhs, Side::Lhs)?;
         let op = match self.relop() {
             Some(op) => op,
             None => {
@@ -1105,7 +1237,23 @@ impl<'a> Parser<'a> {
                 return Err(Recover);
             }
         };
-        let (rhs, _) = self.expr(0)?;
+        let (mut rhs, _) = self.expr(0)?;
+        if let Some(u) = self.unit_suffix(&mut rhs, Side::Rhs)? {
+            if let Some(first) = &unit {
+                self.error(
+                    Diagnostic::error(
+                        "two-units",
+                        u.span,
+                        "a relation may give a unit to one side's number only",
+                    )
+                    .with_label("second unit")
+                    .with_related(first.span, "first unit")
+                    .with_hint("the other side's dimension comes from its symbols"),
+                );
+                return Err(Recover);
+            }
+            unit = Some(u);
+        }
         if let Some(extra) = self.relop() {
             self.error(
                 Diagnostic::error(
@@ -1119,8 +1267,107 @@ impl<'a> Parser<'a> {
             );
             return Err(Recover);
         }
-        let span = lhs.span.to(rhs.span);
-        Ok(Relation { lhs, op, rhs, span })
+        let span = lhs.span.to(self.prev_span());
+        Ok(Relation {
+            lhs,
+            op,
+            rhs,
+            span,
+            unit,
+        })
+    }
+
+    /// A unit after a side that is a number (`9.81 m s^-2`, `5.97e24 kg`,
+    /// `6371 km`), in the unit syntax of the scenes (`src/scene/units.rs`):
+    /// the number is converted to SI exactly (a power of ten), and the
+    /// unit's dimension kept for the dimensional check.
+    fn unit_suffix(&mut self, side: &mut Expr, which: Side) -> PResult<Option<UnitSuffix>> {
+        let mut names = Vec::new();
+        side.collect_symbols(&mut names);
+        let starts = matches!(self.peek_kind(), TokenKind::Ident(w)
+            if !self.peek().first_on_line && !self.at_justification_keyword()
+                && !STATEMENT_KEYWORDS.contains(&w.as_str()));
+        if !names.is_empty() || !starts {
+            return Ok(None);
+        }
+        let saved = self.pos;
+        let first = self.peek().span;
+        let mut last = first;
+        let mut after_caret = false;
+        loop {
+            let token = self.peek().clone();
+            let part = match &token.kind {
+                TokenKind::Ident(w) => {
+                    !token.first_on_line
+                        && !JUSTIFICATION_KEYWORDS.contains(&w.as_str())
+                        && !STATEMENT_KEYWORDS.contains(&w.as_str())
+                }
+                TokenKind::Caret | TokenKind::Slash | TokenKind::Star => true,
+                TokenKind::LParen | TokenKind::RParen => true,
+                TokenKind::Minus | TokenKind::Number(_) => after_caret,
+                _ => false,
+            };
+            if !part {
+                break;
+            }
+            after_caret = matches!(token.kind, TokenKind::Caret)
+                || (after_caret && token.kind == TokenKind::Minus);
+            last = self.advance().span;
+        }
+        let span = first.to(last);
+        let text = self.text(span).to_string();
+        // A word that is no unit is left to the relation's own errors (a
+        // missing `*`, most likely).
+        let Ok((shift, dimension)) = crate::scene::units::parse_unit(&text) else {
+            self.pos = saved;
+            return Ok(None);
+        };
+        let scale = if shift >= 0 {
+            rug::Rational::from(rug::Integer::from(rug::Integer::u_pow_u(
+                10,
+                shift.unsigned_abs(),
+            )))
+        } else {
+            rug::Rational::from((
+                rug::Integer::from(1),
+                rug::Integer::from(rug::Integer::u_pow_u(10, shift.unsigned_abs())),
+            ))
+        };
+        let number = Expr {
+            kind: ExprKind::Number(scale),
+            span,
+        };
+        let value = std::mem::replace(
+            side,
+            Expr {
+                kind: ExprKind::Number(rug::Rational::new()),
+                span,
+            },
+        );
+        let whole = value.span.to(span);
+        *side = if shift == 0 {
+            value
+        } else {
+            Expr {
+                kind: ExprKind::Mul(Box::new(value), Box::new(number)),
+                span: whole,
+            }
+        };
+        side.span = whole;
+        let factors = [("kg", dimension.kg), ("m", dimension.m), ("s", dimension.s)]
+            .into_iter()
+            .filter(|(_, e)| *e != 0)
+            .map(|(u, e)| UnitFactor {
+                unit: u.to_string(),
+                exponent: e,
+                span,
+            })
+            .collect();
+        Ok(Some(UnitSuffix {
+            side: which,
+            dimension: factors,
+            span,
+        }))
     }
 
     fn at_justification_keyword(&self) -> bool {
@@ -1135,6 +1382,7 @@ impl<'a> Parser<'a> {
             TokenKind::Gt => RelOp::Gt,
             TokenKind::Ge => RelOp::Ge,
             TokenKind::Ne => RelOp::Ne,
+            TokenKind::Approx => RelOp::Approx,
             _ => return None,
         };
         Some(Spanned::new(op, self.advance().span))

@@ -15,7 +15,7 @@ use std::collections::{HashMap, HashSet};
 
 /// Words of the grammar that cannot name a symbol: a symbol so named would be
 /// read as the keyword in some position, or as a function.
-const RESERVED: [&str; 29] = [
+const RESERVED: [&str; 32] = [
     "sqrt",
     "abs",
     "display",
@@ -45,6 +45,9 @@ const RESERVED: [&str; 29] = [
     "multiply",
     "divide",
     "substitute",
+    "with",
+    "within",
+    "or",
 ];
 
 /// How many unknown names, missing steps get a "did you mean" suggestion.
@@ -121,6 +124,9 @@ fn collect_uses(derivation: &Derivation) -> Vec<(&str, Span)> {
     }
     for step in &derivation.steps {
         relation_uses(&step.relation, &mut uses);
+        for case in &step.cases {
+            relation_uses(case, &mut uses);
+        }
         if let Justification::Derived { rule, .. } = &step.justification {
             match &rule.kind {
                 RuleKind::Substitute(names) => {
@@ -131,6 +137,13 @@ fn collect_uses(derivation: &Derivation) -> Vec<(&str, Span)> {
                 | RuleKind::Add(e)
                 | RuleKind::Subtract(e) => expr_uses(e, &mut uses),
                 RuleKind::Solve(x) => uses.push((x.value.as_str(), x.span)),
+                RuleKind::SubstituteExpr(e) => expr_uses(e, &mut uses),
+                RuleKind::Instance(renamings) => {
+                    for r in renamings {
+                        uses.push((r.symbol.value.as_str(), r.symbol.span));
+                        expr_uses(&r.value, &mut uses);
+                    }
+                }
                 RuleKind::Rearrange
                 | RuleKind::CompleteSquare
                 | RuleKind::TakeSquareRoots
@@ -139,6 +152,8 @@ fn collect_uses(derivation: &Derivation) -> Vec<(&str, Span)> {
                 | RuleKind::SquareBothSides
                 | RuleKind::RaiseToPower(_)
                 | RuleKind::Transitivity
+                | RuleKind::CombineRoots
+                | RuleKind::Evaluate(_)
                 | RuleKind::Weaken => {}
             }
         }
@@ -394,6 +409,10 @@ fn check_arity(
         RuleKind::RaiseToPower(_) => ("raise to power", n == 1, "exactly one premise"),
         RuleKind::Transitivity => ("transitivity", n == 2, "exactly two premises, `a ⋈ b` and `b ⋈ c`"),
         RuleKind::Weaken => ("weaken", n == 1, "exactly one premise, the bound to weaken"),
+        RuleKind::Instance(_) => ("instance", n == 1, "exactly one premise, the law"),
+        RuleKind::CombineRoots => ("combine roots", n <= 1, "no premise (an identity) or one"),
+        RuleKind::Evaluate(_) => ("evaluate", true, "any number of premises"),
+        RuleKind::SubstituteExpr(_) => ("substitute", n == 2, "exactly two premises: the relation to substitute into, then the equation `EXPR = r`"),
     };
     if ok {
         return None;

@@ -116,7 +116,7 @@ fn satisfies(machine: &mut Machine, r: &Compiled, env: &[Float], d: &mut Float) 
         return false;
     }
     match r.op {
-        RelOp::Eq => d.is_zero(),
+        RelOp::Eq | RelOp::Approx => d.is_zero(),
         RelOp::Lt | RelOp::Gt => d.is_sign_negative() && !d.is_zero(),
         RelOp::Le | RelOp::Ge => d.is_sign_negative() || d.is_zero(),
         RelOp::Ne => !d.is_zero(),

@@ -14,12 +14,17 @@
 //! numeric cross-check re-tests ([`super::claims`]).
 
 pub mod abs;
+pub mod cases;
 pub mod chain;
+pub mod combine_roots;
+pub mod evaluate;
 pub mod factor;
 pub mod identity;
+pub mod instance;
 pub mod power;
 pub mod roots;
 pub mod square_substitute;
+pub mod substitute_expr;
 pub mod unequal;
 pub mod weaken;
 
@@ -48,7 +53,7 @@ pub struct Sides<'a> {
 /// The sides of `r` in the order of its normal form.
 pub fn sides(r: &Relation) -> Sides<'_> {
     let kind = match r.op.value {
-        RelOp::Eq => Kind::Eq,
+        RelOp::Eq | RelOp::Approx => Kind::Eq,
         RelOp::Lt | RelOp::Gt => Kind::Lt,
         RelOp::Le | RelOp::Ge => Kind::Le,
         RelOp::Ne => Kind::Ne,

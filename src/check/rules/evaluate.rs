@@ -1,0 +1,359 @@
+//! `evaluate [within TOL]`: a numeric step, the value of an expression at
+//! the exact values the premises give its symbols.
+//!
+//! The premises are **values**, equations `x = NUMBER` (a number with a
+//! unit is converted to SI exactly when the file is read: `6371 km` is
+//! 6371000), and at most one **formula**, an equation one side of which is
+//! the step's expression side `X` (as rational functions). The step reads
+//! `X ≈ c` (or `c ≈ X`, or `=`) with `c` a number. `X` — or, when some of
+//! its symbols have no value, the formula's other side `E` — is lowered
+//! with every symbol replaced by its exact rational value, and enclosed by
+//! exact rational interval arithmetic ([`crate::algebra::interval`]: square
+//! roots and π by rigorous rational bounds). Then:
+//!
+//! - `X = c` by `evaluate`: the enclosure must be the single rational `c`;
+//! - `X ≈ c` by `evaluate within TOL`: the enclosure must lie in `[c −
+//!   TOL·|c|, c + TOL·|c|]`, which is what `≈` means here: a relative error
+//!   of at most `TOL`.
+//!
+//! Nothing is rounded on the way, so the verdict is a proof; when the
+//! enclosure lies wholly outside that range the step is refuted, with the
+//! premises' values as the counterexample. The step follows from its
+//! premises (⇒). In the frame of [`super::super::step`] the multiplier is
+//! the premise's value itself: `d_S` is a number and its certified sign (of
+//! `TOL·|c| − |X − c|`) is the certificate. A `≈` relation is no equation,
+//! so no other rule takes it, as a step or a premise
+//! ([`refuse_approximate`]). The numeric cross-check re-evaluates `TOL·|c|
+//! − |E − c|` with MPFR at the premises' values.
+
+use super::instance::rename_expr;
+use crate::algebra::context::{RatFun, VarKind};
+use crate::algebra::interval::{Interval, PointEvaluator};
+use crate::algebra::lower::LowerError;
+use crate::algebra::sign::SignSet;
+use crate::check::claims::{self, Claim, Claims};
+use crate::check::report::{Certificate, Counterexample, Implication, SignFact, Verdict};
+use crate::check::setup::Setup;
+use crate::check::step::{condition_reports, lower_failed, Outcome};
+use crate::syntax::ast::{Expr, ExprKind, Func, RelOp, Rule, RuleKind, Step};
+use crate::syntax::span::{Span, Spanned};
+use rug::Rational;
+use std::collections::HashMap;
+
+/// An unproved outcome when `≈` meets a rule other than `evaluate`.
+pub fn refuse_approximate(step: &Step, premises: &[&Step], rule: &Rule) -> Option<Outcome> {
+    if matches!(rule.kind, RuleKind::Evaluate(_)) {
+        return premises
+            .iter()
+            .find(|p| p.relation.op.value == RelOp::Approx)
+            .map(|p| {
+                Outcome::unproved(format!(
+                    "({}) is approximate (`≈`): an approximation is no value to evaluate with",
+                    p.id.value
+                ))
+            });
+    }
+    let approximate = std::iter::once(step)
+        .chain(premises.iter().copied())
+        .find(|s| s.relation.op.value == RelOp::Approx)?;
+    Some(Outcome::unproved(format!(
+        "({}) is approximate (`≈`): only `evaluate within TOL` states an approximation, and \
+         no rule takes one as a premise, since it is not an equation",
+        approximate.id.value
+    )))
+}
+
+fn has_symbols(e: &Expr) -> bool {
+    let mut names = Vec::new();
+    e.collect_symbols(&mut names);
+    !names.is_empty()
+}
+
+/// The symbol and value of a premise `x = NUMBER` (either way round).
+fn value_premise(p: &Step) -> Option<(&str, &Expr)> {
+    let r = &p.relation;
+    if r.op.value != RelOp::Eq {
+        return None;
+    }
+    match (&r.lhs.kind, &r.rhs.kind) {
+        (ExprKind::Symbol(s), _) if !has_symbols(&r.rhs) => Some((s, &r.rhs)),
+        (_, ExprKind::Symbol(s)) if !has_symbols(&r.lhs) => Some((s, &r.lhs)),
+        _ => None,
+    }
+}
+
+fn number_text(q: &Rational) -> String {
+    let f = q.to_f64();
+    if q.denom() == &1 && q.numer().significant_bits() < 54 {
+        q.to_string()
+    } else {
+        format!("{f:.6e}")
+    }
+}
+
+/// The enclosure of `e` with the symbols of `values` replaced by theirs,
+/// `None` where a symbol has no value or a root or quotient is undefined.
+fn enclose(
+    setup: &mut Setup<'_>,
+    e: &Expr,
+    values: &HashMap<String, Rational>,
+    conditions: &mut Vec<crate::algebra::lower::Condition>,
+) -> Result<Option<Interval>, LowerError> {
+    let mut l = setup.lowerer();
+    for (name, q) in values {
+        l.set_override(name, RatFun::constant(q.clone()));
+    }
+    let r = l.lower(e)?;
+    conditions.extend(l.take_conditions());
+    let mut point = HashMap::new();
+    for d in &setup.derivation.symbols {
+        if d.constant.is_some() {
+            if let Some(&v) = setup.vars.get(&d.name.value) {
+                point.insert(v, Interval::pi());
+            }
+        }
+    }
+    // Every symbol left must be a constant with a value.
+    let free = r
+        .num
+        .vars()
+        .into_iter()
+        .chain(r.den.vars())
+        .any(|v| matches!(setup.cx.kind(v), VarKind::Symbol { .. }) && !point.contains_key(&v));
+    if free {
+        return Ok(None);
+    }
+    Ok(PointEvaluator::strict(&setup.cx, &point).ratfun(&r))
+}
+
+/// Check an `evaluate` step.
+pub fn check(
+    setup: &mut Setup<'_>,
+    step: &Step,
+    premises: &[&Step],
+    tolerance: Option<&Spanned<Rational>>,
+) -> Outcome {
+    let r = &step.relation;
+    match (r.op.value, tolerance) {
+        (RelOp::Approx, None) => {
+            return Outcome::unproved(
+                "a `≈` step declares its relative tolerance: write `by evaluate within 1e-3`",
+            )
+        }
+        (RelOp::Eq, Some(_)) => {
+            return Outcome::unproved(
+                "a step evaluated within a tolerance states `≈` (or `~=`), not `=`",
+            )
+        }
+        (RelOp::Eq | RelOp::Approx, _) => {}
+        _ => {
+            return Outcome::unproved(
+                "`evaluate` gives an equation `X = c` or an approximation `X ≈ c`",
+            )
+        }
+    }
+    let (x, c) = match (has_symbols(&r.lhs), has_symbols(&r.rhs)) {
+        (true, false) => (&r.lhs, &r.rhs),
+        (false, true) => (&r.rhs, &r.lhs),
+        _ => {
+            return Outcome::unproved(
+                "`evaluate` needs one side with symbols and the other a number, as in \
+                 `M ~= 5.97e24 kg`",
+            )
+        }
+    };
+    let mut values: HashMap<String, Rational> = HashMap::new();
+    let mut value_exprs: HashMap<&str, &Expr> = HashMap::new();
+    let mut formulas = Vec::new();
+    let mut conditions = Vec::new();
+    for p in premises {
+        if let Some((name, value)) = value_premise(p) {
+            let v = match super::lower(setup, value, &mut conditions) {
+                Ok(v) => v,
+                Err(e) => return lower_failed(e),
+            };
+            let Some(q) = v.as_constant() else {
+                return Outcome::unproved(format!(
+                    "({}) gives `{name}` the value {value}, which is not a rational number: \
+                     write the value as a decimal",
+                    p.id.value
+                ));
+            };
+            if values.insert(name.to_string(), q).is_some() {
+                return Outcome::unproved(format!("two premises give `{name}` a value"));
+            }
+            value_exprs.insert(name, value);
+        } else if p.relation.op.value == RelOp::Eq {
+            formulas.push(*p);
+        } else {
+            return Outcome::unproved(format!(
+                "({}) is neither a value `x = NUMBER` nor an equation for the step's side",
+                p.id.value
+            ));
+        }
+    }
+    if formulas.len() > 1 {
+        return Outcome::unproved(
+            "`evaluate` takes values and at most one formula: derive the formula for the \
+             step's side first",
+        );
+    }
+    // What to evaluate: the side itself, or the formula's other side.
+    let mut evaluated = x;
+    let mut via = None;
+    let direct = match enclose(setup, x, &values, &mut conditions) {
+        Ok(v) => v,
+        Err(e) => return lower_failed(e),
+    };
+    let enclosure = match (direct, formulas.first()) {
+        (Some(iv), _) => iv,
+        (None, Some(f)) => {
+            let xv = match super::lower(setup, x, &mut conditions) {
+                Ok(v) => v,
+                Err(e) => return lower_failed(e),
+            };
+            let side = |setup: &mut Setup<'_>, e: &Expr, cs: &mut Vec<_>| {
+                super::lower(setup, e, cs)
+                    .ok()
+                    .is_some_and(|v| setup.cx.equal(&v, &xv) == Ok(true))
+            };
+            let other = if side(setup, &f.relation.lhs, &mut conditions) {
+                &f.relation.rhs
+            } else if side(setup, &f.relation.rhs, &mut conditions) {
+                &f.relation.lhs
+            } else {
+                return Outcome::unproved(format!(
+                    "neither side of ({}) is the step's `{x}`: write the formula as `{x} = …`",
+                    f.id.value
+                ));
+            };
+            match enclose(setup, other, &values, &mut conditions) {
+                Ok(Some(iv)) => {
+                    evaluated = other;
+                    via = Some(f.id.value.as_str());
+                    iv
+                }
+                Ok(None) => {
+                    return Outcome::unproved(format!(
+                        "`{other}` has a symbol no premise gives a value, or is undefined at \
+                         the values: each of its symbols needs a premise `x = NUMBER`"
+                    ))
+                }
+                Err(e) => return lower_failed(e),
+            }
+        }
+        (None, None) => {
+            return Outcome::unproved(format!(
+                "`{x}` has a symbol no premise gives a value, and no formula premise gives \
+                 it: each symbol needs a premise `x = NUMBER`"
+            ))
+        }
+    };
+    let c_value = match super::lower(setup, c, &mut conditions).map(|v| v.as_constant()) {
+        Ok(Some(q)) => q,
+        Ok(None) => {
+            return Outcome::unproved(format!(
+                "`{c}` is not a rational number: the value an evaluation is compared with is \
+                 written as a number"
+            ))
+        }
+        Err(e) => return lower_failed(e),
+    };
+    let tol = tolerance.map_or_else(Rational::new, |t| t.value.clone());
+    let slack = Rational::from(&tol * Rational::from(c_value.abs_ref()));
+    let (lo, hi) = (
+        Rational::from(&c_value - &slack),
+        Rational::from(&c_value + &slack),
+    );
+    let inside = enclosure.lo >= lo && enclosure.hi <= hi;
+    let outside = enclosure.hi < lo || enclosure.lo > hi;
+    let shown = if enclosure.is_point() {
+        number_text(&enclosure.lo)
+    } else {
+        format!(
+            "[{}, {}]",
+            number_text(&enclosure.lo),
+            number_text(&enclosure.hi)
+        )
+    };
+    let range = if tolerance.is_some() {
+        format!(
+            "{} ± {} (relative {})",
+            number_text(&c_value),
+            number_text(&slack),
+            number_text(&tol)
+        )
+    } else {
+        number_text(&c_value)
+    };
+    let conditions = condition_reports(setup, &conditions);
+    if !inside {
+        let mut o = Outcome::unproved(format!(
+            "at the premises' values `{evaluated}` lies in {shown}, which is {} {range}",
+            if outside { "outside" } else { "not within" }
+        ));
+        o.conditions = conditions;
+        o.claims = Some(Claims::default());
+        if outside {
+            o.verdict = Verdict::Refuted;
+            let mut shown_values: Vec<(String, String)> = values
+                .iter()
+                .map(|(n, q)| (n.clone(), q.to_string()))
+                .collect();
+            shown_values.sort();
+            o.counterexample = Some(Counterexample {
+                values: shown_values,
+                lhs: format!("{:.9e}", enclosure.midpoint_f64()),
+                rhs: number_text(&c_value),
+                explanation: format!(
+                    "every premise holds at these values and `{evaluated}` is enclosed in \
+                     {shown} (exact rational intervals), outside {range}: the step fails"
+                ),
+            });
+        }
+        return o;
+    }
+    let mut o = Outcome::new(Verdict::Certified);
+    o.implication = Some(Implication::Implies);
+    o.orientation = Some(1);
+    o.conditions = conditions;
+    o.certificate = Some(Certificate {
+        identity: format!(
+            "{}`{evaluated}` at the premises' exact values is enclosed in {shown} (exact \
+             rational intervals), within {range}",
+            via.map_or_else(String::new, |f| format!(
+                "({f}) gives `{x}` = `{evaluated}`; "
+            ))
+        ),
+        multiplier: SignFact {
+            expression: "TOL·|c| − |X − c|".into(),
+            sign: SignSet::NONNEG.relation().into(),
+            because: Vec::new(),
+        },
+    });
+    if tolerance.is_some() {
+        o.notes.push(format!(
+            "≈ to a relative {}: the value is {shown}",
+            number_text(&tol)
+        ));
+    }
+    // The numeric layer re-evaluates |E − c| ≤ TOL·|c| at the values.
+    let span = Span::default();
+    let substituted = rename_expr(evaluated, &value_exprs);
+    let abs = |e: Expr| Expr {
+        kind: ExprKind::Call(Spanned::new(Func::Abs, span), Box::new(e)),
+        span,
+    };
+    let margin = claims::sub(
+        &claims::number(slack, span),
+        &abs(claims::sub(&substituted, &claims::number(c_value, span))),
+    );
+    o.claims = Some(Claims {
+        facts: vec![Claim::Sign {
+            expr: margin,
+            signs: SignSet::NONNEG,
+        }],
+        implication: false,
+    });
+    o
+}

@@ -1,0 +1,286 @@
+//! The moves of issue 16, one table per move, in the frame of
+//! `tests/check_moves.rs`: instances of a law with renamed symbols,
+//! substituting a compound expression, equating two relations that share a
+//! side. For each case a premise or two, the step `s`, and what the checker
+//! must say about `s`; every case also runs the numeric cross-check, which
+//! must never disagree with a certified step.
+
+use dtcheck::check::{check, FindingKind, Implication, Options, Report, StepReport, Verdict};
+
+/// What a case expects of its step `s`.
+enum Want {
+    /// Certified, with this arrow.
+    Certified(Implication),
+    /// Refuted by a counterexample; the reason contains the text.
+    Refuted(&'static str),
+    /// Not certified (refuted or unproved); the reason contains the text.
+    NotCertified(&'static str),
+}
+
+use Implication::{Equivalent as Iff, Implies};
+use Want::{Certified, NotCertified, Refuted};
+
+fn report(symbols: &str, body: &str) -> Report {
+    let source = format!("{symbols}\n{body}\n");
+    let d = dtcheck::syntax::parse(&source)
+        .unwrap_or_else(|e| panic!("does not parse: {e:?}\n{source}"));
+    check(&d, &Options::default())
+}
+
+fn step<'r>(r: &'r Report, id: &str) -> &'r StepReport {
+    r.steps.iter().find(|s| s.id == id).expect("the step")
+}
+
+/// Check every case of a table over the same symbols.
+fn table(symbols: &str, cases: &[(&str, Want)]) {
+    for (body, want) in cases {
+        let r = report(symbols, body);
+        let s = step(&r, "s");
+        let internal: Vec<_> = r
+            .findings
+            .iter()
+            .filter(|f| f.kind == FindingKind::Internal)
+            .collect();
+        assert!(internal.is_empty(), "{body}: {internal:?}");
+        let reason = s.reason.clone().unwrap_or_default();
+        match want {
+            Certified(arrow) => {
+                assert_eq!(s.verdict, Verdict::Certified, "{body}: {reason}");
+                assert_eq!(s.implication, Some(*arrow), "{body}");
+                let numeric = s.numeric.as_ref().expect("cross-checked");
+                assert!(numeric.agrees, "{body}: {numeric:?}");
+                // An inequality's certificate is a sign the numbers can test.
+                if s.relation.contains(['<', '>']) {
+                    assert!(numeric.points > 0, "{body}: {numeric:?}");
+                }
+            }
+            Refuted(why) => {
+                assert_eq!(s.verdict, Verdict::Refuted, "{body}: {reason}");
+                assert!(s.counterexample.is_some(), "{body}");
+                assert!(reason.contains(why), "{body}: `{reason}` lacks `{why}`");
+            }
+            NotCertified(why) => {
+                assert_ne!(s.verdict, Verdict::Certified, "{body}");
+                assert!(reason.contains(why), "{body}: `{reason}` lacks `{why}`");
+            }
+        }
+    }
+}
+
+const PHYSICS: &str = "symbol F \"force\" sign positive dim kg m s^-2\n\
+                       symbol F_1 \"force on body 1\" sign positive dim kg m s^-2\n\
+                       symbol m \"mass\" sign positive dim kg\n\
+                       symbol m_1 \"mass of body 1\" sign positive dim kg\n\
+                       symbol m_2 \"mass of body 2\" sign positive dim kg\n\
+                       symbol a \"acceleration\" sign positive dim m s^-2\n\
+                       symbol a_1 \"acceleration of body 1\" sign positive dim m s^-2\n\
+                       symbol u \"a real speed-like number\" sign real dim kg\n\
+                       symbol k \"an integer\" sign positive integer dim 1\n\
+                       symbol j \"another integer\" sign positive integer dim 1\n\
+                       symbol t \"a positive number\" sign positive dim 1";
+
+#[test]
+fn an_instance_of_a_law_renames_its_symbols_within_their_domains() {
+    table(
+        PHYSICS,
+        &[
+            (
+                "step law F = m*a given\nstep s F_1 = m_1*a_1 instance of law with F -> F_1, m -> m_1, a -> a_1",
+                Certified(Implies),
+            ),
+            // Rearranged, and a compound replacement certified positive.
+            (
+                "step law F = m*a given\nstep s a_1 = F_1/(m_1 + m_2) instance of law with F -> F_1, m -> m_1 + m_2, a -> a_1",
+                Certified(Implies),
+            ),
+            // The renamings apply at once: exchanging two symbols is fine.
+            (
+                "step law F = m*a given\nstep s F = m_1*a instance of law with m -> m_1",
+                Certified(Implies),
+            ),
+            // An inequality law keeps its direction under a positive factor.
+            (
+                "step law m*a < F given\nstep s 2*m_1*a < 2*F instance of law with m -> m_1",
+                Certified(Implies),
+            ),
+            // An integer symbol only by an integer expression.
+            (
+                "step law k*t > 0 given\nstep s j*t > 0 instance of law with k -> j",
+                Certified(Implies),
+            ),
+            (
+                "step law k*t > 0 given\nstep s (j + 1)*t > 0 instance of law with k -> j + 1",
+                Certified(Implies),
+            ),
+            (
+                "step law k*t > 0 given\nstep s t/2 > 0 instance of law with k -> 1/2",
+                NotCertified("integer"),
+            ),
+            // The replacement must be certified in the renamed symbol's domain.
+            (
+                "step law F = m*a given\nstep s F_1 = (m_1 - m_2)*a_1 instance of law with F -> F_1, m -> m_1 - m_2, a -> a_1",
+                NotCertified("not certified to be one"),
+            ),
+            (
+                "step law F = m*a given\nstep s F_1 = u*a_1 instance of law with F -> F_1, m -> u, a -> a_1",
+                NotCertified("of unknown sign"),
+            ),
+            // The instance must be what the step says.
+            (
+                "step law F = m*a given\nstep s F_1 = m*a_1 instance of law with F -> F_1, m -> m_1, a -> a_1",
+                Refuted("is not (law) with"),
+            ),
+            (
+                "step law F = m*a given\nstep s F_1 = 2*m_1*a_1 instance of law with F -> F_1, m -> m_1, a -> a_1",
+                Refuted("is not (law) with"),
+            ),
+            // Dimensions must agree.
+            (
+                "step law F = m*a given\nstep s F = a_1*a instance of law with m -> a_1",
+                NotCertified("same dimension"),
+            ),
+            // Capture: the replacement mentions a symbol the law keeps.
+            (
+                "step law F = m*a given\nstep s F = (m_1 + 0*a)*a instance of law with m -> m_1 + 0*a",
+                NotCertified("capture"),
+            ),
+            (
+                "step law F = m*a given\nstep s F_1 = m*a instance of law with F -> F_1, m -> m",
+                Certified(Implies),
+            ),
+            // Nothing to rename, or renamed twice.
+            (
+                "step law F = m*a given\nstep s F = m*a instance of law with m_1 -> m_2",
+                NotCertified("does not occur"),
+            ),
+            (
+                "step law F = m*a given\nstep s F = m_1*a instance of law with m -> m_1, m -> m_2",
+                NotCertified("renamed twice"),
+            ),
+        ],
+    );
+}
+
+#[test]
+fn an_instance_of_a_premise_that_is_not_certified_is_not_certified() {
+    let r = report(
+        PHYSICS,
+        "step law F = m*a given\n\
+         step bad F = 2*m*a from law by rearrange\n\
+         step s F_1 = 2*m_1*a instance of bad with F -> F_1, m -> m_1",
+    );
+    let s = step(&r, "s");
+    assert_eq!(s.verdict, Verdict::Unproved, "{:?}", s.reason);
+    assert!(
+        s.reason
+            .as_deref()
+            .unwrap_or_default()
+            .contains("not a law"),
+        "{:?}",
+        s.reason
+    );
+}
+
+#[test]
+fn an_instance_says_what_it_certified() {
+    let r = report(
+        PHYSICS,
+        "step law F = m*a given\nstep s F_1 = m_1*a instance of law with F -> F_1, m -> m_1",
+    );
+    let s = step(&r, "s");
+    assert_eq!(s.verdict, Verdict::Certified, "{:?}", s.reason);
+    let notes = s.notes.join(" ");
+    assert!(
+        notes.contains("holds wherever law (law) holds for all F, m"),
+        "{notes}"
+    );
+    assert!(notes.contains("m_1 > 0"), "{notes}");
+}
+
+#[test]
+fn an_instance_refuses_a_symbol_an_assumption_constrains() {
+    let r = report(
+        &format!("{PHYSICS}\nassume \"light\" m < m_2"),
+        "step law F = m*a given\nstep s F = m_1*a instance of law with m -> m_1",
+    );
+    let s = step(&r, "s");
+    assert_ne!(s.verdict, Verdict::Certified);
+    assert!(
+        s.reason
+            .as_deref()
+            .unwrap_or_default()
+            .contains("constrains `m`"),
+        "{:?}",
+        s.reason
+    );
+}
+
+const SUMS: &str = "symbol d_1 \"first distance\" sign positive dim m\n\
+                    symbol d_2 \"second distance\" sign positive dim m\n\
+                    symbol r \"their sum\" sign positive dim m\n\
+                    symbol T \"a period\" sign positive dim s\n\
+                    symbol c \"a constant\" sign positive dim m^3 s^-2";
+
+#[test]
+fn a_compound_expression_is_replaced_by_what_an_equation_says_it_equals() {
+    table(
+        SUMS,
+        &[
+            (
+                "step p T^2*c = (d_1 + d_2)^3 given\nstep q d_1 + d_2 = r given\nstep s T^2*c = r^3 from p, q by substitute d_1 + d_2",
+                Certified(Iff),
+            ),
+            // Either side of the equation, the expression in any order.
+            (
+                "step p T^2*c = (d_1 + d_2)^3 given\nstep q r = d_2 + d_1 given\nstep s T^2*c = r^3 from p, q by substitute d_1 + d_2",
+                Certified(Iff),
+            ),
+            // Only one occurrence replaced.
+            (
+                "step p T^2*c = (d_1 + d_2)^2*(d_1 + d_2) given\nstep q d_1 + d_2 = r given\nstep s T^2*c = r^2*(d_1 + d_2) from p, q by substitute d_1 + d_2",
+                Certified(Iff),
+            ),
+            // An inequality, and a strict one made non-strict.
+            (
+                "step p c < (d_1 + d_2)^3/T^2 given\nstep q d_1 + d_2 = r given\nstep s c <= r^3/T^2 from p, q by substitute d_1 + d_2",
+                Certified(Implies),
+            ),
+            // Wrong replacement.
+            (
+                "step p T^2*c = (d_1 + d_2)^3 given\nstep q d_1 + d_2 = r given\nstep s T^2*c = r^2 from p, q by substitute d_1 + d_2",
+                Refuted("does not give this relation"),
+            ),
+            (
+                "step p T^2*c = (d_1 + d_2)^3 given\nstep q d_1 - d_2 = r given\nstep s T^2*c = r^3 from p, q by substitute d_1 + d_2",
+                NotCertified("neither side of (q)"),
+            ),
+            (
+                "step p T^2*c = (d_1 + d_2)^3 given\nstep q d_1 + d_2 < r given\nstep s T^2*c = r^3 from p, q by substitute d_1 + d_2",
+                NotCertified("not an equation"),
+            ),
+            // An equation that determines none of the symbols of the expression.
+            (
+                "step p T^2*c = (d_1^2 + d_2^2)*r given\nstep q d_1^2 + d_2^2 = r^2 given\nstep s T^2*c = r^3 from p, q by substitute d_1^2 + d_2^2",
+                NotCertified("determines none"),
+            ),
+        ],
+    );
+}
+
+const REALS: &str = "symbol x \"x\" sign real dim 1\n\
+                     symbol y \"y\" sign real dim 1\n\
+                     symbol z \"z\" sign real dim 1";
+
+#[test]
+fn two_relations_that_share_a_side_are_equated_by_transitivity() {
+    table(
+        REALS,
+        &[
+            ("step p1 x = z given\nstep p2 y = z given\nstep s x = y from p1, p2 by transitivity", Certified(Implies)),
+            ("step p1 z = x given\nstep p2 z = y given\nstep s x = y from p1, p2 by transitivity", Certified(Implies)),
+            ("step p1 x < z given\nstep p2 y = z given\nstep s x < y from p1, p2 by transitivity", Certified(Implies)),
+            ("step p1 x = z given\nstep p2 y > z given\nstep s y > x from p1, p2 by transitivity", Certified(Implies)),
+            ("step p1 x = z given\nstep p2 y = z given\nstep s x = 2*y from p1, p2 by transitivity", Refuted("is not")),
+        ],
+    );
+}
