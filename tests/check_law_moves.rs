@@ -284,3 +284,149 @@ fn two_relations_that_share_a_side_are_equated_by_transitivity() {
         ],
     );
 }
+
+const ROOTS: &str = "symbol a \"a\" sign nonnegative dim 1\n\
+                     symbol b \"b\" sign positive dim 1\n\
+                     symbol x \"x\" sign real dim 1\n\
+                     symbol y \"y\" sign nonnegative dim 1";
+
+#[test]
+fn roots_of_nonnegative_radicands_combine_into_one() {
+    table(
+        ROOTS,
+        &[
+            (
+                "step s sqrt(a)*sqrt(b) = sqrt(a*b) by combine roots",
+                Certified(Iff),
+            ),
+            (
+                "step s 2*sqrt(a)*x*sqrt(b) = 2*x*sqrt(b*a) by combine roots",
+                Certified(Iff),
+            ),
+            (
+                "step s sqrt(a)/sqrt(b) = sqrt(a/b) by combine roots",
+                Certified(Iff),
+            ),
+            (
+                "step p x < sqrt(a)*sqrt(b) given\nstep s x < sqrt(a*b) from p by combine roots",
+                Certified(Iff),
+            ),
+            // √x·√x is not x for a negative x (both sides undefined there),
+            // and √(−1)·√(−1) ≠ √1: the radicands must be certified.
+            (
+                "step s sqrt(x)*sqrt(y) = sqrt(x*y) by combine roots",
+                NotCertified("cannot show that x ≥ 0"),
+            ),
+            (
+                "step s sqrt(a)/sqrt(y) = sqrt(a/y) by combine roots",
+                NotCertified("cannot show that y > 0"),
+            ),
+            (
+                "step s sqrt(a)*sqrt(b) = sqrt(2*a*b) by combine roots",
+                NotCertified("does not hold identically"),
+            ),
+            (
+                "step s sqrt(a*b) = sqrt(a*b) by combine roots",
+                NotCertified("no product or quotient"),
+            ),
+        ],
+    );
+}
+
+const EARTH: &str = "symbol g \"gravity at the surface\" sign positive dim m s^-2\n\
+                     symbol R \"radius of the Earth\" sign positive dim m\n\
+                     symbol G \"gravitational constant\" sign positive dim kg^-1 m^3 s^-2\n\
+                     symbol M \"mass of the Earth\" sign positive dim kg\n\
+                     symbol pi \"pi\" sign positive dim 1 constant pi\n\
+                     step v.g g = 9.81 m s^-2 given\n\
+                     step v.R R = 6371 km given\n\
+                     step v.G G = 6.674e-11 m^3/(kg s^2) given\n\
+                     step f M = g*R^2/G given";
+
+#[test]
+fn a_value_is_evaluated_exactly_within_its_declared_tolerance() {
+    table(
+        EARTH,
+        &[
+            ("step s M ~= 5.97e24 kg from f, v.g, v.R, v.G by evaluate within 1e-3", Certified(Implies)),
+            ("step s M ≈ 5.966e24 kg from f, v.g, v.R, v.G by evaluate within 1e-3", Certified(Implies)),
+            // The side itself, when every symbol has a value.
+            ("step s g*R^2/G ≈ 5.97e24 kg from v.g, v.R, v.G by evaluate within 1e-3", Certified(Implies)),
+            // π and square roots are enclosed rigorously.
+            ("step s 2*pi*sqrt(R/g) ≈ 5063 s from v.g, v.R by evaluate within 1e-3", Certified(Implies)),
+            ("step s R = 6371000 m from v.R by evaluate", Certified(Implies)),
+            // Outside the tolerance: refuted at the premises' values.
+            ("step s M ≈ 6.0e24 kg from f, v.g, v.R, v.G by evaluate within 1e-3", Refuted("outside")),
+            ("step s R = 6371 m from v.R by evaluate", NotCertified("outside")),
+            ("step s M ≈ 5.97e24 kg from f, v.g, v.R by evaluate within 1e-3", NotCertified("no premise gives a value")),
+            ("step s M ≈ 5.97e24 kg from f, v.g, v.R, v.G by evaluate", NotCertified("declares its relative tolerance")),
+            // An approximation is no premise of another rule.
+            (
+                "step a M ≈ 5.97e24 kg from f, v.g, v.R, v.G by evaluate within 1e-3\nstep s 2*M ≈ 1.194e25 kg from a by multiply by 2",
+                NotCertified("approximate"),
+            ),
+        ],
+    );
+}
+
+#[test]
+fn a_unit_must_agree_with_the_dimension_of_the_other_side() {
+    let r = report(
+        EARTH,
+        "step s M ≈ 5.97e24 m from f, v.g, v.R, v.G by evaluate within 1e-3",
+    );
+    let s = step(&r, "s");
+    assert!(!s.dimension.consistent, "{:?}", s.dimension);
+    assert!(
+        r.findings
+            .iter()
+            .any(|f| f.kind == FindingKind::Dimension && f.message.contains("unit")),
+        "{:?}",
+        r.findings
+    );
+    let r = report(
+        EARTH,
+        "step s M ≈ 5.97e24 kg from f, v.g, v.R, v.G by evaluate within 1e-3",
+    );
+    assert!(step(&r, "s").dimension.consistent);
+    assert!(
+        !r.findings.iter().any(|f| f.kind == FindingKind::Dimension),
+        "{:?}",
+        r.findings
+    );
+}
+
+#[test]
+fn an_equation_gives_its_roots_as_cases() {
+    table(
+        "symbol x \"x\" sign real dim 1\n\
+         symbol y \"y\" sign nonnegative dim 1\n\
+         symbol p \"p\" sign positive dim 1",
+        &[
+            (
+                "step p1 x^2 = y given\nstep s x = sqrt(y) or x = -sqrt(y) from p1 by take square roots",
+                Certified(Iff),
+            ),
+            (
+                "step p1 x^2 - 3*x + 2 = 0 given\nstep s x = 1 or x = 2 from p1 by solve for x",
+                Certified(Iff),
+            ),
+            (
+                "step p1 p*x^2 = p*(3*x - 2) given\nstep s x = 2 or x = 1 from p1 by solve for x",
+                Certified(Iff),
+            ),
+            (
+                "step p1 x^2 - 3*x + 2 = 0 given\nstep s x = 1 or x = 3 from p1 by solve for x",
+                Refuted("not a multiple"),
+            ),
+            (
+                "step p1 x^2 = y given\nstep s x = sqrt(y) or x = -sqrt(y) from p1 by rearrange",
+                NotCertified("several results"),
+            ),
+            (
+                "step p1 x^2 = y given\nstep c x = sqrt(y) or x = -sqrt(y) from p1 by take square roots\nstep s x = sqrt(y) from c by rearrange",
+                NotCertified("no rule takes as a premise"),
+            ),
+        ],
+    );
+}

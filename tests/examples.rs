@@ -12,11 +12,14 @@ const BIN: &str = env!("CARGO_BIN_EXE_dtcheck");
 const DIR: &str = "derivation/examples";
 
 /// The derivations written for the moves, each with a wrong twin.
-const WITH_TWINS: [&str; 4] = [
+const WITH_TWINS: [&str; 7] = [
     "explicit-viscous-limit",
     "cfl-advection",
     "weaker-bound-corollary",
     "capillary-time-step",
+    "earth-mass",
+    "kepler-two-bodies",
+    "muon-time-dilation",
 ];
 
 fn verify_json(stem: &str) -> (Option<i32>, Value) {
@@ -51,7 +54,7 @@ fn verdicts(json: &Value) -> Vec<(String, String)> {
 #[test]
 fn every_example_verifies_and_every_wrong_one_is_refuted_with_a_counterexample() {
     let stems = common::file_stems(DIR, ".deriv");
-    assert!(stems.len() >= 11, "{stems:?}");
+    assert!(stems.len() >= 17, "{stems:?}");
     for stem in stems {
         let (code, json) = verify_json(&stem);
         let steps = json["steps"].as_array().expect("steps");
@@ -117,6 +120,10 @@ fn each_derivation_of_the_moves_uses_a_new_move() {
         "take square roots",
         "transitivity",
         "weaken",
+        "instance",
+        "evaluate",
+        "combine roots",
+        "substitute m_1 + m_2",
     ];
     for stem in WITH_TWINS {
         let (_, json) = verify_json(stem);
@@ -133,4 +140,21 @@ fn each_derivation_of_the_moves_uses_a_new_move() {
             "{stem}: {rules:?}"
         );
     }
+}
+
+#[test]
+fn the_derivations_of_issue_16_use_its_moves() {
+    let uses = |stem: &str, rule: &str| {
+        let (_, json) = verify_json(stem);
+        json["steps"].as_array().expect("steps").iter().any(|s| {
+            s["rule"].as_str().is_some_and(|r| r.starts_with(rule)) && s["verdict"] == "certified"
+        })
+    };
+    assert!(uses("earth-mass", "instance with d → R"));
+    assert!(uses("earth-mass", "evaluate within"));
+    assert!(uses("kepler-two-bodies", "instance with m → m_1, s → r_1"));
+    assert!(uses("kepler-two-bodies", "substitute m_1 + m_2"));
+    assert!(uses("kepler-two-bodies", "combine roots"));
+    assert!(uses("muon-time-dilation", "evaluate within"));
+    assert!(uses("muon-time-dilation", "transitivity"));
 }

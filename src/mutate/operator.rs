@@ -9,7 +9,9 @@
 //! order, then operators in [`Operator::ALL`] order, then places in
 //! pre-order (left-hand side first).
 
-use crate::syntax::ast::{Derivation, Expr, ExprKind, Func, RelOp, Relation};
+use crate::syntax::ast::{
+    Derivation, Expr, ExprKind, Func, Justification, RelOp, Relation, RuleKind,
+};
 use crate::syntax::span::Spanned;
 use rug::Rational;
 use serde::Serialize;
@@ -40,11 +42,17 @@ pub enum Operator {
     /// `abs(x) → x`: an absolute value dropped (what `split abs` and
     /// `take square roots` must notice).
     DropAbs,
+    /// One occurrence of a symbol replaced by another declared symbol of
+    /// the same dimension: the slip of a symbol not renamed in an instance
+    /// of a law, or not replaced in a substitution. Applied to the steps
+    /// given by `instance`, `substitute EXPR` and `evaluate`, and to their
+    /// premises.
+    OtherSymbol,
 }
 
 impl Operator {
     /// Every operator, in the order mutants are generated.
-    pub const ALL: [Operator; 10] = [
+    pub const ALL: [Operator; 11] = [
         Operator::FlipSign,
         Operator::Exponent,
         Operator::DropFactor,
@@ -55,6 +63,7 @@ impl Operator {
         Operator::PlusOne,
         Operator::Strictness,
         Operator::DropAbs,
+        Operator::OtherSymbol,
     ];
 
     /// The operator's position in [`Operator::ALL`].
@@ -78,6 +87,7 @@ impl Operator {
             Operator::PlusOne => "plus-one",
             Operator::Strictness => "strictness",
             Operator::DropAbs => "drop-abs",
+            Operator::OtherSymbol => "other-symbol",
         }
     }
 }
@@ -117,8 +127,9 @@ pub fn generate(derivation: &Derivation) -> Vec<Mutant> {
 pub fn mutants_of_step(derivation: &Derivation, i: usize) -> Vec<Mutant> {
     let step = &derivation.steps[i];
     let mut out = Vec::new();
+    let cx = Shape::of(derivation, i);
     for op in Operator::ALL {
-        for (relation, change) in mutate_relation(&step.relation, op) {
+        for (relation, change) in mutate_relation(&step.relation, op, &cx) {
             out.push(Mutant {
                 step: i,
                 operator: op,
@@ -130,8 +141,65 @@ pub fn mutants_of_step(derivation: &Derivation, i: usize) -> Vec<Mutant> {
     out
 }
 
+/// What the operators may know of a step beyond its relation: whether it
+/// is approximate, and the symbols each of its symbols may be confused
+/// with.
+struct Shape {
+    /// The relation is `≈`, or a premise of one: a constant is changed by
+    /// a factor of 2, since a change of 1 lies within any tolerance of a
+    /// large number.
+    approximate: bool,
+    /// For [`Operator::OtherSymbol`]: each symbol's declared alternatives
+    /// of the same dimension (empty for the steps it does not apply to).
+    others: Vec<(String, Vec<String>)>,
+}
+
+impl Shape {
+    fn of(derivation: &Derivation, i: usize) -> Shape {
+        let step = &derivation.steps[i];
+        let new_move = |s: &crate::syntax::ast::Step| {
+            matches!(&s.justification, Justification::Derived { rule, .. }
+                if matches!(rule.kind, RuleKind::Instance(_) | RuleKind::SubstituteExpr(_)
+                    | RuleKind::Evaluate(_)))
+        };
+        let premise_of_new_move = derivation.steps.iter().any(|s| {
+            new_move(s)
+                && matches!(&s.justification, Justification::Derived { premises, .. }
+                    if premises.iter().any(|p| p.value == step.id.value))
+        });
+        let mut others = Vec::new();
+        if new_move(step) || premise_of_new_move {
+            let dims = |d: &crate::syntax::ast::SymbolDecl| {
+                crate::algebra::dimension::Dimension::from_units(&d.dimension)
+            };
+            for d in derivation.symbols.iter().filter(|d| d.constant.is_none()) {
+                let alternatives = derivation
+                    .symbols
+                    .iter()
+                    .filter(|o| {
+                        o.constant.is_none() && o.name.value != d.name.value && dims(o) == dims(d)
+                    })
+                    .map(|o| o.name.value.clone())
+                    .collect();
+                others.push((d.name.value.clone(), alternatives));
+            }
+        }
+        // A value an approximation is evaluated from moves it by a
+        // fraction too: its constants change by a factor of 2 as well.
+        let feeds_approximation = derivation.steps.iter().any(|s| {
+            matches!(&s.justification, Justification::Derived { rule, premises }
+                if matches!(rule.kind, RuleKind::Evaluate(Some(_)))
+                    && premises.iter().any(|p| p.value == step.id.value))
+        });
+        Shape {
+            approximate: step.relation.op.value == RelOp::Approx || feeds_approximation,
+            others,
+        }
+    }
+}
+
 /// The mutants of one relation under one operator, with their descriptions.
-fn mutate_relation(r: &Relation, op: Operator) -> Vec<(Relation, String)> {
+fn mutate_relation(r: &Relation, op: Operator, cx: &Shape) -> Vec<(Relation, String)> {
     match op {
         Operator::ReverseInequality => {
             let reversed = match r.op.value {
@@ -176,12 +244,12 @@ fn mutate_relation(r: &Relation, op: Operator) -> Vec<(Relation, String)> {
         }
         _ => {
             let mut out = Vec::new();
-            for (lhs, change) in variants(&r.lhs, op) {
+            for (lhs, change) in variants(&r.lhs, op, cx) {
                 let mut m = r.clone();
                 m.lhs = lhs;
                 out.push((m, change));
             }
-            for (rhs, change) in variants(&r.rhs, op) {
+            for (rhs, change) in variants(&r.rhs, op, cx) {
                 let mut m = r.clone();
                 m.rhs = rhs;
                 out.push((m, change));
@@ -239,8 +307,8 @@ fn map_children(
 
 /// Every way of applying `op` at one node of `e`: the node itself first,
 /// then its children left to right.
-fn variants(e: &Expr, op: Operator) -> Vec<(Expr, String)> {
-    let mut out: Vec<(Expr, String)> = local(e, op)
+fn variants(e: &Expr, op: Operator, cx: &Shape) -> Vec<(Expr, String)> {
+    let mut out: Vec<(Expr, String)> = local(e, op, cx)
         .into_iter()
         .map(|n| {
             let change = format!("`{e}` → `{n}`");
@@ -251,17 +319,17 @@ fn variants(e: &Expr, op: Operator) -> Vec<(Expr, String)> {
     match &e.kind {
         ExprKind::Number(_) | ExprKind::Symbol(_) => {}
         ExprKind::Neg(a) => {
-            for (a, c) in variants(a, op) {
+            for (a, c) in variants(a, op, cx) {
                 out.push((rebuild(ExprKind::Neg(Box::new(a))), c));
             }
         }
         ExprKind::Pow(a, n) => {
-            for (a, c) in variants(a, op) {
+            for (a, c) in variants(a, op, cx) {
                 out.push((rebuild(ExprKind::Pow(Box::new(a), n.clone())), c));
             }
         }
         ExprKind::Call(func, a) => {
-            for (a, c) in variants(a, op) {
+            for (a, c) in variants(a, op, cx) {
                 out.push((rebuild(ExprKind::Call(func.clone(), Box::new(a))), c));
             }
         }
@@ -275,10 +343,10 @@ fn variants(e: &Expr, op: Operator) -> Vec<(Expr, String)> {
                     _ => ExprKind::Div(x, y),
                 })
             };
-            for (x2, c) in variants(x, op) {
+            for (x2, c) in variants(x, op, cx) {
                 out.push((with(x2, (**y).clone()), c));
             }
-            for (y2, c) in variants(y, op) {
+            for (y2, c) in variants(y, op, cx) {
                 out.push((with((**x).clone(), y2), c));
             }
         }
@@ -287,7 +355,7 @@ fn variants(e: &Expr, op: Operator) -> Vec<(Expr, String)> {
 }
 
 /// The rewrites of `op` at the node `e` itself.
-fn local(e: &Expr, op: Operator) -> Vec<Expr> {
+fn local(e: &Expr, op: Operator, cx: &Shape) -> Vec<Expr> {
     let node = |kind: ExprKind| Expr { kind, span: e.span };
     let boxed = |x: &Expr| Box::new(x.clone());
     match (op, &e.kind) {
@@ -304,7 +372,17 @@ fn local(e: &Expr, op: Operator) -> Vec<Expr> {
         (Operator::SwapQuotient, ExprKind::Div(a, b)) => {
             vec![node(ExprKind::Div(boxed(b), boxed(a)))]
         }
+        (Operator::Constant, ExprKind::Number(q)) if cx.approximate => {
+            vec![node(ExprKind::Number(q.clone() * Rational::from(2)))]
+        }
         (Operator::Constant, ExprKind::Number(q)) => vec![node(ExprKind::Number(next_constant(q)))],
+        (Operator::OtherSymbol, ExprKind::Symbol(s)) => cx
+            .others
+            .iter()
+            .filter(|(name, _)| name == s)
+            .flat_map(|(_, alternatives)| alternatives)
+            .map(|o| node(ExprKind::Symbol(o.clone())))
+            .collect(),
         (Operator::DropAbs, ExprKind::Call(f, a)) if f.value == Func::Abs => vec![(**a).clone()],
         (Operator::PlusOne, ExprKind::Symbol(_)) => vec![node(ExprKind::Add(
             Box::new(e.clone()),

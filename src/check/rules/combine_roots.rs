@@ -109,21 +109,41 @@ fn combine(e: &Expr, rw: &mut Rewrites) -> Expr {
         }
         ExprKind::Div(x, y) => {
             let (x, y) = (combine(x, rw), combine(y, rw));
-            match (sqrt_arg(&x), sqrt_arg(&y)) {
-                (Some(u), Some(v)) => {
-                    rw.radicands.push((u.clone(), false));
-                    rw.radicands.push((v.clone(), true));
-                    let merged = sqrt_of(
-                        node(ExprKind::Div(Box::new(u.clone()), Box::new(v.clone())), e),
-                        e,
-                    );
-                    rw.pairs.push((
-                        node(ExprKind::Div(Box::new(x.clone()), Box::new(y.clone())), e),
-                        merged.clone(),
-                    ));
-                    merged
+            // `c·√u / √v`: the root of the numerator's product takes the
+            // divisor in.
+            let mut fs = Vec::new();
+            factors(&x, &mut fs);
+            let roots = fs.iter().filter(|f| sqrt_arg(f).is_some()).count();
+            match (roots, sqrt_arg(&y)) {
+                (1, Some(v)) => {
+                    let mut kept = Vec::new();
+                    for f in &fs {
+                        match sqrt_arg(f) {
+                            Some(u) => {
+                                rw.radicands.push((u.clone(), false));
+                                rw.radicands.push((v.clone(), true));
+                                let merged = sqrt_of(
+                                    node(
+                                        ExprKind::Div(Box::new(u.clone()), Box::new(v.clone())),
+                                        e,
+                                    ),
+                                    e,
+                                );
+                                rw.pairs.push((
+                                    node(
+                                        ExprKind::Div(Box::new((*f).clone()), Box::new(y.clone())),
+                                        e,
+                                    ),
+                                    merged.clone(),
+                                ));
+                                kept.push(merged);
+                            }
+                            None => kept.push((*f).clone()),
+                        }
+                    }
+                    product(&kept, e)
                 }
-                _ => node(ExprKind::Div(Box::new(x), Box::new(y)), e),
+                _ => node(ExprKind::Div(Box::new(x.clone()), Box::new(y)), e),
             }
         }
         ExprKind::Neg(a) => node(ExprKind::Neg(b(a, rw)), e),
@@ -207,7 +227,12 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise: Option<&Step>) -> Outc
                  and √u/√v = √(u/v) need the radicands nonnegative (the divisor's positive)",
                 wanted.relation()
             );
-            return fail(setup, &conditions, reason);
+            // A side condition that is not certified is no wrong step to
+            // refute: the step is left unproved.
+            let mut o = Outcome::unproved(reason);
+            o.conditions = condition_reports(setup, &conditions);
+            o.claims = Some(Claims::default());
+            return o;
         }
         facts.push(Claim::Sign {
             expr: expr.clone(),

@@ -253,12 +253,13 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, law: &Step, renamings: &[Renami
             );
         }
         if domain != SignSet::ALL {
+            let symbol = matches!(r.value.kind, ExprKind::Symbol(_));
             let because = setup.because(v);
             domain_words.push(format!(
                 "{} {}{}",
                 r.value,
                 domain.relation(),
-                if because.is_empty() {
+                if because.is_empty() || symbol {
                     String::new()
                 } else {
                     format!(" because {}", because.join(", "))
