@@ -430,3 +430,85 @@ fn an_equation_gives_its_roots_as_cases() {
         ],
     );
 }
+
+#[test]
+fn a_datum_is_no_law_to_instantiate() {
+    let r = report(
+        PHYSICS,
+        "step v m = 2 given\nstep s m_1 = 2 instance of v with m -> m_1",
+    );
+    let s = step(&r, "s");
+    assert_ne!(s.verdict, Verdict::Certified);
+    assert!(
+        s.reason
+            .as_deref()
+            .unwrap_or_default()
+            .contains("datum is no law"),
+        "{:?}",
+        s.reason
+    );
+}
+
+#[test]
+fn the_new_syntax_refuses_what_it_cannot_mean() {
+    let refused = |source: &str, code: &str| {
+        let errors = dtcheck::syntax::parse(source).expect_err("refused");
+        assert!(
+            errors.iter().any(|e| e.code == code),
+            "{source}: {errors:?}"
+        );
+    };
+    let x = "symbol x \"x\" sign real dim 1\nsymbol y \"y\" sign nonnegative dim 1\n";
+    refused(
+        &format!("{x}assume \"about\" x ~= 2"),
+        "approximate-assumption",
+    );
+    refused(&format!("{x}step 1 x = 1 or x = 2 given"), "given-cases");
+    refused(
+        &format!("{x}step 1 x^2 = y given\nstep 2 x = sqrt(y) or x = -sqrt(y) from 1 by take square roots\nresult rhs of 2"),
+        "not-one-relation",
+    );
+    refused(
+        &format!("{x}step 1 x = 2 given\nstep 2 x ~= 2 from 1 by evaluate within 2"),
+        "tolerance-range",
+    );
+    // A word after a number that is no unit stays a missing operator.
+    refused(&format!("{x}step 1 x = 2 y given"), "unexpected-token");
+    refused(&format!("{x}step 1 2 y = x given"), "missing-relation");
+}
+
+#[test]
+fn a_number_with_a_unit_is_converted_to_si_exactly() {
+    let d = dtcheck::syntax::parse(
+        "symbol R \"radius\" sign positive dim m\nstep 1 R = 6371 km given\nstep 2 R = 6.371e6 m from 1 by evaluate",
+    )
+    .expect("parses");
+    let r = check(&d, &Options::default());
+    assert_eq!(
+        step(&r, "2").verdict,
+        Verdict::Certified,
+        "{:?}",
+        step(&r, "2").reason
+    );
+    assert!(step(&r, "1").dimension.consistent);
+}
+
+#[test]
+fn the_other_symbol_mutant_of_an_instance_is_caught() {
+    use dtcheck::mutate::{mutate, MutateOptions};
+    let source = format!(
+        "{PHYSICS}\nstep law F = m*a given\nstep s F_1 = m_1*a_1 instance of law with F -> F_1, m -> m_1, a -> a_1\n\
+         step t F_1/m_1 = a_1 from s by rearrange"
+    );
+    let d = dtcheck::syntax::parse(&source).expect("parses");
+    let report = mutate(&d, &MutateOptions::default());
+    let other = report
+        .by_operator
+        .iter()
+        .find(|t| t.name == "other-symbol")
+        .expect("the operator");
+    // `m_1 → m` (the rename forgotten), `m_1 → m_2`, `a_1 → a`, …
+    assert!(other.mutants >= 4, "{other:?}");
+    assert_eq!(other.missed, 0, "{:#?}", report.survivors);
+    assert!(other.caught >= 4, "{other:?}");
+}

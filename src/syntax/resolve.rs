@@ -357,6 +357,35 @@ fn check_steps(derivation: &Derivation, broken: &HashSet<String>, errors: &mut V
         errors.push(d);
     }
 
+    // A side of a step with several results, or of an approximation, is
+    // no one expression to evaluate or expand.
+    let several = |id: &str, span: Span, what: &str, errors: &mut Vec<Diagnostic>| {
+        let Some(step) = derivation.steps.iter().find(|s| s.id.value == id) else {
+            return;
+        };
+        let why = if !step.cases.is_empty() {
+            "has several results (`… or …`)"
+        } else if step.relation.op.value == RelOp::Approx {
+            "is an approximation (`≈`)"
+        } else {
+            return;
+        };
+        errors.push(
+            Diagnostic::error(
+                "not-one-relation",
+                span,
+                format!("{what} is taken of step `{id}`, which {why}"),
+            )
+            .with_label("not one exact relation")
+            .with_hint("name a step that states one exact relation"),
+        );
+    };
+    if let Some(result) = &derivation.result {
+        several(&result.step.value, result.step.span, "the result", errors);
+    }
+    for limit in &derivation.limits {
+        several(&limit.step.value, limit.step.span, "a limit", errors);
+    }
     if let Some(result) = &derivation.result {
         if !exists(&result.step.value) {
             errors.push(missing(

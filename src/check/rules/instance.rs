@@ -98,6 +98,19 @@ fn refusal(setup: &Setup<'_>, law: &Step, renamings: &[Renaming]) -> Option<Stri
     let mut law_symbols = Vec::new();
     law.relation.collect_symbols(&mut law_symbols);
     let renamed: Vec<&str> = renamings.iter().map(|r| r.symbol.value.as_str()).collect();
+    let datum = |a: &Expr, b: &Expr| {
+        let mut names = Vec::new();
+        b.collect_symbols(&mut names);
+        matches!(a.kind, ExprKind::Symbol(_)) && names.is_empty()
+    };
+    let rel = &law.relation;
+    if datum(&rel.lhs, &rel.rhs) || datum(&rel.rhs, &rel.lhs) {
+        return Some(format!(
+            "({}) gives a symbol a value, `{rel}`: a datum is no law, and holds for no other \
+             value of its symbol",
+            law.id.value
+        ));
+    }
     for (i, r) in renamings.iter().enumerate() {
         let x = r.symbol.value.as_str();
         if renamed[..i].contains(&x) {
