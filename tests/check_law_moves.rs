@@ -512,3 +512,15 @@ fn the_other_symbol_mutant_of_an_instance_is_caught() {
     assert_eq!(other.missed, 0, "{:#?}", report.survivors);
     assert!(other.caught >= 4, "{other:?}");
 }
+
+#[test]
+fn a_divisor_that_is_zero_in_disguise_is_no_certified_multiple() {
+    // `1/|u| − 1/u` has the numerator `u − |u|`, which the algebra's
+    // rationalisation turns into u² − u² = 0: dividing by it used to
+    // divide by zero (a panic) instead of failing the step.
+    let r = report(
+        "symbol u \"u\" sign nonzero dim 1\nsymbol U \"U\" sign positive dim 1",
+        "step p abs(u) <= u given\nstep s 1/U <= 1/abs(u) from p by raise to power -1",
+    );
+    assert_ne!(step(&r, "s").verdict, Verdict::Certified);
+}

@@ -135,7 +135,7 @@ pub fn rule_words(rule: &Rule) -> String {
         RuleKind::SubstituteExpr(e) => format!("substitute {e}"),
         RuleKind::CombineRoots => "combine roots".into(),
         RuleKind::Evaluate(None) => "evaluate".into(),
-        RuleKind::Evaluate(Some(t)) => format!("evaluate within {}", t.value),
+        RuleKind::Evaluate(Some(t)) => format!("evaluate within {:e}", t.value.to_f64()),
     }
 }
 

@@ -43,10 +43,8 @@ pub enum Operator {
     /// `take square roots` must notice).
     DropAbs,
     /// One occurrence of a symbol replaced by another declared symbol of
-    /// the same dimension: the slip of a symbol not renamed in an instance
-    /// of a law, or not replaced in a substitution. Applied to the steps
-    /// given by `instance`, `substitute EXPR` and `evaluate`, and to their
-    /// premises.
+    /// the same dimension (not a constant): the slip of a symbol not
+    /// renamed in an instance of a law, or not replaced in a substitution.
     OtherSymbol,
 }
 
@@ -150,29 +148,21 @@ struct Shape {
     /// large number.
     approximate: bool,
     /// For [`Operator::OtherSymbol`]: each symbol's declared alternatives
-    /// of the same dimension (empty for the steps it does not apply to).
+    /// of the same dimension.
     others: Vec<(String, Vec<String>)>,
 }
 
 impl Shape {
     fn of(derivation: &Derivation, i: usize) -> Shape {
         let step = &derivation.steps[i];
-        let new_move = |s: &crate::syntax::ast::Step| {
-            matches!(&s.justification, Justification::Derived { rule, .. }
-                if matches!(rule.kind, RuleKind::Instance(_) | RuleKind::SubstituteExpr(_)
-                    | RuleKind::Evaluate(_)))
+        let dims = |d: &crate::syntax::ast::SymbolDecl| {
+            crate::algebra::dimension::Dimension::from_units(&d.dimension)
         };
-        let premise_of_new_move = derivation.steps.iter().any(|s| {
-            new_move(s)
-                && matches!(&s.justification, Justification::Derived { premises, .. }
-                    if premises.iter().any(|p| p.value == step.id.value))
-        });
-        let mut others = Vec::new();
-        if new_move(step) || premise_of_new_move {
-            let dims = |d: &crate::syntax::ast::SymbolDecl| {
-                crate::algebra::dimension::Dimension::from_units(&d.dimension)
-            };
-            for d in derivation.symbols.iter().filter(|d| d.constant.is_none()) {
+        let others = derivation
+            .symbols
+            .iter()
+            .filter(|d| d.constant.is_none())
+            .map(|d| {
                 let alternatives = derivation
                     .symbols
                     .iter()
@@ -181,9 +171,9 @@ impl Shape {
                     })
                     .map(|o| o.name.value.clone())
                     .collect();
-                others.push((d.name.value.clone(), alternatives));
-            }
-        }
+                (d.name.value.clone(), alternatives)
+            })
+            .collect();
         // A value an approximation is evaluated from moves it by a
         // fraction too: its constants change by a factor of 2 as well.
         let feeds_approximation = derivation.steps.iter().any(|s| {

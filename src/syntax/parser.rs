@@ -1334,7 +1334,7 @@ impl<'a> Parser<'a> {
             ))
         };
         let number = Expr {
-            kind: ExprKind::Number(scale),
+            kind: ExprKind::Number(scale.clone()),
             span,
         };
         let value = std::mem::replace(
@@ -1345,13 +1345,23 @@ impl<'a> Parser<'a> {
             },
         );
         let whole = value.span.to(span);
-        *side = if shift == 0 {
-            value
-        } else {
-            Expr {
-                kind: ExprKind::Mul(Box::new(value), Box::new(number)),
+        *side = match (shift, value.kind) {
+            (0, kind) => Expr { kind, span: whole },
+            // A plain number takes the power of ten in (`6371 km` is 6371000).
+            (_, ExprKind::Number(q)) => Expr {
+                kind: ExprKind::Number(q * scale),
                 span: whole,
-            }
+            },
+            (_, kind) => Expr {
+                kind: ExprKind::Mul(
+                    Box::new(Expr {
+                        kind,
+                        span: value.span,
+                    }),
+                    Box::new(number),
+                ),
+                span: whole,
+            },
         };
         side.span = whole;
         let factors = [("kg", dimension.kg), ("m", dimension.m), ("s", dimension.s)]

@@ -124,7 +124,7 @@ pub fn premise_and_conclusion(
 /// sign of a fraction assumes its denominator is not 0, which a step must
 /// not).
 pub fn quotient(setup: &Setup<'_>, d: &RatFun, base: &RatFun) -> Option<(RatFun, SignSet)> {
-    if base.is_zero() {
+    if base.is_zero() || vanishes_rationalised(setup, &base.num) {
         return None;
     }
     let cx = &setup.cx;
@@ -139,6 +139,40 @@ pub fn quotient(setup: &Setup<'_>, d: &RatFun, base: &RatFun) -> Option<(RatFun,
     }
     let sign = cx.sign_poly(&q.num).mul(den);
     Some((q, sign))
+}
+
+/// Whether `p` is 0 in disguise: multiplied by the conjugates that
+/// [`crate::algebra::context::Context::normalize`] uses to rationalise a
+/// denominator, it vanishes (`u − |u|` times `u + |u|` is `u² − u² = 0`).
+/// Dividing by such a `p` would make that rationalisation divide by zero.
+fn vanishes_rationalised(setup: &Setup<'_>, p: &crate::algebra::poly::Poly) -> bool {
+    use crate::algebra::context::VarKind;
+    let cx = &setup.cx;
+    let mut p = p.clone();
+    for _ in 0..8 {
+        let Some(atom) = p
+            .vars()
+            .into_iter()
+            .rev()
+            .find(|v| !matches!(cx.kind(*v), VarKind::Symbol { .. }))
+        else {
+            return false;
+        };
+        let cs = p.coefficients_in(atom);
+        if cs.len() != 2 {
+            return false;
+        }
+        let t = crate::algebra::poly::Poly::var(atom);
+        let conjugate = cs[0].sub(&cs[1].mul(&t));
+        p = match cx.mul_reduced(&p, &conjugate) {
+            Ok(q) => q,
+            Err(_) => return false,
+        };
+        if p.is_zero() {
+            return true;
+        }
+    }
+    false
 }
 
 /// A certificate: the identity in words and the multiplier with its sign.
