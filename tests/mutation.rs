@@ -182,7 +182,12 @@ fn a_blind_spot_lowers_the_score_below_the_pass_mark() {
         .iter()
         .filter(|s| s.class == SurvivorClass::Missed)
         .collect();
-    assert!(missed.iter().all(|s| s.step == "2" && !s.why.is_empty()));
+    // Step 1's `other-symbol` mutants (`y = y`) are missed too: the only
+    // step that uses it is the blind one.
+    assert!(missed.iter().any(|s| s.step == "2"));
+    assert!(missed
+        .iter()
+        .all(|s| (s.step == "2" || s.operator == Operator::OtherSymbol) && !s.why.is_empty()));
 }
 
 #[test]

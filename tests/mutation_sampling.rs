@@ -67,15 +67,15 @@ fn a_2000_step_derivation_is_sampled_across_the_whole_file_and_every_operator() 
     let path = file.path().to_str().expect("a UTF-8 path");
     let v = json(&mutate(&[path, "--format", "json", "--max-mutants", "400"]));
     assert_eq!(v["mutants"], 400);
-    assert_eq!(v["generated"], 44_000);
+    assert_eq!(v["generated"], 64_000);
     let sample = &v["sample"];
     assert_eq!(sample["seed"], 1);
     assert_eq!(sample["complete"], false);
     assert_eq!(sample["steps"], 2000);
     assert_eq!(sample["steps_sampled"], 400);
     // Every operator but `drop-abs`, which finds no `abs` here.
-    assert_eq!(sample["operators"], 9);
-    assert_eq!(sample["operators_sampled"], 9);
+    assert_eq!(sample["operators"], 10);
+    assert_eq!(sample["operators_sampled"], 10);
 
     // Every operator is checked, and no operator takes most of the sample.
     for t in v["by_operator"].as_array().expect("by_operator[]") {
@@ -104,7 +104,7 @@ fn the_score_says_what_was_sampled() {
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(
         text.contains(
-            "on 400 of 44000 mutants, sampled across 400 of 2000 steps and 9 operators, seed 7"
+            "on 400 of 64000 mutants, sampled across 400 of 2000 steps and 10 operators, seed 7"
         ),
         "{text}"
     );
@@ -119,7 +119,7 @@ fn the_score_says_what_was_sampled() {
     );
     assert!(
         summary
-            .contains("on 400 of 1597 mutants, sampled across 19 steps and 10 operators, seed 1"),
+            .contains("on 400 of 1981 mutants, sampled across 19 steps and 11 operators, seed 1"),
         "{summary}"
     );
     // Everything checked: the seed plays no part, and the line says so.
@@ -170,13 +170,15 @@ fn a_mutant_is_judged_as_in_the_whole_derivation() {
     // the counts of checking it in the whole note (measured once with whole
     // checks of the 1584 mutants of the first eight operators: 1513 caught,
     // 65 equivalent, 6 unconstrained, 0 missed); the 13 mutants of
-    // `strictness` and `drop-abs` add 12 caught and 1 implied.
+    // `strictness` and `drop-abs` add 12 caught and 1 implied, and the 384
+    // of `other-symbol` (counted in neighbourhoods only) 380 caught and 4
+    // unconstrained.
     let v = json(&mutate(&["--format", "json", "--max-mutants", "2000"]));
-    assert_eq!(v["mutants"], 1597);
+    assert_eq!(v["mutants"], 1981);
     assert_eq!(v["sample"]["complete"], true);
-    assert_eq!(v["caught"], 1525);
+    assert_eq!(v["caught"], 1905);
     assert_eq!(v["equivalent"], 65);
-    assert_eq!(v["unconstrained"], 6);
+    assert_eq!(v["unconstrained"], 10);
     assert_eq!(v["implied"], 1);
     assert_eq!(v["missed"], 0);
 }
