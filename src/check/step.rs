@@ -135,7 +135,12 @@ pub fn rule_words(rule: &Rule) -> String {
         RuleKind::SubstituteExpr(e) => format!("substitute {e}"),
         RuleKind::CombineRoots => "combine roots".into(),
         RuleKind::Evaluate(None) => "evaluate".into(),
-        RuleKind::Evaluate(Some(t)) => format!("evaluate within {:e}", t.value.to_f64()),
+        // Numerator over denominator, each exact in binary64 for any
+        // tolerance written with a few digits, so `1e-3` prints as written.
+        RuleKind::Evaluate(Some(t)) => format!(
+            "evaluate within {:e}",
+            t.value.numer().to_f64() / t.value.denom().to_f64()
+        ),
     }
 }
 

@@ -83,7 +83,7 @@ fn value_premise(p: &Step) -> Option<(&str, &Expr)> {
 }
 
 fn number_text(q: &Rational) -> String {
-    let f = q.to_f64();
+    let f = q.numer().to_f64() / q.denom().to_f64();
     if q.denom() == &1 && q.numer().significant_bits() < 54 {
         q.to_string()
     } else {
@@ -260,7 +260,7 @@ pub fn check(
         Err(e) => return lower_failed(e),
     };
     let tol = tolerance.map_or_else(Rational::new, |t| t.value.clone());
-    let slack = Rational::from(&tol * Rational::from(c_value.abs_ref()));
+    let slack = &tol * Rational::from(c_value.abs_ref());
     let (lo, hi) = (
         Rational::from(&c_value - &slack),
         Rational::from(&c_value + &slack),
