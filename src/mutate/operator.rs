@@ -9,7 +9,9 @@
 //! order, then operators in [`Operator::ALL`] order, then places in
 //! pre-order (left-hand side first).
 
-use crate::syntax::ast::{Derivation, Expr, ExprKind, Func, RelOp, Relation};
+use crate::syntax::ast::{
+    Derivation, Expr, ExprKind, Func, Justification, RelOp, Relation, RuleKind,
+};
 use crate::syntax::span::Spanned;
 use rug::Rational;
 use serde::Serialize;
@@ -44,11 +46,15 @@ pub enum Operator {
     /// function (what the identities of the functions and the fractional
     /// powers must get right).
     SwapFunction,
+    /// One occurrence of a symbol replaced by another declared symbol of
+    /// the same dimension (not a constant): the slip of a symbol not
+    /// renamed in an instance of a law, or not replaced in a substitution.
+    OtherSymbol,
 }
 
 impl Operator {
     /// Every operator, in the order mutants are generated.
-    pub const ALL: [Operator; 11] = [
+    pub const ALL: [Operator; 12] = [
         Operator::FlipSign,
         Operator::Exponent,
         Operator::DropFactor,
@@ -60,6 +66,7 @@ impl Operator {
         Operator::Strictness,
         Operator::DropAbs,
         Operator::SwapFunction,
+        Operator::OtherSymbol,
     ];
 
     /// The operator's position in [`Operator::ALL`].
@@ -84,6 +91,7 @@ impl Operator {
             Operator::Strictness => "strictness",
             Operator::DropAbs => "drop-abs",
             Operator::SwapFunction => "swap-function",
+            Operator::OtherSymbol => "other-symbol",
         }
     }
 }
@@ -123,8 +131,9 @@ pub fn generate(derivation: &Derivation) -> Vec<Mutant> {
 pub fn mutants_of_step(derivation: &Derivation, i: usize) -> Vec<Mutant> {
     let step = &derivation.steps[i];
     let mut out = Vec::new();
+    let cx = Shape::of(derivation, i);
     for op in Operator::ALL {
-        for (relation, change) in mutate_relation(&step.relation, op) {
+        for (relation, change) in mutate_relation(&step.relation, op, &cx) {
             out.push(Mutant {
                 step: i,
                 operator: op,
@@ -136,12 +145,61 @@ pub fn mutants_of_step(derivation: &Derivation, i: usize) -> Vec<Mutant> {
     out
 }
 
+/// What the operators may know of a step beyond its relation: whether it
+/// is approximate, and the symbols each of its symbols may be confused
+/// with.
+struct Shape {
+    /// The relation is `≈`, or a premise of one: a constant is changed by
+    /// a factor of 2, since a change of 1 lies within any tolerance of a
+    /// large number.
+    approximate: bool,
+    /// For [`Operator::OtherSymbol`]: each symbol's declared alternatives
+    /// of the same dimension.
+    others: Vec<(String, Vec<String>)>,
+}
+
+impl Shape {
+    fn of(derivation: &Derivation, i: usize) -> Shape {
+        let step = &derivation.steps[i];
+        let dims = |d: &crate::syntax::ast::SymbolDecl| {
+            crate::algebra::dimension::Dimension::from_units(&d.dimension)
+        };
+        let others = derivation
+            .symbols
+            .iter()
+            .filter(|d| d.constant.is_none())
+            .map(|d| {
+                let alternatives = derivation
+                    .symbols
+                    .iter()
+                    .filter(|o| {
+                        o.constant.is_none() && o.name.value != d.name.value && dims(o) == dims(d)
+                    })
+                    .map(|o| o.name.value.clone())
+                    .collect();
+                (d.name.value.clone(), alternatives)
+            })
+            .collect();
+        // A value an approximation is evaluated from moves it by a
+        // fraction too: its constants change by a factor of 2 as well.
+        let feeds_approximation = derivation.steps.iter().any(|s| {
+            matches!(&s.justification, Justification::Derived { rule, premises }
+                if matches!(rule.kind, RuleKind::Evaluate(Some(_)))
+                    && premises.iter().any(|p| p.value == step.id.value))
+        });
+        Shape {
+            approximate: step.relation.op.value == RelOp::Approx || feeds_approximation,
+            others,
+        }
+    }
+}
+
 /// The mutants of one relation under one operator, with their descriptions.
-fn mutate_relation(r: &Relation, op: Operator) -> Vec<(Relation, String)> {
+fn mutate_relation(r: &Relation, op: Operator, cx: &Shape) -> Vec<(Relation, String)> {
     match op {
         Operator::ReverseInequality => {
             let reversed = match r.op.value {
-                RelOp::Eq | RelOp::Ne => return Vec::new(),
+                RelOp::Eq | RelOp::Ne | RelOp::Approx => return Vec::new(),
                 RelOp::Lt => RelOp::Gt,
                 RelOp::Gt => RelOp::Lt,
                 RelOp::Le => RelOp::Ge,
@@ -154,7 +212,7 @@ fn mutate_relation(r: &Relation, op: Operator) -> Vec<(Relation, String)> {
         }
         Operator::Strictness => {
             let changed = match r.op.value {
-                RelOp::Eq | RelOp::Ne => return Vec::new(),
+                RelOp::Eq | RelOp::Ne | RelOp::Approx => return Vec::new(),
                 RelOp::Lt => RelOp::Le,
                 RelOp::Le => RelOp::Lt,
                 RelOp::Gt => RelOp::Ge,
@@ -182,12 +240,12 @@ fn mutate_relation(r: &Relation, op: Operator) -> Vec<(Relation, String)> {
         }
         _ => {
             let mut out = Vec::new();
-            for (lhs, change) in variants(&r.lhs, op) {
+            for (lhs, change) in variants(&r.lhs, op, cx) {
                 let mut m = r.clone();
                 m.lhs = lhs;
                 out.push((m, change));
             }
-            for (rhs, change) in variants(&r.rhs, op) {
+            for (rhs, change) in variants(&r.rhs, op, cx) {
                 let mut m = r.clone();
                 m.rhs = rhs;
                 out.push((m, change));
@@ -245,8 +303,8 @@ fn map_children(
 
 /// Every way of applying `op` at one node of `e`: the node itself first,
 /// then its children left to right.
-fn variants(e: &Expr, op: Operator) -> Vec<(Expr, String)> {
-    let mut out: Vec<(Expr, String)> = local(e, op)
+fn variants(e: &Expr, op: Operator, cx: &Shape) -> Vec<(Expr, String)> {
+    let mut out: Vec<(Expr, String)> = local(e, op, cx)
         .into_iter()
         .map(|n| {
             let change = format!("`{e}` → `{n}`");
@@ -257,17 +315,17 @@ fn variants(e: &Expr, op: Operator) -> Vec<(Expr, String)> {
     match &e.kind {
         ExprKind::Number(_) | ExprKind::Symbol(_) => {}
         ExprKind::Neg(a) => {
-            for (a, c) in variants(a, op) {
+            for (a, c) in variants(a, op, cx) {
                 out.push((rebuild(ExprKind::Neg(Box::new(a))), c));
             }
         }
         ExprKind::Pow(a, n) => {
-            for (a, c) in variants(a, op) {
+            for (a, c) in variants(a, op, cx) {
                 out.push((rebuild(ExprKind::Pow(Box::new(a), n.clone())), c));
             }
         }
         ExprKind::Call(func, a) => {
-            for (a, c) in variants(a, op) {
+            for (a, c) in variants(a, op, cx) {
                 out.push((rebuild(ExprKind::Call(func.clone(), Box::new(a))), c));
             }
         }
@@ -281,10 +339,10 @@ fn variants(e: &Expr, op: Operator) -> Vec<(Expr, String)> {
                     _ => ExprKind::Div(x, y),
                 })
             };
-            for (x2, c) in variants(x, op) {
+            for (x2, c) in variants(x, op, cx) {
                 out.push((with(x2, (**y).clone()), c));
             }
-            for (y2, c) in variants(y, op) {
+            for (y2, c) in variants(y, op, cx) {
                 out.push((with((**x).clone(), y2), c));
             }
         }
@@ -293,7 +351,7 @@ fn variants(e: &Expr, op: Operator) -> Vec<(Expr, String)> {
 }
 
 /// The rewrites of `op` at the node `e` itself.
-fn local(e: &Expr, op: Operator) -> Vec<Expr> {
+fn local(e: &Expr, op: Operator, cx: &Shape) -> Vec<Expr> {
     let node = |kind: ExprKind| Expr { kind, span: e.span };
     let boxed = |x: &Expr| Box::new(x.clone());
     match (op, &e.kind) {
@@ -310,7 +368,17 @@ fn local(e: &Expr, op: Operator) -> Vec<Expr> {
         (Operator::SwapQuotient, ExprKind::Div(a, b)) => {
             vec![node(ExprKind::Div(boxed(b), boxed(a)))]
         }
+        (Operator::Constant, ExprKind::Number(q)) if cx.approximate => {
+            vec![node(ExprKind::Number(q.clone() * Rational::from(2)))]
+        }
         (Operator::Constant, ExprKind::Number(q)) => vec![node(ExprKind::Number(next_constant(q)))],
+        (Operator::OtherSymbol, ExprKind::Symbol(s)) => cx
+            .others
+            .iter()
+            .filter(|(name, _)| name == s)
+            .flat_map(|(_, alternatives)| alternatives)
+            .map(|o| node(ExprKind::Symbol(o.clone())))
+            .collect(),
         (Operator::DropAbs, ExprKind::Call(f, a)) if f.value == Func::Abs => vec![(**a).clone()],
         (Operator::SwapFunction, ExprKind::Call(f, a)) => {
             let other = match f.value {

@@ -15,7 +15,7 @@ use std::collections::{HashMap, HashSet};
 
 /// Words of the grammar that cannot name a symbol: a symbol so named would be
 /// read as the keyword in some position, or as a function.
-const RESERVED: [&str; 33] = [
+const RESERVED: [&str; 36] = [
     "sqrt",
     "abs",
     "sin",
@@ -49,6 +49,9 @@ const RESERVED: [&str; 33] = [
     "multiply",
     "divide",
     "substitute",
+    "with",
+    "within",
+    "or",
 ];
 
 /// How many unknown names, missing steps get a "did you mean" suggestion.
@@ -131,6 +134,9 @@ fn collect_uses(derivation: &Derivation) -> Vec<(&str, Span)> {
             expr_uses(&q.hi, &mut uses);
         }
         relation_uses(&step.relation, &mut uses);
+        for case in &step.cases {
+            relation_uses(case, &mut uses);
+        }
         if let Justification::Derived { rule, .. } = &step.justification {
             match &rule.kind {
                 RuleKind::Substitute(names) => {
@@ -146,6 +152,13 @@ fn collect_uses(derivation: &Derivation) -> Vec<(&str, Span)> {
                     uses.push((variable.value.as_str(), variable.span));
                     expr_uses(value, &mut uses);
                 }
+                RuleKind::SubstituteExpr(e) => expr_uses(e, &mut uses),
+                RuleKind::Instance(renamings) => {
+                    for r in renamings {
+                        uses.push((r.symbol.value.as_str(), r.symbol.span));
+                        expr_uses(&r.value, &mut uses);
+                    }
+                }
                 RuleKind::Rearrange
                 | RuleKind::CompleteSquare
                 | RuleKind::TakeSquareRoots
@@ -155,6 +168,8 @@ fn collect_uses(derivation: &Derivation) -> Vec<(&str, Span)> {
                 | RuleKind::RaiseToPower(_)
                 | RuleKind::RaiseToFraction(_)
                 | RuleKind::Transitivity
+                | RuleKind::CombineRoots
+                | RuleKind::Evaluate(_)
                 | RuleKind::Weaken => {}
             }
         }
@@ -358,6 +373,35 @@ fn check_steps(derivation: &Derivation, broken: &HashSet<String>, errors: &mut V
         errors.push(d);
     }
 
+    // A side of a step with several results, or of an approximation, is
+    // no one expression to evaluate or expand.
+    let several = |id: &str, span: Span, what: &str, errors: &mut Vec<Diagnostic>| {
+        let Some(step) = derivation.steps.iter().find(|s| s.id.value == id) else {
+            return;
+        };
+        let why = if !step.cases.is_empty() {
+            "has several results (`… or …`)"
+        } else if step.relation.op.value == RelOp::Approx {
+            "is an approximation (`≈`)"
+        } else {
+            return;
+        };
+        errors.push(
+            Diagnostic::error(
+                "not-one-relation",
+                span,
+                format!("{what} is taken of step `{id}`, which {why}"),
+            )
+            .with_label("not one exact relation")
+            .with_hint("name a step that states one exact relation"),
+        );
+    };
+    if let Some(result) = &derivation.result {
+        several(&result.step.value, result.step.span, "the result", errors);
+    }
+    for limit in &derivation.limits {
+        several(&limit.step.value, limit.step.span, "a limit", errors);
+    }
     if let Some(result) = &derivation.result {
         if !exists(&result.step.value) {
             errors.push(missing(
@@ -414,6 +458,10 @@ fn check_arity(
         RuleKind::Weaken => ("weaken", n == 1, "exactly one premise, the bound to weaken"),
         RuleKind::WorstCase { .. } => ("worst case", n == 1, "exactly one premise, quantified with `for all`"),
         RuleKind::CompareCoefficients(_) => ("compare coefficients", n == 1, "exactly one premise, an equation quantified with `for all`"),
+        RuleKind::Instance(_) => ("instance", n == 1, "exactly one premise, the law"),
+        RuleKind::CombineRoots => ("combine roots", n <= 1, "no premise (an identity) or one"),
+        RuleKind::Evaluate(_) => ("evaluate", true, "any number of premises"),
+        RuleKind::SubstituteExpr(_) => ("substitute", n == 2, "exactly two premises: the relation to substitute into, then the equation `EXPR = r`"),
     };
     if ok {
         return None;

@@ -14,14 +14,19 @@
 //! numeric cross-check re-tests ([`super::claims`]).
 
 pub mod abs;
+pub mod cases;
 pub mod chain;
 pub mod coefficients;
+pub mod combine_roots;
+pub mod evaluate;
 pub mod factor;
 pub mod fractional_power;
 pub mod identity;
+pub mod instance;
 pub mod power;
 pub mod roots;
 pub mod square_substitute;
+pub mod substitute_expr;
 pub mod unequal;
 pub mod weaken;
 pub mod worst_case;
@@ -51,7 +56,7 @@ pub struct Sides<'a> {
 /// The sides of `r` in the order of its normal form.
 pub fn sides(r: &Relation) -> Sides<'_> {
     let kind = match r.op.value {
-        RelOp::Eq => Kind::Eq,
+        RelOp::Eq | RelOp::Approx => Kind::Eq,
         RelOp::Lt | RelOp::Gt => Kind::Lt,
         RelOp::Le | RelOp::Ge => Kind::Le,
         RelOp::Ne => Kind::Ne,
@@ -122,7 +127,7 @@ pub fn premise_and_conclusion(
 /// sign of a fraction assumes its denominator is not 0, which a step must
 /// not).
 pub fn quotient(setup: &Setup<'_>, d: &RatFun, base: &RatFun) -> Option<(RatFun, SignSet)> {
-    if base.is_zero() {
+    if base.is_zero() || vanishes_rationalised(setup, &base.num) {
         return None;
     }
     let cx = &setup.cx;
@@ -137,6 +142,40 @@ pub fn quotient(setup: &Setup<'_>, d: &RatFun, base: &RatFun) -> Option<(RatFun,
     }
     let sign = cx.sign_poly(&q.num).mul(den);
     Some((q, sign))
+}
+
+/// Whether `p` is 0 in disguise: multiplied by the conjugates that
+/// [`crate::algebra::context::Context::normalize`] uses to rationalise a
+/// denominator, it vanishes (`u − |u|` times `u + |u|` is `u² − u² = 0`).
+/// Dividing by such a `p` would make that rationalisation divide by zero.
+fn vanishes_rationalised(setup: &Setup<'_>, p: &crate::algebra::poly::Poly) -> bool {
+    use crate::algebra::context::VarKind;
+    let cx = &setup.cx;
+    let mut p = p.clone();
+    for _ in 0..8 {
+        let Some(atom) = p
+            .vars()
+            .into_iter()
+            .rev()
+            .find(|v| !matches!(cx.kind(*v), VarKind::Symbol { .. }))
+        else {
+            return false;
+        };
+        let cs = p.coefficients_in(atom);
+        if cs.len() != 2 {
+            return false;
+        }
+        let t = crate::algebra::poly::Poly::var(atom);
+        let conjugate = cs[0].sub(&cs[1].mul(&t));
+        p = match cx.mul_reduced(&p, &conjugate) {
+            Ok(q) => q,
+            Err(_) => return false,
+        };
+        if p.is_zero() {
+            return true;
+        }
+    }
+    false
 }
 
 /// A certificate: the identity in words and the multiplier with its sign.
