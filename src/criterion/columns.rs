@@ -89,6 +89,24 @@ pub struct ParamSlice<'a> {
 }
 
 impl<'a> ParamSlice<'a> {
+    /// Columns the caller has validated (every entry would pass
+    /// [`Params::new`]), all of one length, in the order of
+    /// [`ParamName::ALL`](super::ParamName::ALL).
+    pub(crate) fn from_validated(columns: [&'a [f64]; 8]) -> ParamSlice<'a> {
+        let [a, b, c, h, sigma, nu, eta, rho] = columns;
+        debug_assert!(columns.iter().all(|col| col.len() == a.len()));
+        ParamSlice {
+            a,
+            b,
+            c,
+            h,
+            sigma,
+            nu,
+            eta,
+            rho,
+        }
+    }
+
     /// The first `n` points, every column cut to exactly `n` so that the
     /// compiler can drop the bounds checks of a loop over `0..n`.
     #[inline(always)]
