@@ -36,7 +36,12 @@ pub(super) struct Cells<'r> {
     columns: &'r [usize],
 }
 
-impl Cells<'_> {
+impl<'r> Cells<'r> {
+    /// The cells of `record` at the header positions `columns`.
+    pub(super) fn new(record: &'r csv::StringRecord, columns: &'r [usize]) -> Cells<'r> {
+        Cells { record, columns }
+    }
+
     /// The `i`-th column's cell (empty if the row is short).
     pub(super) fn get(&self, i: usize) -> &str {
         self.record.get(self.columns[i]).unwrap_or("")
@@ -79,7 +84,7 @@ impl Rows for NoteRows {
 }
 
 /// Where each column `rows` reads sits in the header.
-fn locate_columns(
+pub(super) fn locate_columns(
     headers: &csv::StringRecord,
     wanted: &[String],
     output: &str,

@@ -1,9 +1,13 @@
 //! `dtcheck eval`: the bound for one parameter set given as `NAME=VALUE`
 //! words (this file), or for every row of a CSV file (`batch`, which reads
-//! it with `records`).
+//! it with `records`; for the note in `f64`, `f64-naive` and `correct`,
+//! `pipeline`, which evaluates blocks of rows with the batch kernels in
+//! `block` on two threads).
 
 mod batch;
+mod block;
 mod formula;
+mod pipeline;
 mod records;
 
 use super::{stdout_is_terminal, CliError, Format};
@@ -79,6 +83,9 @@ pub fn run(args: EvalArgs) -> Result<(), CliError> {
             &mut formula::FormulaRows::new(certified, args.arith),
             args.skip_invalid,
         ),
+        (Some(input), None) if block::has_fast_path(args.arith) => {
+            pipeline::run(input, args.output.as_deref(), args.arith, args.skip_invalid)
+        }
         (Some(input), None) => batch::run_batch(
             input,
             args.output.as_deref(),

@@ -104,49 +104,37 @@ impl<R: Read> Records<R> {
             if self.line.is_empty() && !too_long {
                 continue;
             }
-            let malformed = |column: u64, message: String| {
-                Ok(Next::Malformed(Malformed {
-                    line: self.line_number,
-                    column,
-                    message,
-                }))
-            };
-            if too_long {
-                return malformed(
-                    1,
-                    format!("the line is longer than {} MiB", MAX_LINE_BYTES >> 20),
-                );
-            }
-            let text = match std::str::from_utf8(&self.line) {
-                Ok(text) => text,
-                Err(e) => {
-                    let good = &self.line[..e.valid_up_to()];
-                    let column = characters(std::str::from_utf8(good).unwrap_or("")) + 1;
-                    let byte = self.line[e.valid_up_to()];
-                    return malformed(
-                        column,
-                        format!(
-                            "the row is not valid UTF-8 (byte 0x{byte:02X}); save the file as UTF-8"
-                        ),
-                    );
-                }
-            };
-            if text.bytes().all(|b| b == b' ' || b == b'\t') {
-                return malformed(
-                    1,
-                    "the row is blank (only spaces or tabs); delete the line".to_string(),
-                );
-            }
-            return match split(text, self.fields, record, &mut self.quoted) {
+            return match parse_line(
+                &self.line,
+                self.line_number,
+                too_long,
+                self.fields,
+                record,
+                &mut self.quoted,
+            ) {
                 Ok(()) => {
                     self.fields.get_or_insert(record.len());
                     Ok(Next::Record {
                         line: self.line_number,
                     })
                 }
-                Err((at, message)) => malformed(characters(&text[..at]) + 1, message),
+                Err(bad) => Ok(Next::Malformed(bad)),
             };
         }
+    }
+
+    /// What is left once the header has been read: the bytes read ahead
+    /// (to be read before the rest), the input, the number of the last
+    /// line read, and the bytes read so far.
+    pub(super) fn into_rest(self) -> (Vec<u8>, R, u64, u64) {
+        let ahead = self.reader.buffer().to_vec();
+        let bytes_read = self.bytes_read;
+        (
+            ahead,
+            self.reader.into_inner(),
+            self.line_number,
+            bytes_read,
+        )
     }
 
     /// Reads the next line into `self.line`, without its line end. `None`
@@ -196,6 +184,52 @@ impl<R: Read> Records<R> {
         }
         Ok(Some(too_long))
     }
+}
+
+/// One line (without its line end, not empty unless `too_long`) as a
+/// record with `expected` fields (the header's count; `None` for the
+/// header itself), or why it is not one. A line that `too_long` was cut.
+pub(super) fn parse_line(
+    line: &[u8],
+    line_number: u64,
+    too_long: bool,
+    expected: Option<usize>,
+    record: &mut StringRecord,
+    quoted: &mut String,
+) -> Result<(), Malformed> {
+    let malformed = |column: u64, message: String| {
+        Err(Malformed {
+            line: line_number,
+            column,
+            message,
+        })
+    };
+    if too_long {
+        return malformed(
+            1,
+            format!("the line is longer than {} MiB", MAX_LINE_BYTES >> 20),
+        );
+    }
+    let text = match std::str::from_utf8(line) {
+        Ok(text) => text,
+        Err(e) => {
+            let good = &line[..e.valid_up_to()];
+            let column = characters(std::str::from_utf8(good).unwrap_or("")) + 1;
+            let byte = line[e.valid_up_to()];
+            return malformed(
+                column,
+                format!("the row is not valid UTF-8 (byte 0x{byte:02X}); save the file as UTF-8"),
+            );
+        }
+    };
+    if text.bytes().all(|b| b == b' ' || b == b'\t') {
+        return malformed(
+            1,
+            "the row is blank (only spaces or tabs); delete the line".to_string(),
+        );
+    }
+    split(text, expected, record, quoted)
+        .or_else(|(at, message)| malformed(characters(&text[..at]) + 1, message))
 }
 
 fn characters(text: &str) -> u64 {
