@@ -58,6 +58,7 @@ def dt(
     eta: ArrayLike,
     rho: ArrayLike,
     arith: str = "f64",
+    out: "np.ndarray | None" = None,
 ) -> Union[np.ndarray, float, str]:
     """Δt of the bound (1.9) for every point of the broadcast arguments.
 
@@ -77,6 +78,9 @@ def dt(
     binary arithmetic a Δt beyond the binary64 range is ``inf`` or ``0``.
     All-scalar arguments give a scalar (float or str).
 
+    out: for a binary arithmetic, a C-contiguous float64 array of the
+    broadcast shape to write into (and return), instead of a new one.
+
     Raises ValueError for a parameter outside its domain (naming the
     point's flat index) or an unknown arithmetic.
     """
@@ -87,13 +91,14 @@ def dt(
     if n == 0:
         cols = [c[:0] for c in cols]
     if arith.strip() in BINARY_ARITHMETICS:
-        out = np.empty(shape, dtype=np.float64)
-        if n == 1 and not shape:
-            flat = out.reshape(1)
-        else:
-            flat = out.reshape(-1)
-        _dtcheck.dt_into(cols, arith, flat)
+        if out is None:
+            out = np.empty(shape, dtype=np.float64)
+        elif out.shape != shape or out.dtype != np.float64 or not out.flags.c_contiguous:
+            raise ValueError(f"out must be a C-contiguous float64 array of shape {shape}")
+        _dtcheck.dt_into(cols, arith, out.reshape(-1))
         return float(out) if not shape else out
+    if out is not None:
+        raise ValueError(f"out is for the binary arithmetics {BINARY_ARITHMETICS}, not {arith}")
     texts = _dtcheck.dt_text(cols, arith)
     if len(texts) < n:
         # Every column was a constant: one evaluation for all points.

@@ -1,7 +1,7 @@
 """Type hints of the Python package dtcheck (see __init__.py for the docs)."""
 
 import os
-from typing import Any, Union, overload
+from typing import Any, Optional, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -21,6 +21,7 @@ def dt(
     eta: ArrayLike,
     rho: ArrayLike,
     arith: str = "f64",
+    out: Optional[npt.NDArray[np.float64]] = None,
 ) -> Union[npt.NDArray[np.float64], npt.NDArray[np.object_], float, str]:
     """Δt of the bound (1.9) for every point of the broadcast arguments:
     float64 for f64, correct, f64-naive and f32; decimal strings for dd,

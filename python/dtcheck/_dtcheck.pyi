@@ -16,6 +16,14 @@ def dt_into(
 def dt_text(cols: Sequence[npt.NDArray[np.float64]], arith: str) -> list[str]:
     """Δt of every point with every digit the arithmetic gives."""
 
+def kernel_seconds(
+    cols: Sequence[npt.NDArray[np.float64]],
+    arith: str,
+    out: npt.NDArray[np.float64],
+    repeats: int,
+) -> float:
+    """The best time of `repeats` batch calls on these columns, measured in Rust."""
+
 def verify_json(path: str, precision: int, points: int, seed: int) -> str:
     """The JSON report of a derivation file."""
 

@@ -76,6 +76,35 @@ fn dt_text(
         .map_err(value_error)
 }
 
+/// kernel_seconds(cols, arith, out, repeats): the best wall time of
+/// `repeats` runs of the library's batch call on these columns, measured
+/// in Rust with the GIL released: what the binding's overhead is measured
+/// against (benches/python_binding.py).
+#[pyfunction]
+fn kernel_seconds(
+    py: Python<'_>,
+    cols: [PyReadonlyArray1<'_, f64>; 8],
+    arith: &str,
+    mut out: PyReadwriteArray1<'_, f64>,
+    repeats: u32,
+) -> PyResult<f64> {
+    let arithmetic = arithmetic(arith)?;
+    let s = slices(&cols)?;
+    let out = out
+        .as_slice_mut()
+        .map_err(|_| PyValueError::new_err("the output array must be contiguous"))?;
+    py.detach(|| {
+        let mut best = f64::INFINITY;
+        for _ in 0..repeats.max(1) {
+            let start = std::time::Instant::now();
+            dt_batch(&columns(s), arithmetic, out)?;
+            best = best.min(start.elapsed().as_secs_f64());
+        }
+        Ok(best)
+    })
+    .map_err(value_error)
+}
+
 /// The text of a UTF-8 file, without a byte-order mark.
 fn read_text(path: &PathBuf) -> PyResult<String> {
     let bytes =
@@ -143,6 +172,7 @@ fn scene_json(py: Python<'_>, path: PathBuf) -> PyResult<String> {
 fn _dtcheck(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(dt_into, m)?)?;
     m.add_function(wrap_pyfunction!(dt_text, m)?)?;
+    m.add_function(wrap_pyfunction!(kernel_seconds, m)?)?;
     m.add_function(wrap_pyfunction!(verify_json, m)?)?;
     m.add_function(wrap_pyfunction!(scene_json, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -132,3 +132,14 @@ def test_an_unknown_arithmetic_is_refused():
         dtcheck.dt(**WATER, arith="f128")
     with pytest.raises(ValueError, match="bits"):
         dtcheck.dt(**WATER, arith="mpfr:many")
+
+
+def test_out_receives_the_result_in_place():
+    H = np.logspace(-6, -2, 7)
+    out = np.zeros(7)
+    got = dtcheck.dt(**{**WATER, "H": H}, out=out)
+    assert got is out and np.array_equal(out, dtcheck.dt(**{**WATER, "H": H}))
+    with pytest.raises(ValueError, match="shape"):
+        dtcheck.dt(**{**WATER, "H": H}, out=np.zeros(3))
+    with pytest.raises(ValueError, match="binary"):
+        dtcheck.dt(**{**WATER, "H": H}, arith="mpfr:64", out=out)

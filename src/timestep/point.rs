@@ -19,6 +19,7 @@ pub use crate::criterion::RawParams as Inputs;
 pub struct Dt {
     nearest: f64,
     text: String,
+    limited: bool,
 }
 
 impl Dt {
@@ -26,18 +27,19 @@ impl Dt {
         Dt {
             nearest: f64::INFINITY,
             text: "inf".to_string(),
+            limited: false,
         }
     }
 
     /// The nearest binary64 (the midpoint's, for an interval), `inf`
-    /// without a limit.
+    /// without a limit (and for an MPFR Δt beyond the binary64 range).
     pub fn to_f64(&self) -> f64 {
         self.nearest
     }
 
     /// Whether there is a limit (σν > 0).
     pub fn is_limited(&self) -> bool {
-        self.nearest.is_finite()
+        self.limited
     }
 }
 
@@ -72,6 +74,7 @@ pub fn dt(inputs: &Inputs, arithmetic: Arithmetic) -> Result<Dt, Error> {
         Ok(Some(value)) => Ok(Dt {
             nearest: value.to_f64(),
             text: value.to_string(),
+            limited: true,
         }),
         Err(EvalError::Range(e)) => Err(Error::Range(e)),
         Err(EvalError::Input(e)) => unreachable!("binary64 inputs are always read: {e}"),

@@ -127,6 +127,11 @@ impl BlockEvaluator {
         let mut slow = Vec::new();
         let mut line_number = first_line;
         let mut rows = 0;
+        // A block of plain ASCII without quotes (the usual sweep) is text
+        // as a whole; otherwise each line is checked on its own.
+        let plain = (block.is_ascii() && memchr(b'"', block).is_none())
+            .then(|| std::str::from_utf8(block).ok())
+            .flatten();
         let mut start = 0;
         while start < block.len() {
             let end = memchr(b'\n', &block[start..]).map_or(block.len(), |i| start + i);
@@ -143,13 +148,22 @@ impl BlockEvaluator {
             rows += 1;
             let line_start = start;
             start = next;
-            if !too_long && self.read_fast(line) {
-                plans.push(Plan::Fast {
-                    start: line_start,
-                    end: line_start + line.len(),
-                    line: here,
-                });
-                continue;
+            let text = match plain {
+                Some(text) => Some(&text[line_start..line_start + line.len()]),
+                None if line.is_ascii() && memchr(b'"', line).is_none() => {
+                    std::str::from_utf8(line).ok()
+                }
+                None => None,
+            };
+            if let Some(text) = text.filter(|_| !too_long) {
+                if self.read_fast(text) {
+                    plans.push(Plan::Fast {
+                        start: line_start,
+                        end: line_start + line.len(),
+                        line: here,
+                    });
+                    continue;
+                }
             }
             let from = slow.len();
             plans.push(match self.slow(line, here, too_long, &mut slow) {
@@ -225,12 +239,11 @@ impl BlockEvaluator {
         evaluated
     }
 
-    /// Reads a line on the fast path into the columns, or leaves them as
-    /// they were and says no.
-    fn read_fast(&mut self, line: &[u8]) -> bool {
-        if line.iter().any(|&b| b == b'"' || b >= 0x80)
-            || line.iter().all(|&b| b == b' ' || b == b'\t')
-        {
+    /// Reads a line (ASCII, without quotes) on the fast path into the
+    /// columns, or leaves them as they were and says no.
+    fn read_fast(&mut self, line: &str) -> bool {
+        let bytes = line.as_bytes();
+        if bytes.iter().all(|&b| b == b' ' || b == b'\t') {
             return false;
         }
         let mut values = [0.0; 8];
@@ -240,7 +253,7 @@ impl BlockEvaluator {
             if field == self.fields {
                 return false;
             }
-            let end = memchr(b',', &line[start..]).map_or(line.len(), |i| start + i);
+            let end = memchr(b',', &bytes[start..]).map_or(bytes.len(), |i| start + i);
             if let Some(param) = self.slot[field] {
                 match read_value(&line[start..end], param) {
                     Some(x) => values[param] = x,
@@ -248,7 +261,7 @@ impl BlockEvaluator {
                 }
             }
             field += 1;
-            if end == line.len() {
+            if end == bytes.len() {
                 break;
             }
             start = end + 1;
@@ -308,43 +321,132 @@ impl BlockEvaluator {
 /// A value on the fast path: a plain decimal (digits, a point, an
 /// exponent; no sign but `+`, no spaces) that reads to a positive finite
 /// binary64, or ν written as `0`, `1` or `2`.
-fn read_value(text: &[u8], param: usize) -> Option<f64> {
+fn read_value(text: &str, param: usize) -> Option<f64> {
     if param == NU {
         return match text {
-            b"0" => Some(0.0),
-            b"1" => Some(1.0),
-            b"2" => Some(2.0),
+            "0" => Some(0.0),
+            "1" => Some(1.0),
+            "2" => Some(2.0),
             _ => None,
         };
     }
-    let body = text.strip_prefix(b"+").unwrap_or(text);
+    let body = text.strip_prefix('+').unwrap_or(text);
     // A digit or a point first: no `inf`, `nan` or sign (those take the
     // row path, which explains them).
-    if !matches!(body.first(), Some(b'0'..=b'9' | b'.')) {
+    if !matches!(body.as_bytes().first(), Some(b'0'..=b'9' | b'.')) {
         return None;
     }
-    // ASCII was checked by the caller.
-    let text = std::str::from_utf8(text).ok()?;
     let x: f64 = text.parse().ok()?;
     (x.is_finite() && x > 0.0).then_some(x)
 }
 
-/// Appends `,` and Δt as `shortest_f64` prints it, and the line end.
+/// Appends `,` and Δt as `shortest_f64` prints it (the same shortest
+/// digits, from ryu when it finds at most sixteen, in the same layout:
+/// plain from 10⁻⁴ to below 10¹⁶, `d.ddde±k` otherwise), and the line
+/// end. `x` is positive and finite.
 fn write_dt(out: &mut Vec<u8>, x: f64) {
     out.push(b',');
-    // Writing to memory cannot fail.
+    let mut buffer = ryu::Buffer::new();
+    let text = buffer.format_finite(x).as_bytes();
+    // Ryu writes `123.0`, `0.00123` or `1.23e-7`: take its digits and the
+    // decimal exponent k of the first one.
+    let (mantissa, exponent) = match memchr(b'e', text) {
+        Some(i) => (&text[..i], parse_exponent(&text[i + 1..])),
+        None => (text, 0),
+    };
+    let point = memchr(b'.', mantissa).unwrap_or(mantissa.len());
+    let mut digits = [0u8; 24];
+    let mut n = 0;
+    let mut leading = 0;
+    for &d in mantissa.iter().filter(|&&d| d != b'.') {
+        if n == 0 && d == b'0' {
+            leading += 1;
+        } else {
+            digits[n] = d;
+            n += 1;
+        }
+    }
+    while n > 1 && digits[n - 1] == b'0' {
+        n -= 1;
+    }
+    if !no_decimal_ties(x) {
+        // x has a short exact decimal expansion, so two candidates of the
+        // shortest length may be equally near: ryu then takes the even
+        // one, the standard library's Grisu not always. The standard
+        // library decides, as in the row path.
+        if (1e-4..1e16).contains(&x) {
+            let _ = write!(out, "{x}\n");
+        } else {
+            let _ = write!(out, "{x:e}\n");
+        }
+        return;
+    }
+    let digits = &digits[..n];
+    let k = point as i32 - 1 - leading + exponent;
     if (1e-4..1e16).contains(&x) {
-        let _ = write!(out, "{x}");
+        if k >= 0 {
+            let whole = k as usize + 1;
+            if n <= whole {
+                out.extend_from_slice(digits);
+                out.resize(out.len() + whole - n, b'0');
+            } else {
+                out.extend_from_slice(&digits[..whole]);
+                out.push(b'.');
+                out.extend_from_slice(&digits[whole..]);
+            }
+        } else {
+            out.extend_from_slice(b"0.");
+            out.resize(out.len() + (-k - 1) as usize, b'0');
+            out.extend_from_slice(digits);
+        }
     } else {
-        let _ = write!(out, "{x:e}");
+        out.push(digits[0]);
+        if n > 1 {
+            out.push(b'.');
+            out.extend_from_slice(&digits[1..]);
+        }
+        // Writing to memory cannot fail.
+        let _ = write!(out, "e{k}");
     }
     out.push(b'\n');
+}
+
+/// Whether the exact decimal expansion of the positive finite `x` has more
+/// than 18 significant digits, so that no two decimals of 17 digits or
+/// fewer are equally near it. With x = M·2^q, M odd: for q ≤ −27 the
+/// expansion M·5^(−q)·10^q has at least 0.69·27 > 18 digits.
+fn no_decimal_ties(x: f64) -> bool {
+    let bits = x.to_bits();
+    let biased = (bits >> 52) as i64;
+    let fraction = bits & ((1 << 52) - 1);
+    let (significand, q) = if biased == 0 {
+        (fraction, -1074)
+    } else {
+        (fraction | (1 << 52), biased - 1075)
+    };
+    q + i64::from(significand.trailing_zeros()) <= -27
+}
+
+/// The exponent ryu writes after `e` (`-7`, `20`).
+fn parse_exponent(text: &[u8]) -> i32 {
+    let (negative, digits) = match text.first() {
+        Some(b'-') => (true, &text[1..]),
+        _ => (false, text),
+    };
+    let value = digits
+        .iter()
+        .fold(0i32, |v, &d| v * 10 + i32::from(d - b'0'));
+    if negative {
+        -value
+    } else {
+        value
+    }
 }
 
 /// The first position of `byte` in `haystack`.
 #[inline]
 fn memchr(byte: u8, haystack: &[u8]) -> Option<usize> {
-    haystack.iter().position(|&b| b == byte)
+    memchr::memchr(byte, haystack)
 }
 
 #[cfg(test)]
@@ -354,28 +456,179 @@ mod tests {
 
     #[test]
     fn the_dt_cell_is_the_shortest_round_trip_of_the_row_path() {
+        let check = |y: f64| {
+            let mut out = Vec::new();
+            write_dt(&mut out, y);
+            assert_eq!(
+                String::from_utf8(out).unwrap(),
+                format!(",{}\n", shortest_f64(y)),
+                "{y:e}"
+            );
+        };
         let mut x = 1e-320_f64;
         while x < 1e300 {
             for y in [x, x * 1.000_000_1, x * 3.7] {
-                let mut out = Vec::new();
-                write_dt(&mut out, y);
-                assert_eq!(out, format!(",{}\n", shortest_f64(y)).into_bytes());
+                check(y);
             }
             x *= 7.3;
+        }
+        // Random bit patterns over the whole positive range, the limits
+        // of the plain layout and powers of ten.
+        let mut state = 0x9E37_79B9_7F4A_7C15_u64;
+        for _ in 0..200_000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let y = f64::from_bits(state >> 1);
+            if y.is_finite() && y > 0.0 {
+                check(y);
+            }
+        }
+        for y in [
+            1e-4,
+            1e16,
+            9.999999999999999e15,
+            0.00009999999999999999,
+            1.0,
+            10.0,
+            5e-324,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            123.0,
+            1e15,
+            1e22,
+            0.1,
+            0.3,
+        ] {
+            check(y);
+        }
+        for k in -323..308 {
+            // (powi underflows to 0 at the bottom)
+            let y = format!("1e{k}").parse::<f64>().unwrap();
+            check(y);
+        }
+    }
+
+    /// The row-by-row path: each row's output line (as the CSV writer
+    /// writes it) or its problem, as `batch::run_batch` computes them.
+    fn row_by_row(arith: Arithmetic, lines: &[&str]) -> Vec<Result<Vec<u8>, (u64, String)>> {
+        let mut eval = BlockEvaluator::new(arith, 10, &LOCATED);
+        lines
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| !l.is_empty())
+            .map(|(i, line)| {
+                let mut out = Vec::new();
+                let line_number = i as u64 + 2;
+                let too_long = line.len() > MAX_LINE_BYTES;
+                eval.slow(line.as_bytes(), line_number, too_long, &mut out)
+                    .map(|()| out)
+                    .map_err(|p| match p {
+                        Problem::Malformed(m) => (m.line, m.message),
+                        Problem::Bad { line, column, .. } => (line, column),
+                    })
+            })
+            .collect()
+    }
+
+    /// The header `id,A,B,C,H,sigma,nu,eta,rho,note`.
+    const LOCATED: [usize; 8] = [1, 2, 3, 4, 5, 6, 7, 8];
+
+    #[test]
+    fn a_block_writes_what_the_row_path_writes_row_for_row() {
+        let water = "0.5,0.5,4,1e-3,0.0728,2,1e-3,998.2";
+        let mut lines = vec![
+            format!("1,{water},plain"),
+            format!("2,{water},  spaces kept  "),
+            format!("3,{water},\"quoted, with comma\""),
+            "4,0.5,0.5,4, 1e-3 ,0.0728,2,1e-3,998.2,spaces around a value".to_string(),
+            "5,0.5,0.5,4,1e-3,0,2,1e-3,998.2,no surface tension".to_string(),
+            "6,0.5,0.5,4,1e-3,0.0728,0,1e-3,998.2,one dimension".to_string(),
+            "7,0.5,0.5,4,1e-3,0.0728,2,0,998.2,inviscid".to_string(),
+            "8,0.5,0.5,4,1e-3,0.0728,2.0,1e-3,998.2,nu as 2.0".to_string(),
+            "9,-0.5,0.5,4,1e-3,0.0728,2,1e-3,998.2,negative".to_string(),
+            "10,0.5,0.5,4,1e-400,0.0728,2,1e-3,998.2,underflowing input".to_string(),
+            "11,0.5,0.5,4,1e300,1e-300,2,1e300,1e300,overflowing dt".to_string(),
+            "12,0.5,0.5,4,1e-300,1e300,2,0,1e-300,underflowing dt".to_string(),
+            "13,0.5,0.5,4,1e-3,0.0728,2,1e-3,998.2".to_string(),
+            "14,0.5,0.5,4,1e-3,0.0728,2,1e-3,998.2,x,y".to_string(),
+            "15,0.5,0.5,4,1e-3,0.0728,2,1e-3,998.2,\"open".to_string(),
+            String::new(),
+            " \t ".to_string(),
+            "16,.5,+0.5,4.,1E-3,7.28e-2,1,1e-3,998.2,other spellings\r".to_string(),
+            "17,nan,0.5,4,1e-3,0.0728,2,1e-3,998.2,nan".to_string(),
+            "18,0.5,0.5,4,1e-3,0.0728,2,1e-3,998.2,é".to_string(),
+            "19,4.9e-324,1e-300,4,1e-3,1.7976931348623157e308,2,1e-3,998.2,extremes".to_string(),
+        ];
+        for i in 0..3000 {
+            let h = 1e-7 * (1.0 + i as f64 * 0.37);
+            lines.push(format!(
+                "{i},0.5,0.5,4,{h},0.0728,{},{},998.2,sweep",
+                1 + i % 2,
+                h * 10.0
+            ));
+        }
+        let lines: Vec<&str> = lines.iter().map(|l| l.trim_end_matches('\r')).collect();
+        let mut block = Vec::new();
+        for (i, line) in lines.iter().enumerate() {
+            block.extend_from_slice(line.as_bytes());
+            // One CRLF and no line end at the end of the block.
+            if i == 17 {
+                block.push(b'\r');
+            }
+            if i + 1 < lines.len() {
+                block.push(b'\n');
+            }
+        }
+        for arith in [Arithmetic::F64, Arithmetic::F64Naive, Arithmetic::Correct] {
+            let want = row_by_row(arith, &lines);
+            let got = BlockEvaluator::new(arith, 10, &LOCATED).evaluate(&block, 2);
+            assert_eq!(got.rows, want.len() as u64);
+            let mut at = 0;
+            let mut issues = got.issues.iter().peekable();
+            for (row, want) in want.iter().enumerate() {
+                let row = row as u64 + 1;
+                match want {
+                    Ok(line) => {
+                        assert!(
+                            issues.peek().is_none_or(|i| i.row != row),
+                            "{arith} row {row}"
+                        );
+                        let written = &got.out[at..at + line.len()];
+                        assert_eq!(
+                            String::from_utf8_lossy(written),
+                            String::from_utf8_lossy(line),
+                            "{arith} row {row}"
+                        );
+                        at += line.len();
+                    }
+                    Err((line, what)) => {
+                        let issue = issues.next().expect("an issue");
+                        assert_eq!((issue.row, issue.at), (row, at), "{arith} row {row}");
+                        let (got_line, got_what) = match &issue.problem {
+                            Problem::Malformed(m) => (m.line, m.message.clone()),
+                            Problem::Bad { line, column, .. } => (*line, column.clone()),
+                        };
+                        assert_eq!((got_line, &got_what), (*line, what), "{arith} row {row}");
+                    }
+                }
+            }
+            assert_eq!(at, got.out.len());
+            assert!(issues.next().is_none());
         }
     }
 
     #[test]
     fn only_plain_positive_decimals_take_the_fast_path() {
         for good in ["1", "0.5", "1e-3", "1E+3", "+2.5", ".5", "5.", "998.2"] {
-            assert!(read_value(good.as_bytes(), 0).is_some(), "{good}");
+            assert!(read_value(good, 0).is_some(), "{good}");
         }
         for bad in [
             "0", "0.0", "-1", " 1", "1 ", "inf", "nan", "+inf", "1e400", "1e-400", "", "1_0", "0x1",
         ] {
-            assert!(read_value(bad.as_bytes(), 0).is_none(), "{bad}");
+            assert!(read_value(bad, 0).is_none(), "{bad}");
         }
-        assert_eq!(read_value(b"2", NU), Some(2.0));
-        assert_eq!(read_value(b"2.0", NU), None);
+        assert_eq!(read_value("2", NU), Some(2.0));
+        assert_eq!(read_value("2.0", NU), None);
     }
 }

@@ -252,7 +252,7 @@ fn read_blocks(
     // (and, at the start, the header's read may have brought whole rows).
     let mut paused = true;
     loop {
-        let complete = buf.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+        let complete = memchr::memrchr(b'\n', &buf).map_or(0, |i| i + 1);
         if complete > 0 && (complete >= BLOCK_BYTES || paused) {
             let rest = buf.split_off(complete);
             let block = std::mem::replace(&mut buf, rest);
@@ -284,7 +284,7 @@ fn read_blocks(
             return;
         }
         if cutting {
-            match buf[start..].iter().position(|&b| b == b'\n') {
+            match memchr::memchr(b'\n', &buf[start..]) {
                 None => {
                     buf.truncate(start);
                     continue;
@@ -295,7 +295,7 @@ fn read_blocks(
                 }
             }
         }
-        let complete = buf.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+        let complete = memchr::memrchr(b'\n', &buf).map_or(0, |i| i + 1);
         if buf.len() - complete > MAX_LINE_BYTES + 1 {
             buf.truncate(complete + MAX_LINE_BYTES + 1);
             cutting = true;
@@ -313,7 +313,7 @@ fn send(
     next_line: &mut u64,
 ) -> bool {
     let first_line = *next_line;
-    *next_line += bytes.iter().filter(|&&b| b == b'\n').count() as u64;
+    *next_line += memchr::memchr_iter(b'\n', &bytes).count() as u64;
     let block = Block {
         bytes,
         first_line,
