@@ -8,7 +8,7 @@ PYTHON ?= python3
 # One target directory for cargo and maturin, so GMP/MPFR are built once.
 export CARGO_TARGET_DIR ?= $(CURDIR)/target
 
-.PHONY: report verify test lint bench deps python python-test capi-test library header
+.PHONY: report verify test lint bench deps python python-test capi-test library header header-check
 
 deps:
 	@scripts/ensure-build-deps
@@ -50,9 +50,12 @@ python:
 python-test: python
 	$(PYTHON) -m pytest -q -p no:cacheprovider python/tests
 
-## Regenerate the C header (needs cbindgen 0.29: cargo install cbindgen).
+## Regenerate the C header, or check that it is up to date (needs
+## cbindgen 0.29: cargo install cbindgen).
 header:
 	cbindgen --config capi/cbindgen.toml --crate dtcheck-capi --output capi/include/dtcheck.h
+header-check:
+	cbindgen --config capi/cbindgen.toml --crate dtcheck-capi --output capi/include/dtcheck.h --verify
 
 ## Formatting and lints, as CI checks them.
 lint: deps

@@ -26,9 +26,10 @@ out = np.empty(n)
 print(f"{n} points, best of {repeats}")
 print(f"{'arith':10} {'ns/pt binding':>14} {'ns/pt in Rust':>14} {'overhead':>9}")
 for arith in ("f64", "correct", "f64-naive"):
-    inner = _dtcheck.kernel_seconds(cols, arith, out, repeats)
-    best = float("inf")
+    # Interleaved, so that both see the same machine (it may be shared).
+    inner = best = float("inf")
     for _ in range(repeats):
+        inner = min(inner, _dtcheck.kernel_seconds(cols, arith, out, 1))
         start = time.perf_counter()
         dtcheck.dt(*cols, arith=arith, out=out)
         best = min(best, time.perf_counter() - start)

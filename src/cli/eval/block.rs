@@ -249,11 +249,12 @@ impl BlockEvaluator {
         let mut values = [0.0; 8];
         let mut field = 0;
         let mut start = 0;
+        let mut commas = memchr::memchr_iter(b',', bytes);
         loop {
             if field == self.fields {
                 return false;
             }
-            let end = memchr(b',', &bytes[start..]).map_or(bytes.len(), |i| start + i);
+            let end = commas.next().unwrap_or(bytes.len());
             if let Some(param) = self.slot[field] {
                 match read_value(&line[start..end], param) {
                     Some(x) => values[param] = x,
