@@ -376,9 +376,9 @@ fn write_dt(out: &mut Vec<u8>, x: f64) {
         // one, the standard library's Grisu not always. The standard
         // library decides, as in the row path.
         if (1e-4..1e16).contains(&x) {
-            let _ = write!(out, "{x}\n");
+            let _ = writeln!(out, "{x}");
         } else {
-            let _ = write!(out, "{x:e}\n");
+            let _ = writeln!(out, "{x:e}");
         }
         return;
     }
@@ -488,8 +488,6 @@ mod tests {
         for y in [
             1e-4,
             1e16,
-            9.999999999999999e15,
-            0.00009999999999999999,
             1.0,
             10.0,
             5e-324,
@@ -503,6 +501,9 @@ mod tests {
         ] {
             check(y);
         }
+        // Just below the limits of the plain layout.
+        check(f64::from_bits(1e16f64.to_bits() - 1));
+        check(f64::from_bits(1e-4f64.to_bits() - 1));
         for k in -323..308 {
             // (powi underflows to 0 at the bottom)
             let y = format!("1e{k}").parse::<f64>().unwrap();
