@@ -12,7 +12,7 @@ const BIN: &str = env!("CARGO_BIN_EXE_dtcheck");
 const DIR: &str = "derivation/examples";
 
 /// The derivations written for the moves, each with a wrong twin.
-const WITH_TWINS: [&str; 8] = [
+const WITH_TWINS: [&str; 9] = [
     "explicit-viscous-limit",
     "cfl-advection",
     "weaker-bound-corollary",
@@ -21,6 +21,7 @@ const WITH_TWINS: [&str; 8] = [
     "earth-mass",
     "kepler-two-bodies",
     "muon-time-dilation",
+    "geostationary-orbit",
 ];
 
 fn verify_json(stem: &str) -> (Option<i32>, Value) {
@@ -158,4 +159,7 @@ fn the_derivations_of_issue_16_use_its_moves() {
     assert!(uses("kepler-two-bodies", "combine roots"));
     assert!(uses("muon-time-dilation", "evaluate within"));
     assert!(uses("muon-time-dilation", "transitivity"));
+    assert!(uses("geostationary-orbit", "instance with d → r"));
+    assert!(uses("geostationary-orbit", "raise to power 1/3"));
+    assert!(uses("geostationary-orbit", "evaluate within"));
 }
