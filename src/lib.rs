@@ -8,6 +8,7 @@ pub mod check;
 pub mod criterion;
 pub mod figures;
 pub mod formula;
+pub mod model;
 pub mod mutate;
 pub mod physics;
 pub mod render;

@@ -195,6 +195,9 @@ pub enum FindingKind {
     /// The given steps and `assume` facts were not shown to hold together
     /// (inconsistent, or no witness found): the derived steps may be vacuous.
     Inputs,
+    /// The derivation's result against the stability limit of its own
+    /// scheme (see `crate::model`).
+    Stability,
 }
 
 /// Whether the inputs of a derivation can hold together.

@@ -3,7 +3,7 @@
 use super::{write_stdout, CliError, Format};
 use clap::Args;
 use dtcheck::check::{check, Options};
-use dtcheck::render::{render_diagnostics, render_report};
+use dtcheck::render::{render_diagnostics, render_report, render_stability};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
@@ -108,11 +108,41 @@ pub fn run(args: &VerifyArgs) -> Result<bool, CliError> {
         seed: args.seed,
         ..Options::default()
     };
-    let report = check(&derivation, &options);
+    // The schemes' stability chains are a derivation of their own: checked
+    // beside the note's, on the other core.
+    let (mut report, stability) = std::thread::scope(|scope| {
+        let model = scope.spawn(|| dtcheck::model::analyse(&derivation, &options));
+        let report = check(&derivation, &options);
+        (report, model.join().ok().flatten())
+    });
+    let mut stability = stability;
+    if let Some(s) = &mut stability {
+        report.findings.append(&mut s.findings);
+    }
+    let certified = report.all_certified() && stability.as_ref().is_none_or(|s| s.all_certified());
     let text = match args.format {
-        Format::Text => render_report(&report, std::io::stdout().is_terminal()),
-        Format::Json => super::json_text(&report)?,
+        Format::Text => {
+            let color = std::io::stdout().is_terminal();
+            let mut text = render_report(&report, color);
+            if let Some(s) = &stability {
+                text.push_str(&render_stability(s, color));
+            }
+            text
+        }
+        Format::Json => super::json_text(&VerifyOutput {
+            report: &report,
+            stability: stability.as_ref(),
+        })?,
     };
     write_stdout(text.as_bytes())?;
-    Ok(report.all_certified())
+    Ok(certified)
+}
+
+/// The JSON document of `verify`: the checker's report, and the stability
+/// analysis of the derivation's schemes (`null` when it declares none).
+#[derive(serde::Serialize)]
+struct VerifyOutput<'a> {
+    #[serde(flatten)]
+    report: &'a dtcheck::check::Report,
+    stability: Option<&'a dtcheck::model::StabilityReport>,
 }

@@ -82,6 +82,7 @@ pub fn of_step(
             // What a mutant changes is judged by its steps; the result
             // only names one of them.
             result: None,
+            schemes: Vec::new(),
         },
         position: kept.iter().position(|&j| j == k).unwrap_or_default(),
     }

@@ -10,9 +10,11 @@ pub mod mathml;
 mod printable;
 pub mod prose;
 pub mod quantity;
+mod stability;
 mod terminal;
 pub mod tex;
 
 pub use diagnostics::{render_diagnostic_line, render_diagnostics};
 pub use printable::printable;
-pub use terminal::{render_report, uncertified_premises_text, verdict_counts};
+pub use stability::render_stability;
+pub use terminal::{render_report, render_step, uncertified_premises_text, verdict_counts};

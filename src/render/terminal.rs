@@ -83,6 +83,13 @@ pub fn uncertified_premises_text(s: &StepReport) -> Option<String> {
     })
 }
 
+/// One step's block, as in the report (for other sections that show steps).
+pub fn render_step(s: &StepReport, color: bool) -> String {
+    let mut out = String::new();
+    step_block(&mut out, &Style { color }, s);
+    out
+}
+
 fn step_block(out: &mut String, st: &Style, s: &StepReport) {
     let arrow = s.implication.map_or(" ", |i| i.arrow());
     let from = if s.premises.is_empty() {
@@ -249,6 +256,7 @@ pub fn render_report(report: &Report, color: bool) -> String {
                 FindingKind::Unused => "unused",
                 FindingKind::Internal => "INTERNAL ERROR",
                 FindingKind::Inputs => "inputs",
+                FindingKind::Stability => "stability",
             };
             let _ = writeln!(
                 out,

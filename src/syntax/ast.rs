@@ -24,6 +24,8 @@ pub struct Derivation {
     /// The `result` declaration: the certified bound the rest of the tool
     /// evaluates, if the file names one.
     pub result: Option<ResultDecl>,
+    /// `scheme` declarations: the discrete models (see [`super::scheme`]).
+    pub schemes: Vec<super::scheme::SchemeDecl>,
 }
 
 /// `result ( "lhs" | "rhs" ) "of" STEP-ID`: the side of a certified step

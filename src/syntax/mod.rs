@@ -34,6 +34,7 @@
 pub mod ast;
 pub mod diagnostic;
 pub mod display;
+pub mod scheme;
 pub mod span;
 
 mod lexer;
@@ -71,7 +72,9 @@ pub fn parse(source: &str) -> Result<ast::Derivation, Vec<Diagnostic>> {
     let resolve_errors = if parsed.truncated {
         Vec::new()
     } else {
-        resolve::resolve(&parsed)
+        let mut errors = resolve::resolve(&parsed);
+        errors.extend(scheme::resolve(&parsed.derivation));
+        errors
     };
     let parser::Parsed {
         derivation,

@@ -13,7 +13,8 @@
 //!
 //! ```text
 //! file          ::= { statement }
-//! statement     ::= title | symbol | assume | step | limit | result
+//! statement     ::= title | symbol | assume | step | limit | result | scheme
+//!                   (scheme: see `crate::syntax::scheme`)
 //! title         ::= "title" STRING
 //! symbol        ::= "symbol" IDENT STRING { attribute }
 //!                   (each attribute at most once, in any order; "sign" and
@@ -72,6 +73,8 @@ use super::lexer::{lex, Token, TokenKind, MAX_ERRORS};
 use super::span::{Span, Spanned};
 use std::collections::HashSet;
 
+mod scheme;
+
 /// Deepest nesting of parentheses, calls and unary minus.
 pub(crate) const MAX_NESTING: usize = 64;
 /// Highest expression tree, counting its leaves: a sum or product of n terms
@@ -83,8 +86,9 @@ pub(crate) const MAX_POWER: i64 = 64;
 const MAX_ORDER: u32 = 64;
 
 /// The keywords that start a statement.
-pub(crate) const STATEMENT_KEYWORDS: [&str; 6] =
-    ["title", "symbol", "assume", "step", "limit", "result"];
+pub(crate) const STATEMENT_KEYWORDS: [&str; 7] = [
+    "title", "symbol", "assume", "step", "limit", "result", "scheme",
+];
 /// Keywords that may follow a relation, and so never start an expression.
 const JUSTIFICATION_KEYWORDS: [&str; 3] = ["given", "from", "by"];
 const ATTRIBUTE_KEYWORDS: [&str; 5] = ["display", "sign", "stated", "dim", "constant"];
@@ -332,6 +336,7 @@ impl<'a> Parser<'a> {
                 "assume" => self.assume(start),
                 "step" => self.step(start),
                 "result" => self.result(start),
+                "scheme" => self.scheme(start),
                 _ => self.limit(start),
             };
             match result {
