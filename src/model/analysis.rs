@@ -550,6 +550,17 @@ fn assemble(
         });
     }
     let x = decl.bound.value.clone();
+    if let Some(nb) = &decl.neighbours {
+        out.notes.push(format!(
+            "the Fourier symbol: {l} + {r} = (2 − 4·{s})·{u} for the mode e^(ijθ), {s} = \
+             sin²(θ/2); every condition is linear in {s} (checked), so it holds for every {s} \
+             in [0, 1] exactly when it holds at {s} = 0 and {s} = 1",
+            l = nb.left.value,
+            r = nb.right.value,
+            s = nb.mode.value,
+            u = nb.of.value
+        ));
+    }
     match &p.planned {
         Planned::Unproved(why) => {
             out.reason = Some(why.clone());
@@ -589,7 +600,7 @@ fn assemble(
         out.evidence = evidence(&model, decl, beta, mode_value);
         if let Some(c) = &out.comparison {
             if out.certified {
-                if let Some(f) = finding(&out.name, c, &x) {
+                if let Some(f) = finding(&out.name, c, out.bound.as_deref().unwrap_or_default()) {
                     findings.push(f);
                 }
             }
@@ -828,9 +839,6 @@ fn evidence(
     beta: &RatFun,
     mode_value: Option<i64>,
 ) -> Option<Evidence> {
-    if decl.at.is_empty() {
-        return None;
-    }
     let prec = EVIDENCE_PRECISION;
     let exact = at_point(model, decl, mode_value);
     let base = NumPoint::new(prec, &exact);
@@ -851,6 +859,7 @@ fn evidence(
     let tolerance = Float::with_val(prec, Float::i_exp(1, 20 - prec as i32));
     let eps = Float::with_val(prec, Rational::from(EPSILON));
     let mut iterations = Vec::new();
+    let mut agrees = deviation <= tolerance;
     for (label, factor) in [
         ("1 - 1e-3", Float::with_val(prec, &one - &eps)),
         ("1 + 1e-3", Float::with_val(prec, &one + &eps)),
@@ -858,6 +867,12 @@ fn evidence(
         let g = at(&factor)?;
         let it = iterate(&g);
         let rho = g.spectral_radius()?;
+        let excess = Float::with_val(prec, &rho - 1u32);
+        agrees &= if label.starts_with("1 - ") {
+            excess <= tolerance
+        } else {
+            excess > tolerance
+        };
         iterations.push(IterationRow {
             factor: label.to_string(),
             value: format!("{:.6e}", Float::with_val(prec, &bound * &factor).to_f64()),
@@ -884,6 +899,7 @@ fn evidence(
         deviation: format!("{:.3e}", deviation.to_f64()),
         radius_is_one: deviation <= tolerance,
         iterations,
+        agrees,
     })
 }
 
@@ -891,7 +907,7 @@ fn sci(f: &Float, digits: usize) -> String {
     f.to_string_radix(10, Some(digits))
 }
 
-fn finding(name: &str, c: &Comparison, x: &str) -> Option<Finding> {
+fn finding(name: &str, c: &Comparison, bound: &str) -> Option<Finding> {
     let mut parts = Vec::new();
     for l in &c.limits {
         if !l.certified {
@@ -937,7 +953,7 @@ fn finding(name: &str, c: &Comparison, x: &str) -> Option<Finding> {
         kind: FindingKind::Stability,
         subject: format!("{} against scheme \"{name}\"", c.result),
         message: format!(
-            "the certified stability limit of the scheme is {x} ≤ its bound; {}",
+            "the certified stability limit of the scheme is {bound}; {}",
             parts.join("; ")
         ),
         steps: Vec::new(),

@@ -167,6 +167,11 @@ pub struct Evidence {
     pub radius_is_one: bool,
     /// Iterations at `(1 − ε)` and `(1 + ε)` times the bound.
     pub iterations: Vec<IterationRow>,
+    /// Whether the numbers agree with the certified claim: spectral radius
+    /// 1 at the bound (to the working precision), at most 1 at `(1 − ε)`
+    /// and above 1 at `(1 + ε)`. (A radius of exactly 1 below the bound, a
+    /// root on the circle for every step, is stable without decaying.)
+    pub agrees: bool,
 }
 
 /// The recurrence iterated at one step size.

@@ -18,6 +18,7 @@ pub mod neighbourhood;
 pub mod operator;
 pub mod report;
 pub mod sample;
+pub mod scheme;
 pub mod text;
 
 use crate::check::setup::{Setup, STEP_WORK};
@@ -153,8 +154,11 @@ pub fn mutate_with(
         }
     }
     run.batch(&batch, options, threads, &mut on_progress);
-    run.tallies
-        .finish(derivation, &baseline, generated, plan.info)
+    let mut report = run
+        .tallies
+        .finish(derivation, &baseline, generated, plan.info);
+    report.schemes = scheme::mutate_schemes(derivation);
+    report
 }
 
 /// What a worker learns from checking one mutant: where it was caught, and
@@ -379,6 +383,7 @@ impl Tallies {
             by_step: self.by_step,
             survivors: self.survivors,
             caught_details: self.caught_details,
+            schemes: None,
         }
     }
 }

@@ -131,7 +131,7 @@ pub fn mutants_of_step(derivation: &Derivation, i: usize) -> Vec<Mutant> {
 }
 
 /// The mutants of one relation under one operator, with their descriptions.
-fn mutate_relation(r: &Relation, op: Operator) -> Vec<(Relation, String)> {
+pub(crate) fn mutate_relation(r: &Relation, op: Operator) -> Vec<(Relation, String)> {
     match op {
         Operator::ReverseInequality => {
             let reversed = match r.op.value {

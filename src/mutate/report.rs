@@ -166,13 +166,21 @@ pub struct MutationReport {
     pub survivors: Vec<Survivor>,
     /// Every mutant the checker flagged.
     pub caught_details: Vec<CaughtDetail>,
+    /// The mutants of the `scheme` statements, when the file declares any
+    /// (see [`super::scheme`]).
+    pub schemes: Option<super::scheme::SchemeMutationReport>,
 }
 
 impl MutationReport {
     /// Whether the run passes: the derivation itself is certified and the
     /// score reaches [`PASS_SCORE`].
     pub fn passed(&self) -> bool {
-        self.baseline_certified && self.score >= PASS_SCORE
+        self.baseline_certified
+            && self.score >= PASS_SCORE
+            && self
+                .schemes
+                .as_ref()
+                .is_none_or(|s| s.score >= PASS_SCORE && s.wrong_certificates == 0)
     }
 
     /// What was checked: `"400 of 1584 mutants, sampled across 19 steps and

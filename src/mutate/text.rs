@@ -24,6 +24,30 @@ pub fn render(report: &MutationReport) -> String {
         report.implied,
         report.missed,
     );
+    if let Some(s) = &report.schemes {
+        let _ = writeln!(
+            out,
+            "schemes: score {:.1}% (pass at {:.0}%) on all {} mutants of the update relations: \
+             {} caught ({} of them refused or unproved), {} equivalent, {} same limit, {} \
+             missed, {} wrong certificates",
+            s.score * 100.0,
+            PASS_SCORE * 100.0,
+            s.mutants,
+            s.caught,
+            s.refused,
+            s.equivalent,
+            s.same_limit,
+            s.missed,
+            s.wrong_certificates
+        );
+        for v in &s.survivors {
+            let _ = writeln!(
+                out,
+                "  {} in scheme \"{}\", update {}: {} ({}): {} → {}",
+                v.class, v.scheme, v.update, v.change, v.operator, v.mutated, v.result
+            );
+        }
+    }
     if !report.baseline_certified {
         let _ = writeln!(
             out,
