@@ -167,7 +167,7 @@ pub fn iterate(g: &NumMatrix) -> Iterated {
     let mut k = 0;
     loop {
         let growth = p.apply_norm(&x0) / &norm0;
-        if k >= 200 || growth > 1e6 || growth < 1e-6 {
+        if k >= 200 || !(1e-6..=1e6).contains(&growth.to_f64()) {
             return Iterated {
                 log2_steps: k,
                 growth,

@@ -6,7 +6,8 @@
 //! step below is one of the checker's rules, so a plan that is wrong is
 //! reported unproved, never certified. The plan, for a condition `c`:
 //!
-//! 1. `c ≥ 0` itself, from the characteristic polynomial (an input);
+//! 1. `c ≥ 0` itself, from the characteristic polynomial (an input), or
+//!    `c ≥ 0 by identity` when the sign engine certifies it outright;
 //! 2. `N ≥ 0`, multiplied by the denominator `E` (certified positive; the
 //!    signs of `N` and `E` are flipped together when it is negative);
 //! 3. `Q ≥ 0`, divided by `Δt^m` when `N = Δt^m·Q` (Δt > 0);
@@ -98,6 +99,19 @@ pub fn plan(
         *k += 1;
         format!("{prefix}.{k}")
     };
+    if cx.sign(&c).within(SignSet::NONNEG) {
+        // The condition itself, proved for every admissible value.
+        steps.push(PlannedStep {
+            id: id(&mut k),
+            title: format!("stability condition {name}: it holds for every admissible value"),
+            relation: format!("{} >= 0", text(cx, &c)),
+            justification: "by identity".into(),
+        });
+        return Ok(Plan {
+            steps,
+            outcome: Reduced::Always,
+        });
+    }
     let first = id(&mut k);
     steps.push(PlannedStep {
         id: first.clone(),
@@ -108,18 +122,6 @@ pub fn plan(
                 .into(),
     });
     let mut last = first;
-    if cx.sign(&c).within(SignSet::NONNEG) {
-        steps.push(PlannedStep {
-            id: id(&mut k),
-            title: "it holds for every admissible value".into(),
-            relation: format!("{} >= 0", text(cx, &c)),
-            justification: "by identity".into(),
-        });
-        return Ok(Plan {
-            steps,
-            outcome: Reduced::Always,
-        });
-    }
     // 2. clear the denominator.
     let den_sign = cx.sign_poly(&c.den);
     let (num, den) = if den_sign.within(SignSet::POS) {
