@@ -260,3 +260,54 @@ fn ftcs_scheme_mutants_are_scored_by_mutate() {
     assert_eq!(s.wrong_certificates, 0);
     assert!(report.passed());
 }
+
+/// The note's symbols with one scheme appended.
+fn with_scheme(scheme: &str) -> Result<dtcheck::syntax::ast::Derivation, Vec<String>> {
+    let base = NOTE.split("\nscheme ").next().unwrap();
+    dtcheck::syntax::parse(&format!("{base}\n{scheme}\n")).map_err(|ds| {
+        ds.iter()
+            .map(|d| format!("{}: {}", d.code, d.message))
+            .collect()
+    })
+}
+
+#[test]
+fn scheme_statements_are_read_and_their_names_checked() {
+    let d = with_scheme(
+        "scheme \"s\" bound dt\n    state D -> D1, V -> V1\n    update (V1 - V)/dt = -sigma*kappa/(rho*B*H) with 1.1\n    update D1 = D + dt*V1\n    at A = 0.5, eta = -0",
+    )
+    .expect("parses");
+    let s = &d.schemes[0];
+    assert_eq!(s.state.len(), 2);
+    assert_eq!(s.updates[0].with[0].value, "1.1");
+    assert_eq!(s.at.len(), 2);
+    let errors = |text: &str| with_scheme(text).expect_err("refused");
+    let e = errors("scheme \"s\" bound dt\n    state D -> D1\n    update D1 = D + dt*W");
+    assert!(e.iter().any(|m| m.contains("unknown symbol `W`")), "{e:?}");
+    let e = errors("scheme \"s\" bound dt\n    state D -> V\n    update V = D");
+    assert!(
+        e.iter().any(|m| m.starts_with("scheme-name-is-symbol")),
+        "{e:?}"
+    );
+    let e = errors("scheme \"s\" bound dt\n    state D -> D1, V -> V1\n    update D1 = D");
+    assert!(e.iter().any(|m| m.starts_with("scheme-arity")), "{e:?}");
+    let e = errors("scheme \"s\" bound dt\n    state D -> D1\n    update D1 = D with 9.9");
+    assert!(e.iter().any(|m| m.contains("no step `9.9`")), "{e:?}");
+    let e = errors("scheme \"s\" bound dt\n    state D D1\n    update D1 = D");
+    assert!(e.iter().any(|m| m.contains("`->`")), "{e:?}");
+}
+
+#[test]
+fn a_nonlinear_update_is_refused_with_the_reason() {
+    let d = with_scheme("scheme \"s\" bound dt\n    state D -> D1\n    update D1 = D + dt*D^2/H")
+        .expect("parses");
+    let r = analyse(&d, &Options::default()).unwrap();
+    let s = &r.schemes[0];
+    assert!(!s.certified);
+    assert_eq!(s.conclusion, Conclusion::Unproved);
+    assert!(
+        s.reason.as_deref().unwrap().contains("not linear"),
+        "{:?}",
+        s.reason
+    );
+}

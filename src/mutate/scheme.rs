@@ -30,6 +30,21 @@ use crate::model::linear::amplification;
 use crate::model::{analyse, Conclusion, SchemeReport};
 use crate::syntax::ast::Derivation;
 use serde::Serialize;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+/// How one mutant was judged.
+#[derive(Clone, Copy, Debug)]
+enum Class {
+    Caught { refused: bool },
+    Equivalent,
+    SameLimit,
+    Missed,
+    WrongCertificate,
+}
+
+/// A mutant's class, with the record kept if it survives.
+type Judged = (Class, SchemeSurvivor);
 
 /// The outcome of the scheme mutants.
 #[derive(Clone, Debug, Serialize)]
@@ -120,19 +135,47 @@ pub fn mutate_schemes(derivation: &Derivation) -> Option<SchemeMutationReport> {
         score: 1.0,
         survivors: Vec::new(),
     };
+    // Every mutant, with what its judgement needs of the original.
+    let mut originals = Vec::new();
+    let mut jobs = Vec::new();
     for (i, scheme) in derivation.schemes.iter().enumerate() {
         let original_d = alone(derivation, i, scheme.clone());
         let original = analyse(&original_d, &options)?;
-        let original = &original.schemes[0];
-        let original_g = amplification(&original_d, scheme).ok();
+        originals.push(result_of(&original.schemes[0]));
         for (j, update) in scheme.updates.iter().enumerate() {
             for op in Operator::ALL {
                 for (relation, change) in mutate_relation(&update.relation, op) {
-                    report.mutants += 1;
+                    jobs.push((i, j, op, relation, change));
+                }
+            }
+        }
+    }
+    // Each mutant is independent: shared out among the cores, tallied in
+    // order so that the report does not depend on the threads.
+    let next = AtomicUsize::new(0);
+    let judged: Mutex<Vec<Option<Judged>>> = Mutex::new(vec![None; jobs.len()]);
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get().clamp(1, 8));
+    std::thread::scope(|scope| {
+        for _ in 0..threads.min(jobs.len()) {
+            scope.spawn(|| {
+                // The originals' matrices, formed once per thread (a
+                // context is not shared between threads).
+                let mut models: Vec<Option<Option<crate::model::linear::LinearModel>>> =
+                    (0..derivation.schemes.len()).map(|_| None).collect();
+                loop {
+                    let k = next.fetch_add(1, Ordering::Relaxed);
+                    let Some((i, j, op, relation, change)) = jobs.get(k) else {
+                        break;
+                    };
+                    let scheme = &derivation.schemes[*i];
+                    let original_result = &originals[*i];
+                    let original_g = models[*i].get_or_insert_with(|| {
+                        amplification(&alone(derivation, *i, scheme.clone()), scheme).ok()
+                    });
                     let mut changed = scheme.clone();
-                    changed.updates[j].relation = relation.clone();
-                    let d = alone(derivation, i, changed.clone());
-                    let same_g = match (&original_g, amplification(&d, &changed).ok()) {
+                    changed.updates[*j].relation = relation.clone();
+                    let d = alone(derivation, *i, changed.clone());
+                    let same_g = match (original_g, amplification(&d, &changed).ok()) {
                         (Some(a), Some(b)) => {
                             a.g.entries
                                 .iter()
@@ -146,40 +189,68 @@ pub fn mutate_schemes(derivation: &Derivation) -> Option<SchemeMutationReport> {
                     };
                     let s = &analysed.schemes[0];
                     let result = result_of(s);
-                    let survivor = |class: &str| SchemeSurvivor {
-                        scheme: scheme.name.value.clone(),
-                        update: j + 1,
-                        operator: op.name().to_string(),
-                        change: change.clone(),
-                        mutated: relation.to_string(),
-                        class: class.to_string(),
-                        result: result.clone(),
-                    };
                     let agrees = if s.certified {
                         evidence_agrees(s)
                     } else {
                         None
                     };
-                    if same_g {
-                        report.equivalent += 1;
+                    let class = if same_g {
+                        Class::Equivalent
                     } else if agrees == Some(false) {
-                        report.wrong_certificates += 1;
-                        report.survivors.push(survivor("wrong certificate"));
-                    } else if result != result_of(original) {
-                        report.caught += 1;
-                        if !s.certified {
-                            report.refused += 1;
+                        Class::WrongCertificate
+                    } else if result != *original_result {
+                        Class::Caught {
+                            refused: !s.certified,
                         }
                     } else if agrees == Some(true) {
-                        report.same_limit += 1;
-                        report.survivors.push(survivor("same limit"));
+                        Class::SameLimit
                     } else {
-                        report.missed += 1;
-                        report.survivors.push(survivor("missed"));
+                        Class::Missed
+                    };
+                    let survivor = SchemeSurvivor {
+                        scheme: scheme.name.value.clone(),
+                        update: j + 1,
+                        operator: op.name().to_string(),
+                        change: change.clone(),
+                        mutated: relation.to_string(),
+                        class: String::new(),
+                        result,
+                    };
+                    if let Ok(mut all) = judged.lock() {
+                        all[k] = Some((class, survivor));
                     }
                 }
-            }
+            });
         }
+    });
+    let judged = judged.into_inner().unwrap_or_else(|e| e.into_inner());
+    for (class, mut survivor) in judged.into_iter().flatten() {
+        report.mutants += 1;
+        let name = match class {
+            Class::Equivalent => {
+                report.equivalent += 1;
+                continue;
+            }
+            Class::Caught { refused } => {
+                report.caught += 1;
+                report.refused += usize::from(refused);
+                continue;
+            }
+            Class::WrongCertificate => {
+                report.wrong_certificates += 1;
+                "wrong certificate"
+            }
+            Class::SameLimit => {
+                report.same_limit += 1;
+                "same limit"
+            }
+            Class::Missed => {
+                report.missed += 1;
+                "missed"
+            }
+        };
+        survivor.class = name.to_string();
+        report.survivors.push(survivor);
     }
     let judged = report.mutants - report.equivalent - report.same_limit;
     report.score = if judged == 0 {
