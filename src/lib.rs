@@ -36,6 +36,7 @@ pub mod figures;
 #[cfg(feature = "checker")]
 pub mod formula;
 #[cfg(feature = "checker")]
+pub mod model;
 pub mod mutate;
 #[cfg(feature = "scene")]
 pub mod physics;

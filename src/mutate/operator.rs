@@ -148,7 +148,7 @@ pub fn mutants_of_step(derivation: &Derivation, i: usize) -> Vec<Mutant> {
 /// What the operators may know of a step beyond its relation: whether it
 /// is approximate, and the symbols each of its symbols may be confused
 /// with.
-struct Shape {
+pub(crate) struct Shape {
     /// The relation is `≈`, or a premise of one: a constant is changed by
     /// a factor of 2, since a change of 1 lies within any tolerance of a
     /// large number.
@@ -159,12 +159,21 @@ struct Shape {
 }
 
 impl Shape {
-    fn of(derivation: &Derivation, i: usize) -> Shape {
-        let step = &derivation.steps[i];
+    /// The shape of a relation of a scheme's update: exact, with the
+    /// derivation's symbols as alternatives.
+    pub(crate) fn of_update(derivation: &Derivation) -> Shape {
+        Shape {
+            approximate: false,
+            others: Shape::alternatives(derivation),
+        }
+    }
+
+    /// Each symbol's declared alternatives of the same dimension.
+    fn alternatives(derivation: &Derivation) -> Vec<(String, Vec<String>)> {
         let dims = |d: &crate::syntax::ast::SymbolDecl| {
             crate::algebra::dimension::Dimension::from_units(&d.dimension)
         };
-        let others = derivation
+        derivation
             .symbols
             .iter()
             .filter(|d| d.constant.is_none())
@@ -179,7 +188,12 @@ impl Shape {
                     .collect();
                 (d.name.value.clone(), alternatives)
             })
-            .collect();
+            .collect()
+    }
+
+    fn of(derivation: &Derivation, i: usize) -> Shape {
+        let step = &derivation.steps[i];
+        let others = Shape::alternatives(derivation);
         // A value an approximation is evaluated from moves it by a
         // fraction too: its constants change by a factor of 2 as well.
         let feeds_approximation = derivation.steps.iter().any(|s| {
@@ -195,7 +209,7 @@ impl Shape {
 }
 
 /// The mutants of one relation under one operator, with their descriptions.
-fn mutate_relation(r: &Relation, op: Operator, cx: &Shape) -> Vec<(Relation, String)> {
+pub(crate) fn mutate_relation(r: &Relation, op: Operator, cx: &Shape) -> Vec<(Relation, String)> {
     match op {
         Operator::ReverseInequality => {
             let reversed = match r.op.value {
