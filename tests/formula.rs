@@ -7,7 +7,7 @@
 use dtcheck::criterion::{
     Arithmetic, Decimal, Evaluator, ParamName, Params, Precision, Sampler, Value,
 };
-use dtcheck::formula::{EvaluationError, Formula};
+use dtcheck::formula::{EvaluationError, Formula, Path};
 use dtcheck::syntax::parse;
 
 const NOTE: &str = include_str!("../derivation/surface-tension.deriv");
@@ -45,42 +45,101 @@ fn the_notes_result_has_the_eight_parameters_as_inputs() {
     assert_eq!(f.source(), "rhs of 1.9");
 }
 
-#[test]
-fn general_correct_is_bit_identical_to_the_hand_kernel_on_the_oracle_sample() {
-    let f = note();
-    let mut compared = 0;
-    for p in Sampler::new(7).take(400) {
-        let Some(want) = hand_correct(&p) else {
-            continue;
-        };
-        if want == 0.0 || want.is_infinite() {
-            continue;
-        }
-        let got = f
-            .evaluate(Arithmetic::Correct, &inputs(&f, &p))
-            .unwrap_or_else(|e| panic!("{p:?}: {e}"));
-        assert_eq!(got.f64.to_bits(), want.to_bits(), "{p:?}");
-        compared += 1;
-    }
-    assert!(compared > 300, "{compared}");
+/// The sample's points in the formula's input order, as binary64.
+fn binary64_inputs(formula: &Formula, p: &Params) -> Vec<f64> {
+    inputs(formula, p).iter().map(Decimal::to_f64).collect()
 }
 
 #[test]
-fn general_f64_is_within_one_ulp_of_correct_and_never_out_of_range() {
+fn the_notes_bound_is_recognised_so_the_hand_kernels_are_its_fast_path() {
+    assert!(note().is_the_notes_bound());
+    let other = include_str!("../derivation/examples/galusinski-vigneaux.deriv");
+    let other = Formula::from_result(&parse(other).expect("parses")).expect("a result");
+    assert!(!other.is_the_notes_bound());
+}
+
+#[test]
+fn general_correct_is_bit_identical_to_the_hand_kernel_on_the_oracle_sample() {
+    // The general program alone (no hand kernel), point by point and as a
+    // batch, against the hand kernel's `correct`.
     let f = note();
-    for p in Sampler::new(11).take(400) {
+    let mut ws = f.workspace();
+    let (mut rows, mut want) = (Vec::new(), Vec::new());
+    for p in Sampler::new(7).take(3000) {
+        let Some(w) = hand_correct(&p) else {
+            continue;
+        };
+        let xs = binary64_inputs(&f, &p);
+        let general = f.evaluate_binary64(Arithmetic::Correct, &xs, &mut ws, Path::General);
+        if w == 0.0 || w.is_infinite() {
+            // Beyond the range both say so.
+            assert!(
+                matches!(general, Err(EvaluationError::Range { .. })),
+                "{p:?}: {general:?}"
+            );
+            continue;
+        }
+        let got = general.unwrap_or_else(|e| panic!("{p:?}: {e}"));
+        assert_eq!(got.to_bits(), w.to_bits(), "{p:?}");
+        // And through the default path (the hand kernel) and the decimal API.
+        let fast = f
+            .evaluate(Arithmetic::Correct, &inputs(&f, &p))
+            .unwrap_or_else(|e| panic!("{p:?}: {e}"));
+        assert_eq!(fast.f64.to_bits(), w.to_bits(), "{p:?}");
+        rows.push(xs);
+        want.push(w);
+    }
+    assert!(want.len() > 2000, "{}", want.len());
+    let columns: Vec<Vec<f64>> = (0..f.inputs().len())
+        .map(|k| rows.iter().map(|r| r[k]).collect())
+        .collect();
+    let slices: Vec<&[f64]> = columns.iter().map(Vec::as_slice).collect();
+    let (mut out, mut errors) = (Vec::new(), Vec::new());
+    for path in [Path::General, Path::Fastest] {
+        f.evaluate_batch(
+            Arithmetic::Correct,
+            &slices,
+            &mut ws,
+            path,
+            &mut out,
+            &mut errors,
+        );
+        assert!(errors.is_empty(), "{path:?}: {errors:?}");
+        for (got, w) in out.iter().zip(&want) {
+            assert_eq!(got.to_bits(), w.to_bits(), "{path:?}");
+        }
+    }
+}
+
+#[test]
+fn general_f64_is_within_its_documented_bound_and_never_out_of_range() {
+    // Documented: within ½ ulp + 2⁻⁸ ulp of the exact value (so within one
+    // ulp of `correct`), where the exact value is a normal binary64.
+    let f = note();
+    let mut ws = f.workspace();
+    let reference = Precision::new(256).expect("256 bits");
+    for p in Sampler::new(11).take(2000) {
         let Some(want) = hand_correct(&p) else {
             continue;
         };
         if !want.is_normal() {
             continue;
         }
-        let got = f
-            .evaluate(Arithmetic::F64, &inputs(&f, &p))
-            .unwrap_or_else(|e| panic!("{p:?}: {e}"))
-            .f64;
-        let ulps = (got.to_bits() as i64 - want.to_bits() as i64).abs();
-        assert!(ulps <= 1, "{p:?}: {got:e} vs {want:e}");
+        let xs = binary64_inputs(&f, &p);
+        for path in [Path::General, Path::Fastest] {
+            let got = f
+                .evaluate_binary64(Arithmetic::F64, &xs, &mut ws, path)
+                .unwrap_or_else(|e| panic!("{p:?}: {e}"));
+            let ulps = (got.to_bits() as i64 - want.to_bits() as i64).abs();
+            assert!(ulps <= 1, "{p:?}: {got:e} vs {want:e}");
+            if path == Path::General {
+                let exact = f
+                    .evaluate(Arithmetic::Mpfr(reference), &inputs(&f, &p))
+                    .expect("in range");
+                let err = exact.ulps_from(got).expect("an MPFR value");
+                assert!(err <= 0.5 + 1.0 / 256.0, "{p:?}: {err} ulp");
+            }
+        }
     }
 }
 

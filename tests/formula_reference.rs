@@ -8,7 +8,7 @@
 //! range.
 
 use dtcheck::criterion::{Arithmetic, Decimal};
-use dtcheck::formula::{EvaluationError, Formula};
+use dtcheck::formula::{EvaluationError, Formula, Path};
 use dtcheck::syntax::parse;
 
 const REFERENCE: &str = include_str!("data/capillary-wave-reference.csv");
@@ -115,4 +115,139 @@ fn f64_naive_fails_somewhere_in_the_same_sample() {
         .filter(|row| f.evaluate(Arithmetic::F64Naive, &row.values).is_err())
         .count();
     assert!(failures > 0);
+}
+
+/// A derivation's result against its 50-digit reference file (made by
+/// scripts/reference/results.py, whose header names the columns).
+struct Reference {
+    formula: Formula,
+    /// Inputs in the formula's order, and the reference.
+    rows: Vec<Row>,
+}
+
+fn reference(deriv: &str, csv: &str) -> Reference {
+    let formula = Formula::from_result(&parse(deriv).expect("parses")).expect("a result");
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
+    // The reference's columns by the formula's input names.
+    let order: Vec<usize> = formula
+        .inputs()
+        .iter()
+        .map(|i| {
+            header
+                .iter()
+                .position(|h| *h == i.name)
+                .unwrap_or_else(|| panic!("no column {}", i.name))
+        })
+        .collect();
+    let rows = lines
+        .map(|line| {
+            let cells: Vec<&str> = line.split(',').collect();
+            Row {
+                values: order
+                    .iter()
+                    .map(|&k| Decimal::parse(cells[k]).expect("a number"))
+                    .collect(),
+                exact: cells[header.len() - 1].to_string(),
+            }
+        })
+        .collect();
+    Reference { formula, rows }
+}
+
+/// `correct` gives the nearest binary64 of the reference wherever that is
+/// a number (subnormals included), and a range error exactly where it is
+/// not; `f64` is within one ulp and never fails where the reference is a
+/// normal binary64. Both per point and through the batch API.
+fn check_against_reference(r: &Reference) {
+    let (mut checked, mut beyond, mut worst) = (0, 0, 0i64);
+    for row in &r.rows {
+        let want = nearest(&row.exact);
+        match r.formula.evaluate(Arithmetic::Correct, &row.values) {
+            Ok(got) => {
+                assert_eq!(got.f64.to_bits(), want.to_bits(), "{}", row.exact);
+                checked += 1;
+            }
+            Err(EvaluationError::Range { what, .. }) => {
+                match what {
+                    "overflows" => assert!(want.is_infinite(), "{}", row.exact),
+                    _ => assert_eq!(want, 0.0, "{}", row.exact),
+                }
+                beyond += 1;
+            }
+            Err(e) => panic!("{}: {e}", row.exact),
+        }
+        if want.is_normal() {
+            let got = r
+                .formula
+                .evaluate(Arithmetic::F64, &row.values)
+                .unwrap_or_else(|e| panic!("{}: {e}", row.exact))
+                .f64;
+            assert!(got.is_normal(), "{}: {got}", row.exact);
+            worst = worst.max((got.to_bits() as i64 - want.to_bits() as i64).abs());
+        }
+    }
+    assert!(
+        checked >= 1000,
+        "{checked} checked, {beyond} beyond the range"
+    );
+    assert!(beyond > 0, "the sample reaches beyond the range");
+    assert!(worst <= 1, "f64: {worst} ulp");
+
+    // The batch API gives the same numbers.
+    let columns: Vec<Vec<f64>> = (0..r.formula.inputs().len())
+        .map(|k| r.rows.iter().map(|row| row.values[k].to_f64()).collect())
+        .collect();
+    let slices: Vec<&[f64]> = columns.iter().map(Vec::as_slice).collect();
+    let mut ws = r.formula.workspace();
+    let (mut out, mut errors) = (Vec::new(), Vec::new());
+    for arith in [Arithmetic::Correct, Arithmetic::F64] {
+        r.formula.evaluate_batch(
+            arith,
+            &slices,
+            &mut ws,
+            Path::Fastest,
+            &mut out,
+            &mut errors,
+        );
+        for (row, got) in r.rows.iter().zip(&out) {
+            let want = nearest(&row.exact);
+            if got.is_nan() {
+                assert!(want == 0.0 || want.is_infinite(), "{arith}: {}", row.exact);
+            } else if arith == Arithmetic::Correct || want.is_normal() {
+                let ulps = (got.to_bits() as i64 - want.to_bits() as i64).abs();
+                let allowed = if arith == Arithmetic::Correct { 0 } else { 1 };
+                assert!(ulps <= allowed, "{arith}: {got} for {}", row.exact);
+            }
+        }
+        assert_eq!(
+            errors.len(),
+            out.iter().filter(|y| y.is_nan()).count(),
+            "every row without a number says why"
+        );
+    }
+}
+
+#[test]
+fn galusinski_vigneaux_matches_its_independent_reference() {
+    check_against_reference(&reference(
+        include_str!("../derivation/examples/galusinski-vigneaux.deriv"),
+        include_str!("data/galusinski-vigneaux-reference.csv"),
+    ));
+}
+
+#[test]
+fn the_explicit_viscous_limit_matches_its_independent_reference() {
+    check_against_reference(&reference(
+        include_str!("../derivation/examples/explicit-viscous-limit.deriv"),
+        include_str!("data/explicit-viscous-limit-reference.csv"),
+    ));
+}
+
+#[test]
+fn the_capillary_time_step_matches_its_independent_reference() {
+    check_against_reference(&reference(
+        include_str!("../derivation/examples/capillary-time-step.deriv"),
+        include_str!("data/capillary-time-step-reference.csv"),
+    ));
 }

@@ -7,12 +7,20 @@
 //! with exponents mostly in ±60 and sometimes anywhere in the binary64
 //! range (subnormals included), with the sign the domain allows, and small
 //! whole numbers for integer symbols. Points whose exact value is not a
-//! normal binary64 are left out and counted. For the note's own file the
-//! hand kernels of (1.9) are timed beside it, per point, in the same run.
+//! normal binary64 are left out and counted. `f64-naive`, `f64` and
+//! `correct` are timed per point (one reused workspace) and as a batch
+//! over columns ([`Formula::evaluate_batch`]), the general program alone.
+//! For the note's own file, on the sample's points the hand kernels take,
+//! the same API with the hand kernels as its fast path is timed beside the
+//! general program alone and the hand kernels themselves (per point and as
+//! batch kernels), in the same run, and the ratios are printed.
 
 use super::{write_stdout, CliError, Format};
-use dtcheck::criterion::{Arithmetic, Decimal, Evaluator, ParamName, Params, Precision, RawParams};
-use dtcheck::formula::{Evaluation, Formula, Input};
+use dtcheck::criterion::{
+    dt_batch_f64, Arithmetic, CorrectWorkspace, Decimal, Evaluator, ParamColumns, ParamName,
+    Params, Precision, RawParams,
+};
+use dtcheck::formula::{Evaluation, Formula, Input, Path};
 use dtcheck::syntax::ast::SignClass;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -24,6 +32,11 @@ use std::time::Instant;
 #[derive(Debug, serde::Serialize)]
 struct Row {
     arith: String,
+    /// `general` (the compiled program), `general, hand fast path` (the
+    /// same API where the note's kernels apply) or `hand kernel`.
+    path: String,
+    /// `per point` or `batch`.
+    mode: &'static str,
     ns_per_eval: f64,
     max_ulp: Option<f64>,
     failures: u64,
@@ -113,6 +126,19 @@ fn score(results: &[Option<f64>], reference: &[Evaluation]) -> (f64, u64) {
     (max_ulp, failures)
 }
 
+/// Repetitions of a batch so that each timing covers about 10⁵ evaluations.
+fn repetitions(points: usize) -> usize {
+    (100_000 / points.max(1)).clamp(1, 100)
+}
+
+/// The sample's points as columns, one per input.
+fn columns(points: &[Vec<Decimal>], inputs: usize) -> Vec<Vec<f64>> {
+    (0..inputs)
+        .map(|k| points.iter().map(|p| p[k].to_f64()).collect())
+        .collect()
+}
+
+/// The general evaluator per point, in the arithmetics with decimal inputs.
 fn measure(
     formula: &Formula,
     arith: Arithmetic,
@@ -128,59 +154,161 @@ fn measure(
     let (max_ulp, failures) = score(&results, want);
     Row {
         arith: arith.to_string(),
+        path: "general".into(),
+        mode: "per point",
         ns_per_eval: ns,
         max_ulp: Some(max_ulp),
         failures,
         points: points.len(),
-        note: "general evaluator, per point".into(),
+        note: "general evaluator, per point, decimal inputs".into(),
     }
 }
 
-/// The note's hand kernels per point, when the formula is the note's (1.9)
-/// (its eight inputs are the note's parameters).
-fn hand_rows(formula: &Formula, points: &[Vec<Decimal>], want: &[Evaluation]) -> Vec<Row> {
+/// The general evaluator at binary64 inputs, per point with a reused
+/// workspace, and as a batch over columns.
+fn measure_binary64(
+    formula: &Formula,
+    arith: Arithmetic,
+    path: Path,
+    columns: &[Vec<f64>],
+    want: &[Evaluation],
+    label: &str,
+) -> [Row; 2] {
+    let n = want.len();
+    let mut ws = formula.workspace();
+    let mut xs = vec![0.0; columns.len()];
+    let start = Instant::now();
+    let mut point_results = Vec::with_capacity(n);
+    for i in 0..n {
+        for (x, c) in xs.iter_mut().zip(columns) {
+            *x = c[i];
+        }
+        point_results.push(black_box(formula.evaluate_binary64(arith, &xs, &mut ws, path)).ok());
+    }
+    let per_point = start.elapsed().as_secs_f64() * 1e9 / n.max(1) as f64;
+    let (max_ulp, failures) = score(&point_results, want);
+    let slices: Vec<&[f64]> = columns.iter().map(Vec::as_slice).collect();
+    let (mut out, mut errors) = (Vec::with_capacity(n), Vec::new());
+    let reps = repetitions(n);
+    let mut best = f64::INFINITY;
+    for _ in 0..reps.min(5) {
+        let start = Instant::now();
+        for _ in 0..reps {
+            formula.evaluate_batch(arith, &slices, &mut ws, path, &mut out, &mut errors);
+            black_box(&out);
+        }
+        best = best.min(start.elapsed().as_secs_f64() * 1e9 / (reps * n.max(1)) as f64);
+    }
+    let batch_results: Vec<Option<f64>> = out.iter().map(|&y| (!y.is_nan()).then_some(y)).collect();
+    let (batch_ulp, batch_failures) = score(&batch_results, want);
+    [
+        Row {
+            arith: arith.to_string(),
+            path: label.to_string(),
+            mode: "per point",
+            ns_per_eval: per_point,
+            max_ulp: Some(max_ulp),
+            failures,
+            points: n,
+            note: "binary64 inputs, one reused workspace".into(),
+        },
+        Row {
+            arith: arith.to_string(),
+            path: label.to_string(),
+            mode: "batch",
+            ns_per_eval: best,
+            max_ulp: Some(batch_ulp),
+            failures: batch_failures,
+            points: n,
+            note: format!(
+                "Formula::evaluate_batch over columns, best of {} timings",
+                reps.min(5)
+            ),
+        },
+    ]
+}
+
+/// The note's hand kernels, per point and as batch kernels, when the
+/// formula is the note's (1.9), on `params` (the sample's points they take).
+fn hand_rows(params: &[Params], want: &[Evaluation]) -> Vec<Row> {
+    let n = params.len();
+    let mut rows = Vec::new();
+    let columns = ParamColumns::new(params);
+    let reps = repetitions(n);
+    for arith in [Arithmetic::F64, Arithmetic::Correct] {
+        let mut evaluator = Evaluator::new(arith);
+        let start = Instant::now();
+        let results: Vec<Option<f64>> = params
+            .iter()
+            .map(|p| black_box(evaluator.dt(p)).map(|v| v.to_f64()))
+            .collect();
+        let ns = start.elapsed().as_secs_f64() * 1e9 / n.max(1) as f64;
+        let (max_ulp, failures) = score(&results, want);
+        rows.push(Row {
+            arith: arith.to_string(),
+            path: "hand kernel".into(),
+            mode: "per point",
+            ns_per_eval: ns,
+            max_ulp: Some(max_ulp),
+            failures,
+            points: n,
+            note: "the note's (1.9), criterion::Evaluator".into(),
+        });
+        let mut out = vec![0.0; n];
+        let mut correct = CorrectWorkspace::new();
+        let mut best = f64::INFINITY;
+        for _ in 0..reps.min(5) {
+            let start = Instant::now();
+            for _ in 0..reps {
+                if arith == Arithmetic::Correct {
+                    correct.dt_batch(columns.all(), &mut out);
+                } else {
+                    dt_batch_f64(columns.all(), &mut out);
+                }
+                black_box(&out);
+            }
+            best = best.min(start.elapsed().as_secs_f64() * 1e9 / (reps * n.max(1)) as f64);
+        }
+        let results: Vec<Option<f64>> = out.iter().map(|&x| Some(x)).collect();
+        let (max_ulp, failures) = score(&results, want);
+        rows.push(Row {
+            arith: arith.to_string(),
+            path: "hand kernel".into(),
+            mode: "batch",
+            ns_per_eval: best,
+            max_ulp: Some(max_ulp),
+            failures,
+            points: n,
+            note: format!("the note's batch kernel, best of {} timings", reps.min(5)),
+        });
+    }
+    rows
+}
+
+/// The sample's points the note's hand kernels take, with their references.
+fn hand_subset(
+    formula: &Formula,
+    points: &[Vec<Decimal>],
+    want: &[Evaluation],
+) -> (Vec<Vec<Decimal>>, Vec<Params>, Vec<Evaluation>) {
     let names: Vec<Option<ParamName>> = formula
         .inputs()
         .iter()
         .map(|i| ParamName::from_name(&i.name))
         .collect();
-    if names.len() != 8 || names.iter().any(Option::is_none) || formula.source() != "rhs of 1.9" {
-        return Vec::new();
+    let mut kept = (Vec::new(), Vec::new(), Vec::new());
+    for (p, w) in points.iter().zip(want) {
+        let mut raw = RawParams::default();
+        for (name, value) in names.iter().flatten().zip(p) {
+            raw.set(*name, value.to_f64());
+        }
+        if let Ok(params) = Params::new(raw) {
+            kept.0.push(p.clone());
+            kept.1.push(params);
+            kept.2.push(w.clone());
+        }
     }
-    // The hand kernels take only the points they accept (ν ∈ {1, 2}).
-    let (params, want): (Vec<Params>, Vec<Evaluation>) = points
-        .iter()
-        .zip(want)
-        .filter_map(|(p, w)| {
-            let mut raw = RawParams::default();
-            for (name, value) in names.iter().flatten().zip(p) {
-                raw.set(*name, value.to_f64());
-            }
-            Params::new(raw).ok().map(|p| (p, w.clone()))
-        })
-        .unzip();
-    [Arithmetic::F64, Arithmetic::Correct]
-        .into_iter()
-        .map(|arith| {
-            let mut evaluator = Evaluator::new(arith);
-            let start = Instant::now();
-            let results: Vec<Option<f64>> = params
-                .iter()
-                .map(|p| black_box(evaluator.dt(p)).map(|v| v.to_f64()))
-                .collect();
-            let ns = start.elapsed().as_secs_f64() * 1e9 / params.len().max(1) as f64;
-            let (max_ulp, failures) = score(&results, &want);
-            Row {
-                arith: format!("{arith} (hand kernel)"),
-                ns_per_eval: ns,
-                max_ulp: Some(max_ulp),
-                failures,
-                points: params.len(),
-                note: "the note's (1.9), per point, the same sample's points with ν ∈ {1, 2}"
-                    .into(),
-            }
-        })
-        .collect()
+    kept
 }
 
 /// Runs `dtcheck bench --derivation FILE`.
@@ -199,38 +327,85 @@ pub fn run(
             None,
         ));
     }
-    let mut arithmetics = vec![
-        Arithmetic::F64Naive,
-        Arithmetic::F64,
-        Arithmetic::DoubleDouble,
-        Arithmetic::Correct,
-    ];
-    for bits in [64, 256] {
-        arithmetics.push(Arithmetic::Mpfr(
-            Precision::new(bits).map_err(|e| CliError::usage(e.to_string(), None))?,
+    let inputs = formula.inputs().len();
+    let cols = columns(&sample, inputs);
+    let mut rows = Vec::new();
+    for arith in [Arithmetic::F64Naive, Arithmetic::F64, Arithmetic::Correct] {
+        rows.extend(measure_binary64(
+            formula,
+            arith,
+            Path::General,
+            &cols,
+            &want,
+            "general",
         ));
     }
-    let mut rows: Vec<Row> = arithmetics
-        .into_iter()
-        .map(|a| measure(formula, a, &sample, &want))
-        .collect();
-    rows.extend(hand_rows(formula, &sample, &want));
-    let text = match format {
-        Format::Json => {
-            let json = serde_json::json!({
-                "derivation": name,
-                "result": formula.source(),
-                "points": sample.len(),
-                "dropped": dropped,
-                "seed": seed,
-                "reference_bits": reference.bits(),
-                "rows": rows,
-            });
-            format!("{json:#}\n")
+    rows.push(measure(formula, Arithmetic::DoubleDouble, &sample, &want));
+    for bits in [64, 256] {
+        let arith = Arithmetic::Mpfr(
+            Precision::new(bits).map_err(|e| CliError::usage(e.to_string(), None))?,
+        );
+        rows.push(measure(formula, arith, &sample, &want));
+    }
+    // For the note's (1.9): the general API with its fast path, beside the
+    // hand kernels, on the points those take.
+    let mut ratios = Vec::new();
+    if formula.is_the_notes_bound() {
+        let (subset, params, subset_want) = hand_subset(formula, &sample, &want);
+        let subset_cols = columns(&subset, inputs);
+        let hand = hand_rows(&params, &subset_want);
+        for arith in [Arithmetic::F64, Arithmetic::Correct] {
+            let general = measure_binary64(
+                formula,
+                arith,
+                Path::Fastest,
+                &subset_cols,
+                &subset_want,
+                "general, hand fast path",
+            );
+            let plain = measure_binary64(
+                formula,
+                arith,
+                Path::General,
+                &subset_cols,
+                &subset_want,
+                "general only, same points",
+            );
+            let hand_ns = |mode: &str| {
+                hand.iter()
+                    .find(|r| r.arith == arith.to_string() && r.mode == mode)
+                    .map_or(f64::NAN, |r| r.ns_per_eval)
+            };
+            let (hand_batch, hand_point) = (hand_ns("batch"), hand_ns("per point"));
+            ratios.push(serde_json::json!({
+                "arith": arith.to_string(),
+                "general_batch_over_hand_batch": general[1].ns_per_eval / hand_batch,
+                "general_point_over_hand_point": general[0].ns_per_eval / hand_point,
+                "general_only_batch_over_hand_batch": plain[1].ns_per_eval / hand_batch,
+            }));
+            rows.extend(general);
+            rows.extend(plain);
         }
-        Format::Text => {
-            let mut out = String::new();
-            let _ = writeln!(
+        rows.extend(hand);
+    }
+    let text =
+        match format {
+            Format::Json => {
+                let json = serde_json::json!({
+                    "derivation": name,
+                    "result": formula.source(),
+                    "points": sample.len(),
+                    "dropped": dropped,
+                    "seed": seed,
+                    "reference_bits": reference.bits(),
+                    "rows": rows,
+                    "ratios": ratios,
+                });
+                format!("{json:#}\n")
+            }
+            Format::Text => {
+                let mut out = String::new();
+                let _ = writeln!(
                 out,
                 "{name}: {} ({} points of the declared domains, seed {seed}; {dropped} more left \
                  out: their exact value is not a normal binary64; reference MPFR {} bits)",
@@ -238,24 +413,42 @@ pub fn run(
                 sample.len(),
                 reference.bits()
             );
-            let _ = writeln!(
-                out,
-                "{:<26} {:>12} {:>12} {:>9}  note",
-                "arithmetic", "ns/eval", "max ulp", "failures"
-            );
-            for r in &rows {
                 let _ = writeln!(
                     out,
-                    "{:<26} {:>12.1} {:>12} {:>9}  {}",
-                    r.arith,
-                    r.ns_per_eval,
-                    r.max_ulp.map_or("–".into(), |u| format!("{u:.3}")),
-                    r.failures,
-                    r.note
+                    "{:<10} {:<28} {:<9} {:>9} {:>9} {:>8}  note",
+                    "arithmetic", "path", "mode", "ns/eval", "max ulp", "failures"
                 );
+                for r in &rows {
+                    let _ = writeln!(
+                        out,
+                        "{:<10} {:<28} {:<9} {:>9.1} {:>9} {:>8}  {}",
+                        r.arith,
+                        r.path,
+                        r.mode,
+                        r.ns_per_eval,
+                        r.max_ulp.map_or("–".into(), |u| if u < 1e6 {
+                            format!("{u:.3}")
+                        } else {
+                            format!("{u:.2e}")
+                        }),
+                        r.failures,
+                        r.note
+                    );
+                }
+                for r in &ratios {
+                    let _ =
+                        writeln!(
+                    out,
+                    "{}: general (with fast path) / hand = {:.2}× as batch, {:.2}× per point; \
+                     general program alone / hand batch = {:.1}×",
+                    r["arith"].as_str().unwrap_or(""),
+                    r["general_batch_over_hand_batch"].as_f64().unwrap_or(f64::NAN),
+                    r["general_point_over_hand_point"].as_f64().unwrap_or(f64::NAN),
+                    r["general_only_batch_over_hand_batch"].as_f64().unwrap_or(f64::NAN),
+                );
+                }
+                out
             }
-            out
-        }
-    };
+        };
     write_stdout(text.as_bytes())
 }

@@ -1,4 +1,7 @@
-//! `dtcheck limits`: the two asymptotic regimes of (1.9) as numbers.
+//! `dtcheck limits`: the two asymptotic regimes of (1.9) as numbers; with
+//! `--derivation FILE`, the approach of that derivation's result to each of
+//! its declared limits (see [`dtcheck::formula::approaches`]), from a base
+//! point given as `NAME=VALUE` words (every symbol not named is 1).
 //!
 //! For η → 0 the bound tends to √c and the correction Δt − √c ≈ b/2 is what
 //! viscosity contributes; once b/2 falls below half an ulp of √c, a binary64
@@ -20,6 +23,14 @@ pub struct LimitsArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
+    /// The approach of this certified derivation's `result` to its
+    /// declared limits, instead of the note's.
+    #[arg(long, value_name = "FILE")]
+    pub derivation: Option<std::path::PathBuf>,
+    /// With --derivation: the base point as NAME=VALUE (symbols not named
+    /// are 1; the limit's variable is scaled from its value).
+    #[arg(value_name = "NAME=VALUE", requires = "derivation")]
+    pub values: Vec<String>,
 }
 
 #[derive(Debug, serde::Serialize)]
@@ -111,6 +122,9 @@ pub(crate) fn correction_lines() -> (Vec<Line>, Vec<Arithmetic>) {
 
 /// Runs `dtcheck limits`.
 pub fn run(args: LimitsArgs) -> Result<(), CliError> {
+    if let Some(file) = &args.derivation {
+        return run_derivation(file, &args.values, args.format);
+    }
     let (lines, arithmetics) = correction_lines();
     let mut out = std::io::stdout().lock();
     let written = match args.format {
@@ -180,4 +194,88 @@ fn write_text(
         writeln!(out, "{row}")?;
     }
     Ok(())
+}
+
+/// `dtcheck limits --derivation FILE [NAME=VALUE…]`.
+fn run_derivation(
+    file: &std::path::Path,
+    words: &[String],
+    format: Format,
+) -> Result<(), CliError> {
+    use super::eval::formula::{load, parse_words_or};
+    let certified = load(file)?;
+    let formula = certified.formula();
+    let one = dtcheck::criterion::Decimal::parse("1").expect("a number");
+    let base = parse_words_or(formula, words, Some(&one))?;
+    let approaches = dtcheck::formula::approaches(certified.derivation(), formula, &base)
+        .map_err(|e| CliError::usage(e.to_string(), None))?;
+    let text = match format {
+        Format::Json => {
+            let json = serde_json::json!({
+                "derivation": certified.name(),
+                "result": formula.source(),
+                "base": formula.inputs().iter().zip(&base)
+                    .map(|(i, v)| (i.name.clone(), serde_json::json!(v.text())))
+                    .collect::<serde_json::Map<_, _>>(),
+                "limits": approaches,
+            });
+            format!("{json:#}\n")
+        }
+        Format::Text => {
+            let mut out = String::new();
+            let base_text: Vec<String> = formula
+                .inputs()
+                .iter()
+                .zip(&base)
+                .map(|(i, v)| format!("{}={}", i.name, v.text()))
+                .collect();
+            out.push_str(&format!(
+                "{}: {} at {}\n",
+                certified.name(),
+                formula.source(),
+                base_text.join(" ")
+            ));
+            if approaches.is_empty() {
+                out.push_str(
+                    "no limit of the result is declared (see `limit` in derivation/README.md)\n",
+                );
+            }
+            for a in &approaches {
+                out.push_str(&format!(
+                    "\n{}: {} -> {}, expected {}\n",
+                    a.name, a.variable, a.point, a.expected
+                ));
+                out.push_str("columns per arithmetic: relative error of the correction (result - expected) its result implies (>= 1: lost)\n");
+                let mut header = format!(
+                    "{:>10} {:>13} {:>13} {:>7}",
+                    a.variable, "result", "rel. diff.", "order"
+                );
+                for arith in dtcheck::formula::approach_arithmetics() {
+                    header.push_str(&format!(" {:>10}", arith.to_string()));
+                }
+                out.push_str(&header);
+                out.push('\n');
+                for p in &a.points {
+                    let mut row = format!(
+                        "{:>10.0e} {:>13.6e} {:>13.3e} {:>7}",
+                        p.x,
+                        p.side,
+                        p.relative_difference,
+                        p.observed_order
+                            .map_or("".to_string(), |o| format!("{o:.2}"))
+                    );
+                    for (_, e) in &p.correction_error {
+                        row.push_str(&format!(
+                            " {:>10}",
+                            e.map_or("–".to_string(), |e| format!("{e:.1e}"))
+                        ));
+                    }
+                    out.push_str(&row);
+                    out.push('\n');
+                }
+            }
+            out
+        }
+    };
+    super::write_stdout(text.as_bytes())
 }

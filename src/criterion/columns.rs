@@ -40,6 +40,47 @@ impl ParamColumns {
         }
     }
 
+    /// Columns copied as they are, `[A, B, C, H, σ, ν, η, ρ]`, all of one
+    /// length, when every row is a valid parameter set with a limit
+    /// (σν > 0): what [`Params::new`] accepts, checked column by column.
+    /// `None` otherwise (then build the rows one by one).
+    pub fn from_columns(columns: [&[f64]; 8]) -> Option<ParamColumns> {
+        let n = columns[0].len();
+        if columns.iter().any(|c| c.len() != n) {
+            return None;
+        }
+        // Folds without short cuts, so that the loops vectorise.
+        let positive = |c: &[f64]| {
+            c.iter()
+                .fold(true, |ok, &x| ok & (x > 0.0) & (x <= f64::MAX))
+        };
+        let nonnegative = |c: &[f64]| {
+            c.iter()
+                .fold(true, |ok, &x| ok & (x >= 0.0) & (x <= f64::MAX))
+        };
+        let [a, b, c, h, sigma, nu, eta, rho] = columns;
+        let ok = positive(a)
+            && positive(b)
+            && positive(c)
+            && positive(h)
+            && positive(sigma)
+            && nu
+                .iter()
+                .fold(true, |ok, &x| ok & ((x == 1.0) | (x == 2.0)))
+            && nonnegative(eta)
+            && positive(rho);
+        ok.then(|| ParamColumns {
+            a: a.to_vec(),
+            b: b.to_vec(),
+            c: c.to_vec(),
+            h: h.to_vec(),
+            sigma: sigma.to_vec(),
+            nu: nu.to_vec(),
+            eta: eta.to_vec(),
+            rho: rho.to_vec(),
+        })
+    }
+
     /// The number of parameter sets.
     pub fn len(&self) -> usize {
         self.a.len()

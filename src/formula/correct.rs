@@ -21,13 +21,19 @@ use rug::Rational;
 /// The highest precision the Ziv loop tries, in bits.
 pub const MAX_ZIV_BITS: u32 = 1 << 14;
 
-/// The binary64 nearest to the formula's exact value at `inputs` (each an
-/// exact binary64 value).
+/// The binary64 nearest to the formula's exact value at the binary64
+/// `inputs`, from `start` bits (64 without a fast path before it; 128 after
+/// the double-double one, which decides what 64 bits would).
 pub(super) fn correctly_rounded(
     formula: &Formula,
-    inputs: &[Rational],
+    inputs: &[f64],
+    start: u32,
 ) -> Result<f64, EvaluationError> {
-    let mut bits = 64;
+    let inputs: Vec<Rational> = inputs
+        .iter()
+        .map(|&x| Rational::from_f64(x).unwrap_or_default())
+        .collect();
+    let mut bits = start;
     loop {
         let xs: Vec<Enclosure> = inputs
             .iter()

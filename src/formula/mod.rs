@@ -26,11 +26,19 @@
 //! result is certified only there. Nothing of the note is known here; the
 //! note's hand-written kernels in [`crate::criterion`] are its fast path.
 
+mod approach;
+mod batch;
+mod bounded;
 mod correct;
+mod note;
 mod number;
 
+pub use approach::{approach_arithmetics, approaches, Approach, ApproachPoint};
 pub use correct::MAX_ZIV_BITS;
 pub use number::{Enclosure, ScaledDd};
+
+use bounded::{Bounded, Decision};
+use note::NoteMap;
 
 use crate::criterion::{Arithmetic, Decimal, DoubleDouble};
 use crate::syntax::ast::{Constant, Derivation, Expr, ExprKind, Func, Side, SignClass};
@@ -42,8 +50,9 @@ type Reg = usize;
 
 #[derive(Clone, Debug)]
 enum Op {
-    /// A constant: its exact value and its nearest double-double.
-    Number(Rational, DoubleDouble),
+    /// A constant: its exact value, its nearest double-double, and that
+    /// with its error bound.
+    Number(Rational, DoubleDouble, Bounded),
     Input(usize),
     Pi,
     Neg(Reg),
@@ -76,6 +85,30 @@ pub struct Formula {
     inputs: Vec<Input>,
     /// `rhs of 1.9`: where the formula comes from.
     source: String,
+    /// The expression compiled.
+    expr: Expr,
+    /// When the formula is the note's (1.9): its hand kernels' inputs.
+    note: Option<NoteMap>,
+}
+
+/// Reusable storage for evaluating one formula many times at binary64
+/// points: the registers of the compiled program, made once, and the note's
+/// hand kernels' workspace. Make one per thread with [`Formula::workspace`].
+#[derive(Debug, Default)]
+pub struct Workspace {
+    bounded: Vec<Bounded>,
+    naive: Vec<f64>,
+    hand_correct: crate::criterion::CorrectWorkspace,
+}
+
+/// Which way a formula's binary64 evaluations go.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Path {
+    /// The note's hand kernels where they apply (the default).
+    Fastest,
+    /// The general compiled program only (for tests and benchmarks that
+    /// compare the two).
+    General,
 }
 
 /// Why a derivation's result cannot be compiled.
@@ -174,6 +207,26 @@ enum Computed {
 }
 
 impl Evaluation {
+    /// The MPFR value, for an `mpfr:BITS` evaluation.
+    pub fn mpfr(&self) -> Option<&Float> {
+        match &self.value {
+            Computed::Mpfr(x) => Some(x),
+            _ => None,
+        }
+    }
+
+    /// The value in any arithmetic as an MPFR number of `bits` bits (the
+    /// midpoint of an interval).
+    pub fn mpfr_value(&self, bits: u32) -> Float {
+        match &self.value {
+            Computed::F32(x) => Float::with_val(bits, *x),
+            Computed::F64(x) => Float::with_val(bits, *x),
+            Computed::Dd(x) => x.to_float(bits),
+            Computed::Mpfr(x) => Float::with_val(bits, x),
+            Computed::Interval(x) => Float::with_val(bits, &x.lo + &x.hi) / 2u32,
+        }
+    }
+
     /// The error of the binary64 number `x` in binary64 ulps of this value
     /// (exact to the value's own precision), for an MPFR evaluation used
     /// as a reference; `None` for other arithmetics.
@@ -224,14 +277,21 @@ impl Formula {
             ops: Vec::new(),
             inputs: Vec::new(),
             source: expr.to_string(),
+            expr: expr.clone(),
+            note: None,
         };
         formula.emit(derivation, expr)?;
+        formula.note = NoteMap::recognise(&formula, expr);
         Ok(formula)
     }
 
     fn emit(&mut self, derivation: &Derivation, e: &Expr) -> Result<Reg, FormulaError> {
         let op = match &e.kind {
-            ExprKind::Number(q) => Op::Number(q.clone(), DoubleDouble::rational(q, ())),
+            ExprKind::Number(q) => Op::Number(
+                q.clone(),
+                DoubleDouble::rational(q, ()),
+                Bounded::rational(q),
+            ),
             ExprKind::Symbol(name) => {
                 let decl = derivation
                     .symbols
@@ -275,6 +335,10 @@ impl Formula {
                 }
             }
         };
+        // The same operation on the same registers is computed once.
+        if let Some(k) = self.ops.iter().position(|o| same_op(o, &op)) {
+            return Ok(k);
+        }
         self.ops.push(op);
         Ok(self.ops.len() - 1)
     }
@@ -289,13 +353,262 @@ impl Formula {
         &self.source
     }
 
+    /// The expression the formula was compiled from.
+    pub fn expression(&self) -> &Expr {
+        &self.expr
+    }
+
+    /// Whether the formula is the note's (1.9), so that its binary64
+    /// evaluations may take the note's hand kernels (see [`Path`]).
+    pub fn is_the_notes_bound(&self) -> bool {
+        self.note.is_some()
+    }
+
+    #[cfg(test)]
+    pub(crate) fn note_map(&self) -> Option<&NoteMap> {
+        self.note.as_ref()
+    }
+
+    /// Storage for evaluating this formula at many binary64 points.
+    pub fn workspace(&self) -> Workspace {
+        Workspace {
+            bounded: Vec::with_capacity(self.ops.len()),
+            naive: Vec::with_capacity(self.ops.len()),
+            ..Workspace::default()
+        }
+    }
+
+    /// Run the program in double-double with an error bound, at binary64
+    /// inputs, in `regs` (cleared first; no allocation once it has grown).
+    fn run_bounded(&self, xs: &[f64], regs: &mut Vec<Bounded>) -> Result<Bounded, EvaluationError> {
+        #[cfg(target_arch = "x86_64")]
+        {
+            use std::arch::is_x86_feature_detected as has;
+            if has!("avx2") && has!("fma") {
+                // SAFETY: the CPU has just been checked for AVX2 and FMA.
+                return unsafe { self.run_bounded_fma(xs, regs) };
+            }
+        }
+        self.run_bounded_in::<false>(xs, regs)
+    }
+
+    /// # Safety
+    /// The CPU must support AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn run_bounded_fma(
+        &self,
+        xs: &[f64],
+        regs: &mut Vec<Bounded>,
+    ) -> Result<Bounded, EvaluationError> {
+        self.run_bounded_in::<true>(xs, regs)
+    }
+
+    #[inline(always)]
+    fn run_bounded_in<const F: bool>(
+        &self,
+        xs: &[f64],
+        regs: &mut Vec<Bounded>,
+    ) -> Result<Bounded, EvaluationError> {
+        regs.clear();
+        for op in &self.ops {
+            let r = &regs;
+            let value = match op {
+                Op::Number(_, _, b) => *b,
+                Op::Input(i) => Bounded::binary64(xs[*i]),
+                Op::Pi => Bounded::pi(),
+                Op::Neg(a) => r[*a].neg(),
+                Op::Add(a, b) => r[*a].add::<F>(r[*b]),
+                Op::Sub(a, b) => r[*a].sub::<F>(r[*b]),
+                Op::Mul(a, b) => r[*a].mul::<F>(r[*b]),
+                Op::Div(a, b) => r[*a]
+                    .div::<F>(r[*b])
+                    .ok_or(EvaluationError::Undefined("division by zero"))?,
+                Op::Pow(a, n) => r[*a]
+                    .powi::<F>(*n)
+                    .ok_or(EvaluationError::Undefined("a negative power of zero"))?,
+                Op::Abs(a) => r[*a].abs(),
+                Op::Sqrt(a) => r[*a].sqrt::<F>().ok_or(EvaluationError::Undefined(
+                    "the square root of a negative number",
+                ))?,
+            };
+            regs.push(value);
+        }
+        regs.last()
+            .copied()
+            .ok_or(EvaluationError::Undefined("an empty formula"))
+    }
+
+    /// Run the program in binary64 as written, in `regs`.
+    fn run_naive(&self, xs: &[f64], regs: &mut Vec<f64>) -> Result<f64, EvaluationError> {
+        regs.clear();
+        for op in &self.ops {
+            let r = &regs;
+            let value = match op {
+                Op::Number(_, dd, _) => dd.hi,
+                Op::Input(i) => xs[*i],
+                Op::Pi => std::f64::consts::PI,
+                Op::Neg(a) => -r[*a],
+                Op::Add(a, b) => r[*a] + r[*b],
+                Op::Sub(a, b) => r[*a] - r[*b],
+                Op::Mul(a, b) => r[*a] * r[*b],
+                Op::Div(a, b) => {
+                    if r[*b] == 0.0 {
+                        return Err(EvaluationError::Undefined("division by zero"));
+                    }
+                    r[*a] / r[*b]
+                }
+                Op::Pow(a, n) => {
+                    if *n < 0 && r[*a] == 0.0 {
+                        return Err(EvaluationError::Undefined("a negative power of zero"));
+                    }
+                    r[*a].powi(*n)
+                }
+                Op::Abs(a) => r[*a].abs(),
+                Op::Sqrt(a) => {
+                    if r[*a] < 0.0 {
+                        return Err(EvaluationError::Undefined(
+                            "the square root of a negative number",
+                        ));
+                    }
+                    r[*a].sqrt()
+                }
+            };
+            regs.push(value);
+        }
+        regs.last()
+            .copied()
+            .ok_or(EvaluationError::Undefined("an empty formula"))
+    }
+
+    /// Check binary64 inputs against the declared domains.
+    fn check_binary64(&self, xs: &[f64]) -> Result<(), EvaluationError> {
+        if xs.len() != self.inputs.len() {
+            return Err(EvaluationError::Count {
+                expected: self.inputs.len(),
+                got: xs.len(),
+            });
+        }
+        for (input, &x) in self.inputs.iter().zip(xs) {
+            let sign_ok = x.is_finite()
+                && match input.sign {
+                    SignClass::Positive => x > 0.0,
+                    SignClass::Nonnegative => x >= 0.0,
+                    SignClass::Negative => x < 0.0,
+                    SignClass::Nonpositive => x <= 0.0,
+                    SignClass::Nonzero => x != 0.0,
+                    SignClass::Real => true,
+                };
+            if !sign_ok || (input.integer && x.fract() != 0.0) {
+                return Err(EvaluationError::Domain {
+                    name: input.name.clone(),
+                    text: crate::criterion::shortest_f64(x),
+                    domain: domain_words(input),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Evaluate at binary64 inputs `xs` (one per input, in order) in one of
+    /// the binary64 arithmetics, `f64-naive`, `f64` or `correct`, reusing
+    /// `ws`; other arithmetics read the same binary64 values exactly and go
+    /// through [`Formula::evaluate`]. `path` says whether the note's hand
+    /// kernels may be used when the formula is the note's (1.9): they give
+    /// the same `correct` bit for bit and an `f64` within the same bound.
+    ///
+    /// `f64` is within 1 ulp (in fact ½ ulp + 2⁻⁸ ulp) of the exact value,
+    /// proved for each evaluation by the running error bound of
+    /// [`bounded`](self); where that bound cannot show it (a result near a
+    /// rounding boundary, a subnormal one, or one that cancels
+    /// catastrophically), `f64` is the correctly rounded value from the Ziv
+    /// loop. `correct` is decided by the same bound first, and by the Ziv
+    /// loop otherwise.
+    pub fn evaluate_binary64(
+        &self,
+        arith: Arithmetic,
+        xs: &[f64],
+        ws: &mut Workspace,
+        path: Path,
+    ) -> Result<f64, EvaluationError> {
+        self.check_binary64(xs)?;
+        self.evaluate_checked(arith, xs, ws, path)
+    }
+
+    fn evaluate_checked(
+        &self,
+        arith: Arithmetic,
+        xs: &[f64],
+        ws: &mut Workspace,
+        path: Path,
+    ) -> Result<f64, EvaluationError> {
+        let range = |what: &'static str| EvaluationError::Range {
+            what,
+            arith: arith.to_string(),
+        };
+        let hand = match (&self.note, path, arith) {
+            (Some(map), Path::Fastest, Arithmetic::F64 | Arithmetic::Correct) => map.params(xs),
+            _ => None,
+        };
+        let finite = |y: f64| -> Result<f64, EvaluationError> {
+            if y.is_infinite() {
+                Err(range("overflows"))
+            } else {
+                Ok(y)
+            }
+        };
+        match arith {
+            Arithmetic::F64Naive => {
+                let y = self.run_naive(xs, &mut ws.naive)?;
+                if y.is_nan() {
+                    return Err(EvaluationError::Undefined(
+                        "an intermediate overflowed, giving ∞ − ∞ or ∞/∞",
+                    ));
+                }
+                if y == 0.0 {
+                    let exact = self.run_bounded(xs, &mut ws.bounded)?;
+                    if exact.is_nonzero() {
+                        return Err(range("underflows"));
+                    }
+                }
+                finite(y)
+            }
+            Arithmetic::F64 => {
+                if let Some(p) = hand {
+                    let y = crate::criterion::Evaluator::new(Arithmetic::F64)
+                        .dt(&p)
+                        .map_or(f64::INFINITY, |v| v.to_f64());
+                    return hand_range(y, range);
+                }
+                match self.run_bounded(xs, &mut ws.bounded)?.decide() {
+                    Decision::Correct(y) | Decision::WithinOneUlp(y) => finite(y),
+                    Decision::Undecided => finite(correct::correctly_rounded(self, xs, 128)?),
+                }
+            }
+            Arithmetic::Correct => {
+                if let Some(p) = hand {
+                    let y = ws.hand_correct.dt(&p).unwrap_or(f64::INFINITY);
+                    return hand_range(y, range);
+                }
+                match self.run_bounded(xs, &mut ws.bounded)?.decide() {
+                    Decision::Correct(y) => finite(y),
+                    _ => finite(correct::correctly_rounded(self, xs, 128)?),
+                }
+            }
+            _ => {
+                let values: Vec<Decimal> = xs.iter().map(|&x| Decimal::binary64(x)).collect();
+                self.evaluate(arith, &values).map(|v| v.f64)
+            }
+        }
+    }
+
     /// Run the program in one number type.
     fn run<N: Number>(&self, values: &[N], cx: N::Context) -> Result<N, EvaluationError> {
         let mut regs: Vec<N> = Vec::with_capacity(self.ops.len());
         for op in &self.ops {
             let r = &regs;
             let value = match op {
-                Op::Number(q, dd) => N::constant(q, *dd, cx),
+                Op::Number(q, dd, _) => N::constant(q, *dd, cx),
                 Op::Input(i) => N::clone_value(&values[*i]),
                 Op::Pi => N::pi(cx),
                 Op::Neg(a) => N::neg(&r[*a]),
@@ -410,14 +723,17 @@ impl Formula {
         arith: Arithmetic,
         values: &[Decimal],
     ) -> Result<Evaluation, EvaluationError> {
+        self.evaluate_with(arith, values, &mut self.workspace())
+    }
+
+    /// [`Formula::evaluate`], reusing `ws` (for many points).
+    pub fn evaluate_with(
+        &self,
+        arith: Arithmetic,
+        values: &[Decimal],
+        ws: &mut Workspace,
+    ) -> Result<Evaluation, EvaluationError> {
         self.check_inputs(arith, values)?;
-        let binary64 = |values: &[Decimal]| -> Vec<Rational> {
-            values
-                .iter()
-                .map(|v| Rational::from_f64(v.to_f64()).unwrap_or_default())
-                .collect()
-        };
-        let scaled = |x: f64| ScaledDd::binary64(x, ());
         let exact = |values: &[Decimal]| -> Vec<Rational> {
             values
                 .iter()
@@ -438,27 +754,13 @@ impl Formula {
                     value: Computed::F32(y),
                 })
             }
-            Arithmetic::F64Naive => {
+            Arithmetic::F64Naive | Arithmetic::F64 | Arithmetic::Correct => {
                 let xs: Vec<f64> = values.iter().map(Decimal::to_f64).collect();
-                let y = self.run(&xs, ())?;
-                self.hardware_result(y, values, range)?;
+                let y = self.evaluate_checked(arith, &xs, ws, Path::Fastest)?;
                 Ok(Evaluation {
                     f64: y,
                     value: Computed::F64(y),
                 })
-            }
-            Arithmetic::F64 => {
-                let xs: Vec<ScaledDd> = values.iter().map(|v| scaled(v.to_f64())).collect();
-                let y = self.run(&xs, ())?;
-                let f = y.to_f64();
-                match y.exponent() {
-                    Some(_) if f.is_infinite() => Err(range("overflows")),
-                    Some(_) if f == 0.0 => Err(range("underflows")),
-                    _ => Ok(Evaluation {
-                        f64: f,
-                        value: Computed::F64(f),
-                    }),
-                }
             }
             Arithmetic::DoubleDouble => {
                 // Double-double accuracy with the exponent kept apart, as the
@@ -498,17 +800,38 @@ impl Formula {
                     value: Computed::Interval(y),
                 })
             }
-            Arithmetic::Correct => {
-                let f = correct::correctly_rounded(self, &binary64(values))?;
-                if f.is_infinite() {
-                    return Err(range("overflows"));
-                }
-                Ok(Evaluation {
-                    f64: f,
-                    value: Computed::F64(f),
-                })
-            }
         }
+    }
+}
+
+/// Whether two operations compute the same value (for sharing registers).
+fn same_op(a: &Op, b: &Op) -> bool {
+    match (a, b) {
+        (Op::Number(p, _, _), Op::Number(q, _, _)) => p == q,
+        (Op::Input(i), Op::Input(j)) => i == j,
+        (Op::Pi, Op::Pi) => true,
+        (Op::Neg(x), Op::Neg(y)) | (Op::Abs(x), Op::Abs(y)) | (Op::Sqrt(x), Op::Sqrt(y)) => x == y,
+        (Op::Add(x, y), Op::Add(u, v))
+        | (Op::Sub(x, y), Op::Sub(u, v))
+        | (Op::Mul(x, y), Op::Mul(u, v))
+        | (Op::Div(x, y), Op::Div(u, v)) => x == u && y == v,
+        (Op::Pow(x, n), Op::Pow(y, m)) => x == y && n == m,
+        _ => false,
+    }
+}
+
+/// A hand kernel's binary64 result: ∞ is an overflow and 0 an underflow
+/// (the note's bound is positive at every admissible point).
+fn hand_range(
+    y: f64,
+    range: impl Fn(&'static str) -> EvaluationError,
+) -> Result<f64, EvaluationError> {
+    if y.is_infinite() {
+        Err(range("overflows"))
+    } else if y == 0.0 {
+        Err(range("underflows"))
+    } else {
+        Ok(y)
     }
 }
 

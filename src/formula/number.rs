@@ -243,6 +243,15 @@ impl ScaledDd {
         x.to_string_radix(10, Some(28))
     }
 
+    /// The value as an MPFR number of `bits` bits (exact from 107 bits on).
+    pub fn to_float(self, bits: u32) -> Float {
+        let mut x = Float::with_val(bits.max(107), self.m.hi) + self.m.lo;
+        x <<= self
+            .e
+            .clamp(i64::from(i32::MIN / 2), i64::from(i32::MAX / 2)) as i32;
+        Float::with_val(bits, x)
+    }
+
     /// The binary exponent (the value is in [2^e, 2^(e+1)) in magnitude).
     pub fn exponent(self) -> Option<i64> {
         (self.m.hi != 0.0).then_some(self.e)

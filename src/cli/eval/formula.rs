@@ -14,7 +14,7 @@ use dtcheck::syntax::ast::{Derivation, Expr, ExprKind, Side};
 use std::path::Path;
 
 /// A certified derivation's result, ready to evaluate.
-pub(super) struct Certified {
+pub(crate) struct Certified {
     /// The file's display name.
     name: String,
     formula: Formula,
@@ -22,10 +22,29 @@ pub(super) struct Certified {
     bounded: Option<String>,
     /// The step's relation, for the terminal.
     relation: String,
+    /// The derivation itself (its limits, its symbols).
+    derivation: Derivation,
+}
+
+impl Certified {
+    /// The file's display name.
+    pub(crate) fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The compiled result.
+    pub(crate) fn formula(&self) -> &Formula {
+        &self.formula
+    }
+
+    /// The derivation.
+    pub(crate) fn derivation(&self) -> &Derivation {
+        &self.derivation
+    }
 }
 
 /// Load `file`, certify it and compile its result.
-pub(super) fn load(file: &Path) -> Result<Certified, CliError> {
+pub(crate) fn load(file: &Path) -> Result<Certified, CliError> {
     let (name, derivation) = crate::cli::verify::load(&Some(file.to_path_buf()))?;
     let refused = |message: String, hint: &str| CliError::Located {
         location: name.clone(),
@@ -65,6 +84,7 @@ pub(super) fn load(file: &Path) -> Result<Certified, CliError> {
         bounded: bounded_symbol(&derivation),
         relation: result.map(|r| r.relation.clone()).unwrap_or_default(),
         formula,
+        derivation,
     })
 }
 
@@ -90,7 +110,16 @@ fn evaluation_error(e: EvaluationError) -> CliError {
 }
 
 /// The values of `words` (`NAME=VALUE`) in the formula's input order.
-fn parse_words(formula: &Formula, words: &[String]) -> Result<Vec<Decimal>, CliError> {
+pub(crate) fn parse_words(formula: &Formula, words: &[String]) -> Result<Vec<Decimal>, CliError> {
+    parse_words_or(formula, words, None)
+}
+
+/// Like [`parse_words`], with `default` for every symbol not named.
+pub(crate) fn parse_words_or(
+    formula: &Formula,
+    words: &[String],
+    default: Option<&Decimal>,
+) -> Result<Vec<Decimal>, CliError> {
     let inputs = formula.inputs();
     let names: Vec<&str> = inputs.iter().map(|i| i.name.as_str()).collect();
     let mut values: Vec<Option<Decimal>> = vec![None; inputs.len()];
@@ -115,6 +144,11 @@ fn parse_words(formula: &Formula, words: &[String]) -> Result<Vec<Decimal>, CliE
             CliError::usage(format!("{name} = `{}` {problem}", value.trim()), None)
         })?;
         values[k] = Some(value);
+    }
+    if let Some(default) = default {
+        for v in values.iter_mut().filter(|v| v.is_none()) {
+            *v = Some(default.clone());
+        }
     }
     let missing: Vec<&str> = names
         .iter()
@@ -182,6 +216,7 @@ pub(super) struct FormulaRows<'c> {
     certified: &'c Certified,
     arith: Arithmetic,
     values: Vec<Decimal>,
+    workspace: dtcheck::formula::Workspace,
 }
 
 impl<'c> FormulaRows<'c> {
@@ -190,6 +225,7 @@ impl<'c> FormulaRows<'c> {
             certified,
             arith,
             values: Vec::with_capacity(certified.formula.inputs().len()),
+            workspace: certified.formula.workspace(),
         }
     }
 }
@@ -223,7 +259,7 @@ impl Rows for FormulaRows<'_> {
         }
         self.certified
             .formula
-            .evaluate(self.arith, &self.values)
+            .evaluate_with(self.arith, &self.values, &mut self.workspace)
             .map(|v| v.to_string())
             .map_err(|e| (self.output(), e.to_string()))
     }

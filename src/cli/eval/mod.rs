@@ -3,7 +3,7 @@
 //! it with `records`).
 
 mod batch;
-mod formula;
+pub(crate) mod formula;
 mod records;
 
 use super::{stdout_is_terminal, CliError, Format};

@@ -1,0 +1,474 @@
+//! Double-double with an unbounded exponent and a running error bound: the
+//! fast path of a formula's `f64` and `correct`, before any MPFR.
+//!
+//! A [`Bounded`] is `V = (hi + lo)·2^e` with `|hi| ∈ [1, 2)` (or `V = 0`)
+//! and a bound `err` such that the exact value `X` of the sub-formula at
+//! the exact inputs satisfies `|X − V| ≤ err·2^e`. Each operation derives
+//! the new bound from the operands' bounds and the proven relative error
+//! of the double-double operation (Joldes, Muller and Popescu, TOMS 2017,
+//! the bounds of [`crate::criterion::DD_OP_BOUNDS`], in units of
+//! u² = 2⁻¹⁰⁶):
+//!
+//! - `X + Y`: `err_x + err_y + 4u²·|V|`; a term more than 2¹²⁰ below the
+//!   other is not added but its whole magnitude joins the bound;
+//! - `X · Y`: `|V_x|·err_y + |V_y|·err_x + err_x·err_y + 7u²·|V|`;
+//! - `X / Y`: `(err_x + |V|·err_y)/(|V_y| − err_y) + 16u²·|V|`, only when
+//!   `|V_y| > err_y` (else the divisor may be zero and the bound is ∞);
+//! - `√X`: `err_x/√V_x + 4u²·|V|` (as `√X − √V = (X − V)/(√X + √V)`),
+//!   `√err_x` at `V_x = 0`.
+//!
+//! The bound is itself computed in binary64, rounded to nearest: each
+//! expression of at most six operations on non-negative numbers errs by
+//! less than 6u relative, so it is multiplied by `1 + 2⁻⁵⁰` (two factors
+//! for the longer ones), and a term of 2⁻¹⁰⁰⁰ (in units of 2^e, where the
+//! value is at least 1) covers any underflow. A bound that is not finite
+//! (a divisor or radicand whose sign the enclosure cannot tell) makes the
+//! result undecided, never wrong: every decision reads `err ≤ limit`, which
+//! is false for ∞ and NaN.
+//!
+//! [`Bounded::decide`] then says whether every real number within the
+//! bound rounds to one binary64 (the correctly rounded value), or only that
+//! the rounded double-double is within 1 ulp; results that are subnormal or
+//! beyond the binary64 range are left to the Ziv loop.
+
+use crate::criterion::DoubleDouble;
+use rug::Rational;
+
+/// u² = 2⁻¹⁰⁶.
+const U2: f64 = f64::from_bits((1023 - 106) << 52);
+/// 1 + 2⁻⁵⁰: covers the rounding of a short bound expression.
+const UP: f64 = 1.0 + f64::from_bits((1023 - 50) << 52);
+/// 1 − 2⁻⁵⁰: the same, for a quantity that must be bounded from below.
+const DOWN: f64 = 1.0 - f64::from_bits((1023 - 50) << 52);
+/// 2⁻¹⁰⁰⁰: covers underflow in the bound's own arithmetic.
+const TINY: f64 = f64::from_bits((1023 - 1000) << 52);
+/// Exponent differences beyond which the smaller term is not added.
+const NEGLIGIBLE: i64 = 120;
+/// The bound below which the rounded double-double is within 1 ulp
+/// (in units of 2^e, where one ulp of `hi` is 2⁻⁵²).
+const ONE_ULP_SLACK: f64 = f64::from_bits((1023 - 60) << 52);
+
+/// `(hi + lo)·2^e` within `err·2^e` of the exact value (see the module
+/// documentation).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Bounded {
+    m: DoubleDouble,
+    e: i64,
+    err: f64,
+}
+
+/// What the bound decides about rounding the value to binary64.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Decision {
+    /// Every value within the bound rounds to this binary64 (±∞ for an
+    /// overflow): the correctly rounded result.
+    Correct(f64),
+    /// The rounded double-double, within 1 ulp of the exact value; not
+    /// shown to be the correctly rounded one.
+    WithinOneUlp(f64),
+    /// Nothing decided: a subnormal result, one near the overflow
+    /// threshold, a bound too wide (cancellation), or an exact zero's
+    /// neighbourhood. The Ziv loop decides.
+    Undecided,
+}
+
+/// 2^k for −1022 ≤ k ≤ 1023.
+#[inline(always)]
+fn pow2(k: i64) -> f64 {
+    f64::from_bits(((k + 1023) as u64) << 52)
+}
+
+/// `x · 2^-d` for `d ≥ 0`, never rounded below the true value by more
+/// than [`TINY`] covers.
+#[inline(always)]
+fn down_by(x: f64, d: i64) -> f64 {
+    if d > 1000 {
+        TINY
+    } else {
+        x * pow2(-d)
+    }
+}
+
+/// `x · 2^k` for any `k`, rounded so that it never falls below the true
+/// value by more than [`TINY`] covers, and ∞ when it overflows.
+fn scaled_bound(x: f64, k: i64) -> f64 {
+    if x == 0.0 {
+        0.0
+    } else if k > 1000 {
+        f64::INFINITY
+    } else if k < -1000 {
+        TINY
+    } else {
+        x * pow2(k.min(0)) * pow2(k.max(0))
+    }
+}
+
+/// An upper bound of `|hi + lo|` (before the final [`UP`]).
+#[inline(always)]
+fn magnitude(m: DoubleDouble) -> f64 {
+    m.hi.abs() + m.lo.abs()
+}
+
+/// The binary exponent of a normal binary64 `x ≠ 0`.
+#[inline(always)]
+fn exponent(x: f64) -> i64 {
+    ((x.to_bits() >> 52) & 0x7ff) as i64 - 1023
+}
+
+impl Bounded {
+    /// Brings the mantissa to [1, 2) by an exact power of two, scaling the
+    /// bound with it. Mantissas here are normal binary64 numbers (between
+    /// 2⁻¹³⁰ and 8), so the scaling is exact.
+    #[inline(always)]
+    fn normalised(m: DoubleDouble, e: i64, err: f64) -> Bounded {
+        if m.hi == 0.0 || !m.hi.is_normal() {
+            // A zero keeps the scale of its operands, so its bound stays
+            // meaningful; a non-finite mantissa cannot happen for finite
+            // operands and is made undecided.
+            let err = if m.hi == 0.0 { err } else { f64::INFINITY };
+            return Bounded {
+                m: DoubleDouble::default(),
+                e,
+                err,
+            };
+        }
+        let k = exponent(m.hi);
+        let f = pow2(-k);
+        Bounded {
+            m: DoubleDouble {
+                hi: m.hi * f,
+                lo: m.lo * f,
+            },
+            e: e + k,
+            err: err * f,
+        }
+    }
+
+    /// The binary64 number `x`, exactly.
+    #[inline(always)]
+    pub(crate) fn binary64(x: f64) -> Bounded {
+        if x == 0.0 {
+            return Bounded::default();
+        }
+        let (m, e) = crate::criterion::split_f64(x.abs());
+        Bounded {
+            m: DoubleDouble::from_f64(if x < 0.0 { -m } else { m }),
+            e,
+            err: 0.0,
+        }
+    }
+
+    /// The exact rational `q`, to double-double accuracy, with the exact
+    /// error of that rounding (rounded up) as its bound.
+    pub(crate) fn rational(q: &Rational) -> Bounded {
+        if q.cmp0().is_eq() {
+            return Bounded::default();
+        }
+        let bits = q.numer().significant_bits() as i64 - q.denom().significant_bits() as i64;
+        let scaled = if bits >= 0 {
+            Rational::from(q >> (bits as u32))
+        } else {
+            Rational::from(q << ((-bits) as u32))
+        };
+        let m = DoubleDouble {
+            hi: scaled.to_f64(),
+            lo: (scaled.clone() - Rational::from_f64(scaled.to_f64()).unwrap_or_default()).to_f64(),
+        };
+        let dd = Rational::from_f64(m.hi).unwrap_or_default()
+            + Rational::from_f64(m.lo).unwrap_or_default();
+        let err = Rational::from(&scaled - dd).abs().to_f64() * UP + TINY;
+        Bounded::normalised(m, bits, err)
+    }
+
+    /// π, within 2⁻¹⁰⁴ relative.
+    pub(crate) fn pi() -> Bounded {
+        Bounded::normalised(
+            DoubleDouble {
+                hi: std::f64::consts::PI,
+                lo: 1.224_646_799_147_353_2e-16,
+            },
+            0,
+            4.0 * 4.0 * U2,
+        )
+    }
+
+    /// One, exactly.
+    pub(crate) fn one() -> Bounded {
+        Bounded::binary64(1.0)
+    }
+
+    #[inline(always)]
+    pub(crate) fn neg(self) -> Bounded {
+        Bounded {
+            m: DoubleDouble {
+                hi: -self.m.hi,
+                lo: -self.m.lo,
+            },
+            ..self
+        }
+    }
+
+    #[inline(always)]
+    pub(crate) fn abs(self) -> Bounded {
+        if self.m.hi < 0.0 {
+            self.neg()
+        } else {
+            self
+        }
+    }
+
+    #[inline(always)]
+    pub(crate) fn add<const F: bool>(self, other: Bounded) -> Bounded {
+        // A zero (exact, or a cancellation's) adds only its bound, at the
+        // other term's scale.
+        if self.m.hi == 0.0 || other.m.hi == 0.0 {
+            let (zero, x) = if self.m.hi == 0.0 {
+                (self, other)
+            } else {
+                (other, self)
+            };
+            if zero.err == 0.0 {
+                return x;
+            }
+            return Bounded {
+                err: UP * (x.err + scaled_bound(zero.err, zero.e - x.e)) + TINY,
+                ..x
+            };
+        }
+        let (big, small) = if self.e >= other.e {
+            (self, other)
+        } else {
+            (other, self)
+        };
+        let d = big.e - small.e;
+        if d > NEGLIGIBLE {
+            let dropped = down_by(magnitude(small.m) + small.err, d);
+            return Bounded {
+                err: UP * (big.err + dropped) + TINY,
+                ..big
+            };
+        }
+        let f = pow2(-d);
+        let shifted = DoubleDouble {
+            hi: small.m.hi * f,
+            lo: small.m.lo * f,
+        };
+        let s = big.m.plus(shifted);
+        let err = UP * (big.err + small.err * f + 4.0 * U2 * magnitude(s)) + TINY;
+        Bounded::normalised(s, big.e, err)
+    }
+
+    #[inline(always)]
+    pub(crate) fn sub<const F: bool>(self, other: Bounded) -> Bounded {
+        self.add::<F>(other.neg())
+    }
+
+    #[inline(always)]
+    pub(crate) fn mul<const F: bool>(self, other: Bounded) -> Bounded {
+        if (self.m.hi == 0.0 && self.err == 0.0) || (other.m.hi == 0.0 && other.err == 0.0) {
+            return Bounded::default();
+        }
+        let (ma, mb) = (magnitude(self.m), magnitude(other.m));
+        let p = self.m.times::<F>(other.m);
+        let err = UP
+            * UP
+            * (ma * other.err + mb * self.err + self.err * other.err + 7.0 * U2 * (ma * mb))
+            + TINY;
+        Bounded::normalised(p, self.e + other.e, err)
+    }
+
+    /// `None` when the divisor is exactly zero; an undecided value when
+    /// the bound does not keep it away from zero.
+    #[inline(always)]
+    pub(crate) fn div<const F: bool>(self, other: Bounded) -> Option<Bounded> {
+        if other.m.hi == 0.0 && other.err == 0.0 {
+            return None;
+        }
+        let low = (other.m.hi.abs() - other.m.lo.abs()) * DOWN;
+        let den = (low - other.err) * DOWN;
+        if !(den > 0.0) {
+            return Some(Bounded {
+                m: DoubleDouble::default(),
+                e: self.e - other.e,
+                err: f64::INFINITY,
+            });
+        }
+        let q = self.m.divided_by::<F>(other.m);
+        let qa = UP * magnitude(self.m) / low;
+        let err = UP * UP * ((self.err + qa * other.err) / den + 16.0 * U2 * qa) + TINY;
+        Some(Bounded::normalised(q, self.e - other.e, err))
+    }
+
+    /// `None` when the value is certainly negative; an undecided value
+    /// when the bound cannot tell its sign.
+    #[inline(always)]
+    pub(crate) fn sqrt<const F: bool>(self) -> Option<Bounded> {
+        let (m, e, err) = if self.e.rem_euclid(2) == 1 {
+            (
+                DoubleDouble {
+                    hi: 2.0 * self.m.hi,
+                    lo: 2.0 * self.m.lo,
+                },
+                self.e - 1,
+                2.0 * self.err,
+            )
+        } else {
+            (self.m, self.e, self.err)
+        };
+        if m.hi < 0.0 {
+            // Certainly negative when the bound does not reach zero.
+            return if self.err <= self.m.hi.abs() * 0.5 {
+                None
+            } else {
+                Some(Bounded {
+                    m: DoubleDouble::default(),
+                    e: e / 2,
+                    err: f64::INFINITY,
+                })
+            };
+        }
+        if m.hi == 0.0 {
+            if err == 0.0 {
+                return Some(Bounded::default());
+            }
+            return Some(Bounded {
+                m: DoubleDouble::default(),
+                e: e / 2,
+                err: UP * err.sqrt() + TINY,
+            });
+        }
+        let r = m.square_root::<F>();
+        let root_low = (m.hi * DOWN).sqrt() * DOWN;
+        let err = UP * (err / root_low + 4.0 * U2 * magnitude(r)) + TINY;
+        Some(Bounded::normalised(r, e / 2, err))
+    }
+
+    /// `self^n` for a small integer `n` (`None` for a negative power of
+    /// an exact zero).
+    pub(crate) fn powi<const F: bool>(self, n: i32) -> Option<Bounded> {
+        // Binary powering: |n| ≤ 64 takes at most 12 products.
+        let mut k = n.unsigned_abs();
+        let mut base = self;
+        let mut power: Option<Bounded> = None;
+        while k > 0 {
+            if k & 1 == 1 {
+                power = Some(power.map_or(base, |p| p.mul::<F>(base)));
+            }
+            k >>= 1;
+            if k > 0 {
+                base = base.mul::<F>(base);
+            }
+        }
+        let power = power.unwrap_or_else(Bounded::one);
+        if n < 0 {
+            Bounded::one().div::<F>(power)
+        } else {
+            Some(power)
+        }
+    }
+
+    /// Whether the exact value is certainly not zero.
+    pub(crate) fn is_nonzero(self) -> bool {
+        self.m.hi != 0.0 && self.err < 0.5
+    }
+
+    /// What the bound decides about the value's binary64 rounding.
+    pub(crate) fn decide(self) -> Decision {
+        let DoubleDouble { hi, lo } = self.m;
+        if hi == 0.0 {
+            return Decision::Undecided;
+        }
+        // Only normal results: subnormals and the overflow threshold are
+        // rounded on another grid, which the Ziv loop handles.
+        if !(-1022..=1022).contains(&self.e) {
+            return Decision::Undecided;
+        }
+        if !(self.err <= 1e-3) {
+            return Decision::Undecided;
+        }
+        // RN(lo ∓ δ) lies beyond lo ∓ err: δ − err ≥ u·|lo ∓ δ|.
+        let delta = UP * (2.0 * self.err + f64::EPSILON * lo.abs());
+        let (low, high) = (hi + (lo - delta), hi + (lo + delta));
+        let scale = pow2(self.e);
+        if low == high && !(self.e == -1022 && low.abs() < 1.0) {
+            return Decision::Correct(low * scale);
+        }
+        if self.err <= ONE_ULP_SLACK && hi.abs() > 1.0 {
+            // |hi − X| ≤ |lo| + err ≤ 2⁻⁵³ + 2⁻⁶⁰ (units of 2^e), while
+            // |X| > 1 so one ulp of X is 2⁻⁵²: within ½ + 2⁻⁸ ulp.
+            return Decision::WithinOneUlp(hi * scale);
+        }
+        Decision::Undecided
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rug::Float;
+
+    /// The exact value of a bounded number and its bound, as MPFR.
+    fn exact(b: Bounded) -> (Float, Float) {
+        let mut v = Float::with_val(300, b.m.hi) + b.m.lo;
+        v <<= b.e as i32;
+        let mut err = Float::with_val(300, b.err);
+        err <<= b.e as i32;
+        (v, err)
+    }
+
+    fn within(b: Bounded, x: &Float) {
+        let (v, err) = exact(b);
+        let gap = Float::with_val(300, &v - x).abs();
+        assert!(gap <= err, "|{v} − {x}| = {gap} > {err}");
+    }
+
+    #[test]
+    fn every_operation_keeps_the_exact_value_within_its_bound() {
+        let xs = [0.1, 3.0, 1e-300, 7e250, 2.5, 1.0 / 3.0, 1e10, 1e-10];
+        for &a in &xs {
+            for &b in &xs {
+                let (fa, fb) = (Float::with_val(300, a), Float::with_val(300, b));
+                let (ba, bb) = (Bounded::binary64(a), Bounded::binary64(b));
+                within(ba.add::<false>(bb), &Float::with_val(300, &fa + &fb));
+                within(ba.sub::<false>(bb), &Float::with_val(300, &fa - &fb));
+                within(ba.mul::<false>(bb), &Float::with_val(300, &fa * &fb));
+                within(
+                    ba.div::<false>(bb).expect("nonzero"),
+                    &Float::with_val(300, &fa / &fb),
+                );
+                within(
+                    ba.sqrt::<false>().expect("positive"),
+                    &Float::with_val(300, fa.sqrt_ref()),
+                );
+                // Through a second level, with bounds on both operands.
+                let third = ba
+                    .div::<false>(bb)
+                    .expect("nonzero")
+                    .add::<false>(ba.mul::<false>(bb));
+                let want = Float::with_val(300, &fa / &fb) + Float::with_val(300, &fa * &fb);
+                within(third, &want);
+            }
+        }
+    }
+
+    #[test]
+    fn a_cancellation_widens_the_bound_until_nothing_is_decided() {
+        let third = Bounded::one()
+            .div::<false>(Bounded::binary64(3.0))
+            .expect("nonzero");
+        let zero = third.sub::<false>(third);
+        assert_eq!(zero.decide(), Decision::Undecided);
+        let tiny = third
+            .mul::<false>(Bounded::binary64(3.0))
+            .sub::<false>(Bounded::one());
+        assert_eq!(tiny.decide(), Decision::Undecided);
+    }
+
+    #[test]
+    fn an_exactly_representable_result_is_decided() {
+        let x = Bounded::binary64(1.5).mul::<false>(Bounded::binary64(2.0));
+        assert_eq!(x.decide(), Decision::Correct(3.0));
+        let r = Bounded::rational(&Rational::from((1, 10)));
+        assert_eq!(r.decide(), Decision::Correct(0.1));
+    }
+}
