@@ -39,6 +39,13 @@ pub(crate) fn read_scene(path: &std::path::Path) -> Result<String, CliError> {
 
 /// Runs `dtcheck scene`.
 pub fn run(args: SceneArgs) -> Result<(), CliError> {
+    if args
+        .files
+        .iter()
+        .any(|p| std::fs::read_to_string(p).is_ok_and(|s| dtcheck::scene::names_a_derivation(&s)))
+    {
+        return run_derived(&args);
+    }
     let mut scenes = Vec::new();
     let mut failed = Vec::new();
     for path in &args.files {
@@ -68,6 +75,80 @@ pub fn run(args: SceneArgs) -> Result<(), CliError> {
             let json = serde_json::json!({ "scenes": reports });
             format!("{json:#}\n")
         }
+    };
+    super::write_stdout(text.as_bytes())
+}
+
+/// Scenes that name a derivation (mixed with the note's, each kind is
+/// evaluated its own way), printed in the order given.
+fn run_derived(args: &SceneArgs) -> Result<(), CliError> {
+    use dtcheck::scene::{
+        evaluate_derived, names_a_derivation, parse_derived_scene, render_derived_text,
+    };
+    let options = EvalOptions {
+        measure_cost: !args.no_timing,
+    };
+    let mut texts = Vec::new();
+    let mut json = Vec::new();
+    let mut failed = Vec::new();
+    for path in &args.files {
+        let source = read_scene(path)?;
+        let name = path.display().to_string();
+        if !names_a_derivation(&source) {
+            match parse_scene(&source) {
+                Ok(scene) => {
+                    let report = evaluate(&scene, options);
+                    texts.push(render_text(std::slice::from_ref(&report)));
+                    json.push(serde_json::to_value(&report).unwrap_or_default());
+                }
+                Err(errors) => {
+                    super::write_stderr(format_args!("{}", render_errors(&name, &source, &errors)));
+                    failed.push(name);
+                }
+            }
+            continue;
+        }
+        let fail = |errors: Vec<String>, failed: &mut Vec<String>| {
+            for e in errors {
+                super::write_stderr(format_args!("{name}: {e}\n"));
+            }
+            failed.push(name.clone());
+        };
+        let scene = match parse_derived_scene(&source) {
+            Ok(s) => s,
+            Err(errors) => {
+                fail(errors, &mut failed);
+                continue;
+            }
+        };
+        // The derivation's path is relative to the scene file.
+        let file = path
+            .parent()
+            .unwrap_or(std::path::Path::new("."))
+            .join(&scene.derivation);
+        let certified = super::eval::formula::load(&file)?;
+        match evaluate_derived(
+            &scene,
+            certified.name(),
+            certified.derivation(),
+            certified.formula(),
+        ) {
+            Ok(report) => {
+                texts.push(render_derived_text(&report));
+                json.push(serde_json::to_value(&report).unwrap_or_default());
+            }
+            Err(errors) => fail(errors, &mut failed),
+        }
+    }
+    if !failed.is_empty() {
+        return Err(CliError::BadInput {
+            path: failed.join(", "),
+            message: "invalid scene file (nothing was evaluated)".to_string(),
+        });
+    }
+    let text = match args.format {
+        Format::Text => texts.join("\n"),
+        Format::Json => format!("{:#}\n", serde_json::json!({ "scenes": json })),
     };
     super::write_stdout(text.as_bytes())
 }

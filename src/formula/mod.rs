@@ -215,6 +215,22 @@ impl Evaluation {
         }
     }
 
+    /// For an interval: its width relative to its midpoint's magnitude.
+    pub fn relative_width(&self) -> Option<f64> {
+        match &self.value {
+            Computed::Interval(x) => {
+                let p = x.lo.prec();
+                let mid = Float::with_val(p, &x.lo + &x.hi) / 2u32;
+                if mid.is_zero() {
+                    return None;
+                }
+                let width = Float::with_val(p, &x.hi - &x.lo) / mid;
+                Some(width.abs().to_f64())
+            }
+            _ => None,
+        }
+    }
+
     /// The value in any arithmetic as an MPFR number of `bits` bits (the
     /// midpoint of an interval).
     pub fn mpfr_value(&self, bits: u32) -> Float {

@@ -25,6 +25,7 @@
 //! ```
 
 mod cost;
+mod derived;
 mod diagnostic;
 mod error;
 mod examples;
@@ -37,6 +38,10 @@ mod text;
 mod units;
 
 pub use cost::ns_per_eval;
+pub use derived::{
+    evaluate_derived, names_a_derivation, parse_derived_scene, render_derived_text, Binding,
+    DerivedPoint, DerivedScene, DerivedSceneReport, SceneValue, SimplerModel,
+};
 pub use diagnostic::{line_column, render_errors};
 pub use error::{SceneError, SceneErrorKind};
 pub use examples::EXAMPLES;
