@@ -24,7 +24,7 @@ fn json(args: &[&str]) -> serde_json::Value {
 fn a_galusinski_vigneaux_scene_binds_the_fluid_and_finds_the_viscous_regime() {
     let v = json(&[
         "scene",
-        "derivation/scenes/glycerol-galusinski-vigneaux.toml",
+        "derivation/scenes/derivations/glycerol-galusinski-vigneaux.toml",
         "--format",
         "json",
     ]);
@@ -58,7 +58,7 @@ fn a_galusinski_vigneaux_scene_binds_the_fluid_and_finds_the_viscous_regime() {
 fn the_viscous_limit_takes_the_kinematic_viscosity_from_the_fluid() {
     let v = json(&[
         "scene",
-        "derivation/scenes/water-explicit-viscous.toml",
+        "derivation/scenes/derivations/water-explicit-viscous.toml",
         "--format",
         "json",
     ]);

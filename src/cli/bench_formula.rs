@@ -113,17 +113,27 @@ fn sample(
 /// The largest error of `results` in ulps of the reference, and how many
 /// gave no finite number.
 fn score(results: &[Option<f64>], reference: &[Evaluation]) -> (f64, u64) {
+    let (max, _, failures) = score_with_mean(results, reference);
+    (max, failures)
+}
+
+/// The largest and the mean error in ulps, and the failures.
+fn score_with_mean(results: &[Option<f64>], reference: &[Evaluation]) -> (f64, f64, u64) {
     let mut max_ulp: f64 = 0.0;
+    let (mut sum, mut n) = (0.0, 0usize);
     let mut failures = 0;
     for (got, want) in results.iter().zip(reference) {
         match got {
             Some(x) if x.is_finite() => {
-                max_ulp = max_ulp.max(want.ulps_from(*x).unwrap_or(f64::INFINITY));
+                let e = want.ulps_from(*x).unwrap_or(f64::INFINITY);
+                max_ulp = max_ulp.max(e);
+                sum += e;
+                n += 1;
             }
             _ => failures += 1,
         }
     }
-    (max_ulp, failures)
+    (max_ulp, sum / n.max(1) as f64, failures)
 }
 
 /// Repetitions of a batch so that each timing covers about 10⁵ evaluations.
@@ -451,4 +461,72 @@ pub fn run(
             }
         };
     write_stdout(text.as_bytes())
+}
+
+/// The speed/accuracy trade of a derivation's result for its report: the
+/// general evaluator in every arithmetic (the binary64 ones as batches) on
+/// `points` points of the declared domains, with the largest and mean
+/// error in ulps of MPFR at 1024 bits.
+pub(crate) fn trade(formula: &Formula, points: usize, seed: u64) -> Vec<dtcheck::report::TradeRow> {
+    let reference = Precision::new(1024).expect("in range");
+    let (sample, want, _) = sample(formula, points, seed, reference);
+    if sample.is_empty() {
+        return Vec::new();
+    }
+    let cols = columns(&sample, formula.inputs().len());
+    let slices: Vec<&[f64]> = cols.iter().map(Vec::as_slice).collect();
+    let mut ws = formula.workspace();
+    let mut rows = Vec::new();
+    let n = sample.len();
+    for arith in [Arithmetic::F64Naive, Arithmetic::F64, Arithmetic::Correct] {
+        let (mut out, mut errors) = (Vec::with_capacity(n), Vec::new());
+        let start = Instant::now();
+        formula.evaluate_batch(
+            arith,
+            &slices,
+            &mut ws,
+            Path::Fastest,
+            &mut out,
+            &mut errors,
+        );
+        let ns = start.elapsed().as_secs_f64() * 1e9 / n as f64;
+        let got: Vec<Option<f64>> = out.iter().map(|&y| (!y.is_nan()).then_some(y)).collect();
+        let (max, mean, failures) = score_with_mean(&got, &want);
+        rows.push(dtcheck::report::TradeRow {
+            arith: arith.to_string(),
+            ns_per_eval: ns,
+            max_ulp: Some(max),
+            mean_ulp: Some(mean),
+            failures,
+            points: n,
+            note: "general evaluator, batch over columns".into(),
+        });
+    }
+    let mut arithmetics = vec![Arithmetic::DoubleDouble];
+    for bits in [64, 256, 1024] {
+        if let Ok(p) = Precision::new(bits) {
+            arithmetics.push(Arithmetic::Mpfr(p));
+        }
+    }
+    for arith in arithmetics {
+        // The slow ones on a prefix.
+        let m = n.min(2000);
+        let start = Instant::now();
+        let got: Vec<Option<f64>> = sample[..m]
+            .iter()
+            .map(|p| black_box(formula.evaluate(arith, p)).ok().map(|v| v.f64))
+            .collect();
+        let ns = start.elapsed().as_secs_f64() * 1e9 / m as f64;
+        let (max, mean, failures) = score_with_mean(&got, &want[..m]);
+        rows.push(dtcheck::report::TradeRow {
+            arith: arith.to_string(),
+            ns_per_eval: ns,
+            max_ulp: Some(max),
+            mean_ulp: Some(mean),
+            failures,
+            points: m,
+            note: "general evaluator, per point".into(),
+        });
+    }
+    rows
 }

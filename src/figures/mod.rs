@@ -8,6 +8,7 @@
 //! [`render_png`] the encoded bytes.
 
 mod convergence;
+mod derived;
 mod eval;
 mod extremes;
 mod figure;
@@ -22,6 +23,10 @@ mod universal;
 mod viscosity;
 
 pub use convergence::{approach_at_precisions, correction_precision, CorrectionPoint};
+pub use derived::{
+    approach_figure, formula_binary64_extremes, formula_binary64_sweep, result_against_input,
+    result_label,
+};
 pub use extremes::{binary64_extremes, binary64_sweep, SweepPoint};
 pub use figure::{
     log_space, Align, Annotation, Axis, Captioned, Corner, Figure, Line, Marker, Rgb, Scale,

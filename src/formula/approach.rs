@@ -27,6 +27,8 @@ pub struct ApproachPoint {
     pub side: f64,
     /// The expected expression there.
     pub expected: f64,
+    /// side − expected, exactly (MPFR), rounded to binary64.
+    pub correction: f64,
     /// |side − expected| / |expected|.
     pub relative_difference: f64,
     /// The decay order of the relative difference per decade of x from the
@@ -35,6 +37,9 @@ pub struct ApproachPoint {
     /// Per arithmetic: the relative error of the correction side − expected
     /// as that arithmetic's side implies it (None where it gives no number).
     pub correction_error: Vec<(String, Option<f64>)>,
+    /// Per arithmetic: |side − expected| with that arithmetic's side and
+    /// the exact expected value.
+    pub implied: Vec<(String, Option<f64>)>,
 }
 
 /// The approach to one declared limit.
@@ -120,11 +125,19 @@ pub fn approaches(
                 let decades = f64::from(4);
                 (p.relative_difference / relative).log10() / decades
             });
+            let mut implied_all = Vec::new();
             let correction_error = arithmetics
                 .iter()
                 .map(|&arith| {
-                    let got = formula.evaluate(arith, &values).ok().map(|v| {
-                        let implied = v.mpfr_value(reference.bits()) - &want;
+                    let implied = formula
+                        .evaluate(arith, &values)
+                        .ok()
+                        .map(|v| v.mpfr_value(reference.bits()) - &want);
+                    implied_all.push((
+                        arith.to_string(),
+                        implied.as_ref().map(|i| i.to_f64().abs()),
+                    ));
+                    let got = implied.map(|implied| {
                         let err =
                             Float::with_val(reference.bits(), &implied - &correction) / &correction;
                         err.abs().to_f64()
@@ -136,9 +149,11 @@ pub fn approaches(
                 x,
                 side: side.to_f64(),
                 expected: want.to_f64(),
+                correction: correction.to_f64(),
                 relative_difference: relative,
                 observed_order,
                 correction_error,
+                implied: implied_all,
             });
         }
         out.push(Approach {

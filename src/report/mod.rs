@@ -115,6 +115,10 @@ pub struct Page {
     pub settings: Settings,
     /// Time per part.
     pub timings: Vec<Timing>,
+    /// Whether the page is about the note (its own figures, scenes and
+    /// wording) rather than another derivation.
+    #[serde(skip)]
+    pub about_the_note: bool,
 }
 
 /// The templates to render with.
@@ -200,6 +204,7 @@ pub fn render(
         ]),
     );
     context.insert("all_certified", &page.verify.all_certified());
+    context.insert("is_note", &page.about_the_note);
     context.insert("trade_rows", &trade_rows(&page.trade));
     context.insert("scene_views", &scene_views(&page.scenes));
     if let Some(m) = &page.mutation {

@@ -147,6 +147,11 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
         max_mutants: args.mutants as usize,
         ..MutateOptions::default()
     };
+    // The note's report (its hand kernels, figures and scenes), or one about
+    // another derivation, computed from that derivation's own result.
+    let formula = dtcheck::formula::Formula::from_result(&derivation).ok();
+    let about_the_note =
+        args.derivation.is_none() || formula.as_ref().is_some_and(|f| f.is_the_notes_bound());
     // The mutation self-test is the slowest part; it runs beside the rest,
     // figures included.
     let (verify, mutation, trade, mutation_ms, scenes, drawn) = std::thread::scope(|scope| {
@@ -159,6 +164,37 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
             check(&derivation, &options)
         });
         bar.inc(1);
+        if !about_the_note {
+            // Only a certified result is evaluated, as `eval` does.
+            let certified =
+                verify.all_certified() && verify.result.as_ref().is_some_and(|r| r.certified);
+            let formula = formula.as_ref().filter(|_| certified);
+            let trade = timed(&mut timings, "speed/accuracy sample", || {
+                formula.map_or_else(Vec::new, |f| {
+                    super::bench_formula::trade(
+                        f,
+                        (args.bench_points as usize).min(20_000),
+                        args.seed,
+                    )
+                })
+            });
+            bar.inc(1);
+            let drawn = timed(&mut timings, "figures (SVG and PNG)", || {
+                derivation_figures(&derivation, formula, &trade, args.titles)
+            });
+            bar.inc(1);
+            // The note's scenes only when asked for by name.
+            let scenes: Vec<SceneReport> = if args.scenes.is_empty() {
+                Vec::new()
+            } else {
+                scenes
+                    .iter()
+                    .map(|s| evaluate(s, EvalOptions::default()))
+                    .collect()
+            };
+            let (m, ms) = mutation.join().expect("the mutation self-test panicked");
+            return (verify, m, trade, ms, scenes, drawn);
+        }
         let reference = Precision::new(2048).expect("2048 bits is in range");
         let (rows, _, _) = timed(&mut timings, "speed/accuracy sample", || {
             measure_all(args.bench_points as usize, args.seed, reference, false)
@@ -227,7 +263,13 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
             ),
         },
         timings,
+        about_the_note,
     };
+    if !about_the_note {
+        page.settings.limits = "limits and figures: MPFR at 1024 bits (approach) and 128 bits \
+                                (curves), every input of the result at 1 unless swept"
+            .into();
+    }
     page.timings.push(Timing {
         part: "total before rendering".into(),
         ms: started.elapsed().as_secs_f64() * 1e3,
@@ -355,6 +397,16 @@ fn figures(
             ),
         ),
     ];
+    render_figures(&built, titles)
+}
+
+/// Figures rendered to SVG and PNG in parallel (PNG rasterisation is the
+/// slow part), with their references for the page.
+fn render_figures(
+    built: &[(impl AsRef<str> + Sync, dtcheck::figures::Captioned)],
+    titles: bool,
+) -> Result<(Vec<FigureRef>, Vec<OutputFile>), CliError> {
+    use dtcheck::figures as f;
     let rendered: Vec<Result<(String, Vec<u8>), f::FigureError>> = std::thread::scope(|scope| {
         let handles: Vec<_> = built
             .iter()
@@ -376,6 +428,7 @@ fn figures(
     let mut refs = Vec::new();
     let mut files = Vec::new();
     for ((id, captioned), result) in built.iter().zip(rendered) {
+        let id = id.as_ref();
         let (svg, png) = result.map_err(|e| CliError::BadInput {
             path: format!("figure {id}"),
             message: e.to_string(),
@@ -393,4 +446,69 @@ fn figures(
         });
     }
     Ok((refs, files))
+}
+
+/// The figures of a derivation other than the note, from its certified
+/// result (`None`: no figures): the result against each input with the
+/// asymptotes of its limits, the approach to each limit, the binary64
+/// sweep and the speed/accuracy trade. No figure of the note's.
+fn derivation_figures(
+    derivation: &dtcheck::syntax::ast::Derivation,
+    formula: Option<&dtcheck::formula::Formula>,
+    trade: &[TradeRow],
+    titles: bool,
+) -> Result<(Vec<FigureRef>, Vec<OutputFile>), CliError> {
+    use dtcheck::figures as f;
+    let Some(formula) = formula else {
+        return Ok((Vec::new(), Vec::new()));
+    };
+    let one = dtcheck::criterion::Decimal::parse("1").expect("a number");
+    let base: Vec<dtcheck::criterion::Decimal> = vec![one; formula.inputs().len()];
+    let mut built: Vec<(String, f::Captioned)> = Vec::new();
+    for (k, input) in formula.inputs().iter().enumerate() {
+        if let Some(c) = f::result_against_input(derivation, formula, &base, k) {
+            built.push((format!("result-vs-{}", input.name.replace('_', "-")), c));
+        }
+    }
+    if let Ok(approaches) = dtcheck::formula::approaches(derivation, formula, &base) {
+        for (n, a) in approaches.iter().enumerate() {
+            built.push((
+                format!("approach-{}", n + 1),
+                f::approach_figure(derivation, a),
+            ));
+        }
+    }
+    let ones = vec![1.0; formula.inputs().len()];
+    let sweep = f::formula_binary64_sweep(formula, &ones, 121);
+    if !sweep.is_empty() {
+        built.push((
+            "binary64-extremes".into(),
+            f::formula_binary64_extremes(derivation, &sweep),
+        ));
+    }
+    let points: Vec<f::TradePoint> = trade
+        .iter()
+        .filter_map(|r| {
+            Some(f::TradePoint {
+                arith: r.arith.clone(),
+                ns_per_eval: r.ns_per_eval,
+                max_ulp: r.max_ulp?,
+                mean_ulp: r.mean_ulp?,
+            })
+        })
+        .collect();
+    if !points.is_empty() {
+        let n = trade.first().map(|r| r.points);
+        let mut c = f::speed_accuracy(&points, n);
+        c.caption = format!(
+            "Time per evaluation of the result {} against the error in binary64 ulps of the exact \
+             value (MPFR at 1024 bits), for every arithmetic of the general evaluator on a seeded \
+             sample of the declared domains. Filled circles: largest error; open squares: mean \
+             error.",
+            formula.source()
+        );
+        c.figure.y.label = "error (binary64 ulp of the exact result)".into();
+        built.push(("speed-accuracy".into(), c));
+    }
+    render_figures(&built, titles)
 }
