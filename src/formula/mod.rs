@@ -497,6 +497,54 @@ impl Formula {
             .ok_or(EvaluationError::Undefined("an empty formula"))
     }
 
+    /// Input `k`'s value from its text as a binary64 arithmetic reads it
+    /// (`reading`, from [`crate::criterion::read_binary64`]), checked as
+    /// [`Formula::evaluate`] checks a typed value: against the declared
+    /// domain, exactly as typed, then against the binary64 range.
+    pub fn binary64_input(
+        &self,
+        k: usize,
+        text: &str,
+        reading: &crate::criterion::Binary64Reading,
+    ) -> Result<f64, EvaluationError> {
+        let input = &self.inputs[k];
+        let (zero, negative) = (reading.is_zero, reading.negative && !reading.is_zero);
+        let sign_ok = reading.finite
+            && match input.sign {
+                SignClass::Positive => !zero && !negative,
+                SignClass::Nonnegative => !negative,
+                SignClass::Negative => negative,
+                SignClass::Nonpositive => negative || zero,
+                SignClass::Nonzero => !zero,
+                SignClass::Real => true,
+            };
+        let x = reading.value;
+        let integer_ok =
+            !input.integer || (x.is_finite() && x.fract() == 0.0 && (x != 0.0 || zero));
+        if !sign_ok || !integer_ok {
+            return Err(EvaluationError::Domain {
+                name: input.name.clone(),
+                text: text.trim().to_string(),
+                domain: domain_words(input),
+            });
+        }
+        let what = if x.is_infinite() {
+            Some("beyond")
+        } else if x == 0.0 && !zero {
+            Some("below")
+        } else {
+            None
+        };
+        match what {
+            Some(what) => Err(EvaluationError::InputRange {
+                name: input.name.clone(),
+                text: text.trim().to_string(),
+                what,
+            }),
+            None => Ok(x),
+        }
+    }
+
     /// Check binary64 inputs against the declared domains.
     fn check_binary64(&self, xs: &[f64]) -> Result<(), EvaluationError> {
         if xs.len() != self.inputs.len() {

@@ -9,7 +9,7 @@ use super::batch::{Cells, Rows};
 use crate::cli::{stdout_is_terminal, write_stdout, CliError, Format};
 use dtcheck::check::{check, Options};
 use dtcheck::criterion::{Arithmetic, Decimal};
-use dtcheck::formula::{EvaluationError, Formula};
+use dtcheck::formula::{EvaluationError, Formula, Path as EvalPath};
 use dtcheck::syntax::ast::{Derivation, Expr, ExprKind, Side};
 use std::path::Path;
 
@@ -216,6 +216,7 @@ pub(super) struct FormulaRows<'c> {
     certified: &'c Certified,
     arith: Arithmetic,
     values: Vec<Decimal>,
+    binary64: Vec<f64>,
     workspace: dtcheck::formula::Workspace,
 }
 
@@ -225,8 +226,36 @@ impl<'c> FormulaRows<'c> {
             certified,
             arith,
             values: Vec::with_capacity(certified.formula.inputs().len()),
+            binary64: Vec::with_capacity(certified.formula.inputs().len()),
             workspace: certified.formula.workspace(),
         }
+    }
+}
+
+impl FormulaRows<'_> {
+    /// A row in a binary64 arithmetic: each cell read as the nearest
+    /// binary64 (checked like a typed value), no exact decimal needed.
+    fn evaluate_binary64(&mut self, cells: Cells<'_>) -> Result<String, (String, String)> {
+        let formula = &self.certified.formula;
+        self.binary64.clear();
+        for (i, input) in formula.inputs().iter().enumerate() {
+            let text = cells.get(i);
+            let reading = dtcheck::criterion::read_binary64(text)
+                .map_err(|problem| (input.name.clone(), format!("`{}` {problem}", text.trim())))?;
+            let x = formula
+                .binary64_input(i, text, &reading)
+                .map_err(|e| (self.output(), e.to_string()))?;
+            self.binary64.push(x);
+        }
+        formula
+            .evaluate_binary64(
+                self.arith,
+                &self.binary64,
+                &mut self.workspace,
+                EvalPath::Fastest,
+            )
+            .map(dtcheck::criterion::shortest_f64)
+            .map_err(|e| (self.output(), e.to_string()))
     }
 }
 
@@ -250,6 +279,12 @@ impl Rows for FormulaRows<'_> {
     }
 
     fn evaluate(&mut self, cells: Cells<'_>) -> Result<String, (String, String)> {
+        if matches!(
+            self.arith,
+            Arithmetic::F64Naive | Arithmetic::F64 | Arithmetic::Correct
+        ) {
+            return self.evaluate_binary64(cells);
+        }
         self.values.clear();
         for (i, input) in self.certified.formula.inputs().iter().enumerate() {
             let text = cells.get(i);
