@@ -44,6 +44,8 @@ impl ParamColumns {
     /// length, when every row is a valid parameter set with a limit
     /// (σν > 0): what [`Params::new`] accepts, checked column by column.
     /// `None` otherwise (then build the rows one by one).
+    // `&` rather than `&&` or `contains`: no short cut, so the loops vectorise.
+    #[allow(clippy::manual_range_contains)]
     pub fn from_columns(columns: [&[f64]; 8]) -> Option<ParamColumns> {
         let n = columns[0].len();
         if columns.iter().any(|c| c.len() != n) {

@@ -85,7 +85,7 @@ pub fn result_against_input(
     }
     let reference = Precision::new(128).expect("in range");
     let x0 = base[k].to_f64();
-    if !(x0 > 0.0) {
+    if x0.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
         return None;
     }
     let name = display(derivation, &input.name);

@@ -92,6 +92,8 @@ impl Formula {
     }
 
     /// Whether every row of the chunk lies in the declared domains.
+    // `&` rather than `contains`: no short cut, so the loops vectorise.
+    #[allow(clippy::manual_range_contains)]
     fn chunk_in_domain(&self, columns: &[&[f64]], start: usize, len: usize) -> bool {
         // Folds without short cuts, so that the loops vectorise.
         let all = |c: &[f64], f: fn(f64) -> bool| c.iter().fold(true, |ok, &x| ok & f(x));

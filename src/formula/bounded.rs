@@ -176,7 +176,7 @@ impl Bounded {
         };
         let dd = Rational::from_f64(m.hi).unwrap_or_default()
             + Rational::from_f64(m.lo).unwrap_or_default();
-        let err = Rational::from(&scaled - dd).abs().to_f64() * UP + TINY;
+        let err = (scaled.clone() - dd).abs().to_f64() * UP + TINY;
         Bounded::normalised(m, bits, err)
     }
 
@@ -286,7 +286,8 @@ impl Bounded {
         }
         let low = (other.m.hi.abs() - other.m.lo.abs()) * DOWN;
         let den = (low - other.err) * DOWN;
-        if !(den > 0.0) {
+        // Also for a NaN bound.
+        if den.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
             return Some(Bounded {
                 m: DoubleDouble::default(),
                 e: self.e - other.e,
@@ -383,7 +384,11 @@ impl Bounded {
         if !(-1022..=1022).contains(&self.e) {
             return Decision::Undecided;
         }
-        if !(self.err <= 1e-3) {
+        // Also for a NaN bound.
+        if !matches!(
+            self.err.partial_cmp(&1e-3),
+            Some(std::cmp::Ordering::Less | std::cmp::Ordering::Equal)
+        ) {
             return Decision::Undecided;
         }
         // RN(lo ∓ δ) lies beyond lo ∓ err: δ − err ≥ u·|lo ∓ δ|.
