@@ -37,6 +37,7 @@ pub mod figures;
 pub mod formula;
 #[cfg(feature = "checker")]
 pub mod model;
+#[cfg(feature = "checker")]
 pub mod mutate;
 #[cfg(feature = "scene")]
 pub mod physics;

@@ -9,12 +9,12 @@ use super::batch::{Cells, Rows};
 use crate::cli::{stdout_is_terminal, write_stdout, CliError, Format};
 use dtcheck::check::{check, Options};
 use dtcheck::criterion::{Arithmetic, Decimal};
-use dtcheck::formula::{EvaluationError, Formula};
+use dtcheck::formula::{EvaluationError, Formula, Path as EvalPath};
 use dtcheck::syntax::ast::{Derivation, Expr, ExprKind, Side};
 use std::path::Path;
 
 /// A certified derivation's result, ready to evaluate.
-pub(super) struct Certified {
+pub(crate) struct Certified {
     /// The file's display name.
     name: String,
     formula: Formula,
@@ -22,10 +22,29 @@ pub(super) struct Certified {
     bounded: Option<String>,
     /// The step's relation, for the terminal.
     relation: String,
+    /// The derivation itself (its limits, its symbols).
+    derivation: Derivation,
+}
+
+impl Certified {
+    /// The file's display name.
+    pub(crate) fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The compiled result.
+    pub(crate) fn formula(&self) -> &Formula {
+        &self.formula
+    }
+
+    /// The derivation.
+    pub(crate) fn derivation(&self) -> &Derivation {
+        &self.derivation
+    }
 }
 
 /// Load `file`, certify it and compile its result.
-pub(super) fn load(file: &Path) -> Result<Certified, CliError> {
+pub(crate) fn load(file: &Path) -> Result<Certified, CliError> {
     let (name, derivation) = crate::cli::verify::load(&Some(file.to_path_buf()))?;
     let refused = |message: String, hint: &str| CliError::Located {
         location: name.clone(),
@@ -65,6 +84,7 @@ pub(super) fn load(file: &Path) -> Result<Certified, CliError> {
         bounded: bounded_symbol(&derivation),
         relation: result.map(|r| r.relation.clone()).unwrap_or_default(),
         formula,
+        derivation,
     })
 }
 
@@ -90,7 +110,16 @@ fn evaluation_error(e: EvaluationError) -> CliError {
 }
 
 /// The values of `words` (`NAME=VALUE`) in the formula's input order.
-fn parse_words(formula: &Formula, words: &[String]) -> Result<Vec<Decimal>, CliError> {
+pub(crate) fn parse_words(formula: &Formula, words: &[String]) -> Result<Vec<Decimal>, CliError> {
+    parse_words_or(formula, words, None)
+}
+
+/// Like [`parse_words`], with `default` for every symbol not named.
+pub(crate) fn parse_words_or(
+    formula: &Formula,
+    words: &[String],
+    default: Option<&Decimal>,
+) -> Result<Vec<Decimal>, CliError> {
     let inputs = formula.inputs();
     let names: Vec<&str> = inputs.iter().map(|i| i.name.as_str()).collect();
     let mut values: Vec<Option<Decimal>> = vec![None; inputs.len()];
@@ -115,6 +144,11 @@ fn parse_words(formula: &Formula, words: &[String]) -> Result<Vec<Decimal>, CliE
             CliError::usage(format!("{name} = `{}` {problem}", value.trim()), None)
         })?;
         values[k] = Some(value);
+    }
+    if let Some(default) = default {
+        for v in values.iter_mut().filter(|v| v.is_none()) {
+            *v = Some(default.clone());
+        }
     }
     let missing: Vec<&str> = names
         .iter()
@@ -182,6 +216,8 @@ pub(super) struct FormulaRows<'c> {
     certified: &'c Certified,
     arith: Arithmetic,
     values: Vec<Decimal>,
+    binary64: Vec<f64>,
+    workspace: dtcheck::formula::Workspace,
 }
 
 impl<'c> FormulaRows<'c> {
@@ -190,7 +226,36 @@ impl<'c> FormulaRows<'c> {
             certified,
             arith,
             values: Vec::with_capacity(certified.formula.inputs().len()),
+            binary64: Vec::with_capacity(certified.formula.inputs().len()),
+            workspace: certified.formula.workspace(),
         }
+    }
+}
+
+impl FormulaRows<'_> {
+    /// A row in a binary64 arithmetic: each cell read as the nearest
+    /// binary64 (checked like a typed value), no exact decimal needed.
+    fn evaluate_binary64(&mut self, cells: Cells<'_>) -> Result<String, (String, String)> {
+        let formula = &self.certified.formula;
+        self.binary64.clear();
+        for (i, input) in formula.inputs().iter().enumerate() {
+            let text = cells.get(i);
+            let reading = dtcheck::criterion::read_binary64(text)
+                .map_err(|problem| (input.name.clone(), format!("`{}` {problem}", text.trim())))?;
+            let x = formula
+                .binary64_input(i, text, &reading)
+                .map_err(|e| (self.output(), e.to_string()))?;
+            self.binary64.push(x);
+        }
+        formula
+            .evaluate_binary64(
+                self.arith,
+                &self.binary64,
+                &mut self.workspace,
+                EvalPath::Fastest,
+            )
+            .map(dtcheck::criterion::shortest_f64)
+            .map_err(|e| (self.output(), e.to_string()))
     }
 }
 
@@ -214,6 +279,12 @@ impl Rows for FormulaRows<'_> {
     }
 
     fn evaluate(&mut self, cells: Cells<'_>) -> Result<String, (String, String)> {
+        if matches!(
+            self.arith,
+            Arithmetic::F64Naive | Arithmetic::F64 | Arithmetic::Correct
+        ) {
+            return self.evaluate_binary64(cells);
+        }
         self.values.clear();
         for (i, input) in self.certified.formula.inputs().iter().enumerate() {
             let text = cells.get(i);
@@ -223,7 +294,7 @@ impl Rows for FormulaRows<'_> {
         }
         self.certified
             .formula
-            .evaluate(self.arith, &self.values)
+            .evaluate_with(self.arith, &self.values, &mut self.workspace)
             .map(|v| v.to_string())
             .map_err(|e| (self.output(), e.to_string()))
     }

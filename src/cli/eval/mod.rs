@@ -6,7 +6,7 @@
 
 mod batch;
 mod block;
-mod formula;
+pub(crate) mod formula;
 mod pipeline;
 mod records;
 
