@@ -74,7 +74,7 @@ fn bad_command_lines_exit_with_2_and_explain() {
     let cases: [(&[&str], &str); 7] = [
         (
             &["eval", "A=0.5"],
-            "missing parameter(s): B, C, H, sigma, nu, eta, rho",
+            "missing parameter(s): H, sigma, nu, eta, rho",
         ),
         (&["eval", "a=1"], "did you mean `A`?"),
         (&["eval", "A=1", "A=2"], "given twice"),

@@ -196,6 +196,68 @@ impl Value {
     }
 }
 
+impl Value {
+    /// The value as [`Display`](fmt::Display) prints it, but with at most
+    /// `digits` significant digits: rounded to nearest, an interval's ends
+    /// outward (so it still encloses the result). A value that prints with
+    /// no more digits than that is printed as usual.
+    pub fn to_string_digits(&self, digits: usize) -> String {
+        let digits = digits.max(1);
+        // MPFR prints as many digits as its precision holds: known without
+        // printing them (a million bits would be 301,030 digits).
+        let native = match self {
+            Value::Mpfr(x) => Some(x.as_float().prec()),
+            Value::Interval(x) => Some(x.floats().0.prec()),
+            _ => None,
+        }
+        .map(|bits| Precision::new(u64::from(bits)).map_or(usize::MAX, Precision::decimal_digits));
+        match native {
+            Some(n) if n <= digits => return self.to_string(),
+            Some(_) => {}
+            None => {
+                let full = self.to_string();
+                if significant_digits(&full) <= digits {
+                    return full;
+                }
+            }
+        }
+        let nearest =
+            |x: &Float| super::mpfr::float_to_decimal(x, digits, rug::float::Round::Nearest);
+        match self {
+            Value::F32(x) => nearest(&Float::with_val(24, *x)),
+            Value::F64(x) => nearest(&Float::with_val(53, *x)),
+            Value::DoubleDouble(x) => nearest(&(Float::with_val(2200, x.hi) + x.lo)),
+            Value::Mpfr(x) => nearest(x.as_float()),
+            Value::Interval(x) => {
+                let (lo, hi) = x.floats();
+                format!(
+                    "[{}, {}]",
+                    super::mpfr::float_to_decimal(lo, digits, rug::float::Round::Down),
+                    super::mpfr::float_to_decimal(hi, digits, rug::float::Round::Up)
+                )
+            }
+        }
+    }
+}
+
+/// The most significant digits of any number in `text` (the digits of a
+/// mantissa, leading zeros not counted), for [`Value::to_string_digits`].
+fn significant_digits(text: &str) -> usize {
+    text.split(|c: char| {
+        !(c.is_ascii_digit() || c == '.' || c == 'e' || c == 'E' || c == '-' || c == '+')
+    })
+    .map(|number| {
+        let mantissa = number.split(['e', 'E']).next().unwrap_or("");
+        mantissa
+            .chars()
+            .filter(char::is_ascii_digit)
+            .skip_while(|&c| c == '0')
+            .count()
+    })
+    .max()
+    .unwrap_or(0)
+}
+
 impl fmt::Display for Value {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {

@@ -59,7 +59,7 @@ pub use terms::{
     viscous_only_difference, TermCheck,
 };
 pub use text::render_text;
-pub use units::{parse_quantity, parse_unit, Dimension, Quantity, UnitError};
+pub use units::{parse_quantity, parse_unit, shifted, Dimension, Quantity, UnitError};
 
 /// Parses and evaluates one scene source: what the report calls for each
 /// example or user file (`Err` holds every error, for [`render_errors`]).

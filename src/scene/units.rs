@@ -236,8 +236,9 @@ fn split_number(text: &str) -> Option<(String, &str)> {
     Some((number, &text[i..]))
 }
 
-/// `number` · 10^`shift` as a decimal text, exactly.
-fn shifted(number: &str, shift: i32) -> String {
+/// `number` · 10^`shift` as a decimal text, exactly (what converting a
+/// quantity to SI does to the number as written).
+pub fn shifted(number: &str, shift: i32) -> String {
     if shift == 0 {
         return number.to_string();
     }

@@ -10,41 +10,50 @@
 //! Every data row is either written or skipped: rows out + rows skipped =
 //! rows in, the non-empty lines after the header.
 
+use super::columns::{OutputColumn, OutputColumns};
+use super::inputs::{Setting, Sources, Wanted};
 use super::records::{Failure, Malformed, Next, Records};
 use crate::cli::output::{Output, Plan};
 use crate::cli::{progress, say, CliError};
-use dtcheck::criterion::{Arithmetic, EvalError, Evaluator, ParamName, Point, Value};
+use dtcheck::criterion::{
+    shortest_f64, Arithmetic, Bound, Evaluator, ParamName, Point, Regime, Value,
+};
+use dtcheck::physics::Scheme;
+use dtcheck::scene::Dimension;
+use std::borrow::Cow;
 use std::fs::File;
 use std::io;
 use std::path::Path;
 
-/// What a batch evaluates in each row: the columns it reads, the column it
-/// adds, and the cell it computes from the cells it reads (or the column at
-/// fault and why).
+/// What a batch evaluates in each row: the values it reads, the columns
+/// it adds, and their cells from the row's values (or the column at fault
+/// and why).
 pub(super) trait Rows {
-    /// The names of the columns read, in the order `evaluate` takes them.
-    fn columns(&self) -> Vec<String>;
-    /// The name of the column added.
-    fn output(&self) -> String;
-    /// The added cell from the row's cells.
-    fn evaluate(&mut self, cells: Cells<'_>) -> Result<String, (String, String)>;
+    /// The values read, in the order `evaluate` takes them.
+    fn wanted(&self) -> Vec<Wanted>;
+    /// The names of the columns added.
+    fn outputs(&self) -> Vec<String>;
+    /// Appends the added cells of one row to `out`.
+    fn evaluate(&mut self, cells: Cells<'_>, out: &mut Vec<String>)
+        -> Result<(), (String, String)>;
 }
 
-/// The cells of one row that a [`Rows`] reads, in the order of its columns.
+/// The values of one row that a [`Rows`] reads, in the order it wants them.
 pub(super) struct Cells<'r> {
     record: &'r csv::StringRecord,
-    columns: &'r [usize],
+    sources: &'r Sources,
 }
 
 impl<'r> Cells<'r> {
-    /// The cells of `record` at the header positions `columns`.
-    pub(super) fn new(record: &'r csv::StringRecord, columns: &'r [usize]) -> Cells<'r> {
-        Cells { record, columns }
+    /// The values of `record` as `sources` finds them.
+    pub(super) fn new(record: &'r csv::StringRecord, sources: &'r Sources) -> Cells<'r> {
+        Cells { record, sources }
     }
 
-    /// The `i`-th column's cell (empty if the row is short).
-    pub(super) fn get(&self, i: usize) -> &str {
-        self.record.get(self.columns[i]).unwrap_or("")
+    /// The `i`-th value in SI (empty if the row is short), or the column at
+    /// fault and why.
+    pub(super) fn get(&self, i: usize) -> Result<Cow<'r, str>, (String, String)> {
+        self.sources.get(self.record, i)
     }
 }
 
@@ -52,93 +61,132 @@ impl<'r> Cells<'r> {
 pub(super) struct NoteRows {
     arith: Arithmetic,
     evaluator: Evaluator,
+    columns: OutputColumns,
+    digits: Option<usize>,
 }
 
 impl NoteRows {
-    pub(super) fn new(arith: Arithmetic) -> NoteRows {
+    /// Rows adding `columns`, printed with at most `digits` significant
+    /// digits when given.
+    pub(super) fn new(
+        arith: Arithmetic,
+        columns: OutputColumns,
+        digits: Option<usize>,
+    ) -> NoteRows {
         NoteRows {
             arith,
             evaluator: Evaluator::new(arith),
+            columns,
+            digits,
+        }
+    }
+
+    /// The note's values: the eight parameters, A, B and C with the
+    /// scenes' defaults, ν also as `dimensions`.
+    pub(super) fn note_wanted() -> Vec<Wanted> {
+        let defaults = Scheme::default();
+        ParamName::ALL
+            .into_iter()
+            .map(|p| Wanted {
+                name: p.as_str().to_string(),
+                dimension: Some(match p {
+                    ParamName::H => Dimension::LENGTH,
+                    ParamName::Sigma => Dimension::SURFACE_TENSION,
+                    ParamName::Eta => Dimension::VISCOSITY,
+                    ParamName::Rho => Dimension::DENSITY,
+                    ParamName::A | ParamName::B | ParamName::C | ParamName::Nu => Dimension::NONE,
+                }),
+                default: match p {
+                    ParamName::A => Some(defaults.a),
+                    ParamName::B => Some(defaults.b),
+                    ParamName::C => Some(defaults.c),
+                    _ => None,
+                }
+                .map(shortest_f64),
+                dimensions_alias: p == ParamName::Nu,
+            })
+            .collect()
+    }
+
+    fn text(&self, value: &Value) -> String {
+        match self.digits {
+            Some(digits) => value.to_string_digits(digits),
+            None => value.to_string(),
         }
     }
 }
 
 impl Rows for NoteRows {
-    fn columns(&self) -> Vec<String> {
-        ParamName::ALL
+    fn wanted(&self) -> Vec<Wanted> {
+        NoteRows::note_wanted()
+    }
+
+    fn outputs(&self) -> Vec<String> {
+        self.columns
+            .0
             .iter()
-            .map(|p| p.as_str().to_string())
+            .map(|c| c.as_str().to_string())
             .collect()
     }
 
-    fn output(&self) -> String {
-        "dt".to_string()
-    }
-
-    fn evaluate(&mut self, cells: Cells<'_>) -> Result<String, (String, String)> {
-        let texts: [&str; 8] = std::array::from_fn(|i| cells.get(i));
-        let point =
-            Point::read(self.arith, texts).map_err(|e| (e.name().to_string(), e.to_string()))?;
-        dt_text(self.evaluator.dt_at(&point))
-    }
-}
-
-/// Where each column `rows` reads sits in the header.
-pub(super) fn locate_columns(
-    headers: &csv::StringRecord,
-    wanted: &[String],
-    output: &str,
-    path: &str,
-) -> Result<Vec<usize>, CliError> {
-    let mut columns = vec![usize::MAX; wanted.len()];
-    for (i, header) in headers.iter().enumerate() {
-        let header = header.trim();
-        if header == output {
-            return Err(CliError::BadInput {
-                path: path.to_string(),
-                message: format!(
-                    "the input already has a `{output}` column, which the output would add"
-                ),
-            });
-        }
-        if let Some(k) = wanted.iter().position(|w| w == header) {
-            if columns[k] != usize::MAX {
-                return Err(CliError::BadInput {
-                    path: path.to_string(),
-                    message: format!("column `{header}` appears twice in the header"),
-                });
+    fn evaluate(
+        &mut self,
+        cells: Cells<'_>,
+        out: &mut Vec<String>,
+    ) -> Result<(), (String, String)> {
+        let texts: [Cow<'_, str>; 8] = {
+            let mut texts: [Cow<'_, str>; 8] = Default::default();
+            for (i, text) in texts.iter_mut().enumerate() {
+                *text = cells.get(i)?;
             }
-            columns[k] = i;
+            texts
+        };
+        let point = Point::read(self.arith, texts.each_ref().map(|t| t.as_ref()))
+            .map_err(|e| (e.name().to_string(), e.to_string()))?;
+        if self.columns.is_dt_only() {
+            let dt = self
+                .evaluator
+                .dt_at(&point)
+                .map_err(|e| (e.column().to_string(), e.to_string()))?;
+            out.push(dt.map_or_else(|| "none".to_string(), |v| self.text(&v)));
+            return Ok(());
         }
-    }
-    let missing: Vec<&str> = wanted
-        .iter()
-        .zip(&columns)
-        .filter(|(_, c)| **c == usize::MAX)
-        .map(|(w, _)| w.as_str())
-        .collect();
-    if missing.is_empty() {
-        Ok(columns)
-    } else {
-        Err(CliError::BadInput {
-            path: path.to_string(),
-            message: format!(
-                "the header lacks column(s) {} (expected {} in any order)",
-                missing.join(", "),
-                wanted.join(",")
-            ),
-        })
-    }
-}
-
-/// The `dt` cell: the value, `none` without a surface-tension limit; a Δt
-/// the arithmetic cannot represent (or an input it cannot read) is an
-/// error of the row, with its column.
-fn dt_text(dt: Result<Option<Value>, EvalError>) -> Result<String, (String, String)> {
-    match dt {
-        Ok(None) => Ok("none".to_string()),
-        Ok(Some(v)) => Ok(v.to_string()),
-        Err(e) => Err((e.column().to_string(), e.to_string())),
+        let bound = self
+            .evaluator
+            .bound_at(&point)
+            .map_err(|e| (e.column().to_string(), e.to_string()))?;
+        let inviscid = point.is_inviscid();
+        for column in &self.columns.0 {
+            let cell = match &bound {
+                Bound::NoLimit => "none".to_string(),
+                Bound::Limited(limit) => {
+                    let scale = |value: &Value, name: &str, may_be_zero: bool| {
+                        super::scale(value, may_be_zero)
+                            .map(|_| self.text(value))
+                            .map_err(|why| {
+                                (
+                                    name.to_string(),
+                                    format!(
+                                        "{name} = {value} is an {why} in {}; use --arith mpfr:BITS",
+                                        self.arith
+                                    ),
+                                )
+                            })
+                    };
+                    match column {
+                        OutputColumn::Dt => self.text(&limit.dt),
+                        OutputColumn::B => scale(&limit.b, "b", inviscid)?,
+                        OutputColumn::C => scale(&limit.c, "c", false)?,
+                        OutputColumn::Z => scale(&limit.z, "Z", inviscid)?,
+                        OutputColumn::Regime => {
+                            Regime::from_z(limit.z.to_f64()).as_str().to_string()
+                        }
+                    }
+                }
+            };
+            out.push(cell);
+        }
+        Ok(())
     }
 }
 
@@ -146,6 +194,7 @@ pub(super) fn run_batch(
     input: &Path,
     output: Option<&Path>,
     evaluator: &mut dyn Rows,
+    settings: &[Setting],
     skip_invalid: bool,
 ) -> Result<(), CliError> {
     let input_name = input.display().to_string();
@@ -173,14 +222,21 @@ pub(super) fn run_batch(
                 path: input_name,
                 message: format!(
                     "is empty; its first line must be a header naming the columns {}",
-                    evaluator.columns().join(",")
+                    names(&evaluator.wanted())
                 ),
             })
         }
         Err(Failure::Read(source) | Failure::BeforeWait(source)) => return Err(read_error(source)),
     };
-    let output_column = evaluator.output();
-    let columns = locate_columns(&headers, &evaluator.columns(), &output_column, &input_name)?;
+    let output_columns = evaluator.outputs();
+    let sources = Sources::resolve(
+        &headers,
+        &evaluator.wanted(),
+        settings,
+        &output_columns,
+        &input_name,
+    )?;
+    say_defaults(&sources);
 
     let output = plan.open()?;
     let output_name = output.name().to_path_buf();
@@ -197,8 +253,11 @@ pub(super) fn run_batch(
     let mut writer = csv::WriterBuilder::new()
         .buffer_capacity(1 << 16)
         .from_writer(output);
-    headers.push_field(&output_column);
+    for column in &output_columns {
+        headers.push_field(column);
+    }
     writer.write_record(&headers).map_err(csv_write_error)?;
+    let mut cells = Vec::with_capacity(output_columns.len());
 
     let bar = progress(input_meta.len(), "evaluating");
     let mut rows: u64 = 0;
@@ -232,13 +291,13 @@ pub(super) fn run_batch(
             }
         };
         rows += 1;
-        let cell = evaluator.evaluate(Cells {
-            record: &record,
-            columns: &columns,
-        });
-        match cell {
-            Ok(dt) => {
-                record.push_field(&dt);
+        cells.clear();
+        let evaluated = evaluator.evaluate(Cells::new(&record, &sources), &mut cells);
+        match evaluated {
+            Ok(()) => {
+                for cell in &cells {
+                    record.push_field(cell);
+                }
                 writer.write_record(&record).map_err(csv_write_error)?;
             }
             Err((column, message)) if skip_invalid => {
@@ -269,4 +328,26 @@ pub(super) fn run_batch(
         return Err(CliError::RowsSkipped { skipped, rows });
     }
     Ok(())
+}
+
+/// The wanted names as a header would list them.
+pub(super) fn names(wanted: &[Wanted]) -> String {
+    wanted
+        .iter()
+        .map(|w| w.name.as_str())
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+/// Says on stderr which defaults stand in for absent columns, once.
+pub(super) fn say_defaults(sources: &Sources) {
+    let used = sources.defaults_used();
+    if !used.is_empty() {
+        let names: Vec<&str> = used.iter().filter_map(|d| d.split(" = ").next()).collect();
+        say!(
+            "{} not in the input: using {} for every row (the defaults, as in scenes)",
+            names.join(", "),
+            used.join(", ")
+        );
+    }
 }

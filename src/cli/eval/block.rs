@@ -18,6 +18,8 @@
 //! error is the same as the row-by-row path's.
 
 use super::batch::{Cells, NoteRows, Rows};
+use super::columns::OutputColumns;
+use super::inputs::{Layout, Sources};
 use super::records::{parse_line, Malformed, MAX_LINE_BYTES};
 use dtcheck::timestep::{dt_batch, Arithmetic, Columns};
 use std::io::Write;
@@ -71,15 +73,24 @@ enum Plan {
 /// Evaluates blocks for one arithmetic, reusing its buffers.
 pub(super) struct BlockEvaluator {
     arith: Arithmetic,
-    /// For each field of the header, the parameter it holds (or none).
-    slot: Vec<Option<usize>>,
+    /// For each field of the header, the parameter it holds (or none),
+    /// with the decimal shift of its unit and whether it holds dimensions.
+    slot: Vec<Option<(usize, i32, bool)>>,
+    /// The parameters that are the same in every row, read once; `None`
+    /// in `all_slow` when one cannot take the fast path.
+    constants: [Option<f64>; 8],
+    /// Every row takes the row path (a constant the fast path cannot read).
+    all_slow: bool,
+    /// A reused buffer for a value with its exponent shifted.
+    shifted: String,
     /// The header's field count.
     fields: usize,
     columns: [Vec<f64>; 8],
     dt: Vec<f64>,
     slow_rows: NoteRows,
-    /// The header index of each parameter, for the slow path.
-    located: Vec<usize>,
+    /// Where each parameter comes from, for the slow path.
+    sources: Sources,
+    cells: Vec<String>,
     record: csv::StringRecord,
     quoted: String,
 }
@@ -96,21 +107,37 @@ pub(super) fn has_fast_path(arith: Arithmetic) -> bool {
 }
 
 impl BlockEvaluator {
-    /// For an input whose header has `fields` fields, the parameters at
-    /// header positions `located` (in the order of `ParamName::ALL`).
-    pub(super) fn new(arith: Arithmetic, fields: usize, located: &[usize]) -> BlockEvaluator {
+    /// For an input whose header has `fields` fields, the parameters
+    /// found by `sources` (in the order of `ParamName::ALL`).
+    pub(super) fn new(arith: Arithmetic, fields: usize, sources: &Sources) -> BlockEvaluator {
         let mut slot = vec![None; fields];
-        for (param, &field) in located.iter().enumerate() {
-            slot[field] = Some(param);
+        let mut constants = [None; 8];
+        let mut all_slow = false;
+        for (param, layout) in sources.layout().into_iter().enumerate() {
+            match layout {
+                Layout::Column {
+                    index,
+                    shift,
+                    dimensions,
+                } => slot[index] = Some((param, shift, dimensions)),
+                Layout::Constant(text) => {
+                    constants[param] = read_value(text, param);
+                    all_slow |= constants[param].is_none();
+                }
+            }
         }
         BlockEvaluator {
             arith,
             slot,
+            constants,
+            all_slow,
+            shifted: String::new(),
             fields,
             columns: Default::default(),
             dt: Vec::new(),
-            slow_rows: NoteRows::new(arith),
-            located: located.to_vec(),
+            slow_rows: NoteRows::new(arith, OutputColumns::default(), None),
+            sources: sources.clone(),
+            cells: Vec::with_capacity(1),
             record: csv::StringRecord::new(),
             quoted: String::new(),
         }
@@ -243,10 +270,10 @@ impl BlockEvaluator {
     /// columns, or leaves them as they were and says no.
     fn read_fast(&mut self, line: &str) -> bool {
         let bytes = line.as_bytes();
-        if bytes.iter().all(|&b| b == b' ' || b == b'\t') {
+        if self.all_slow || bytes.iter().all(|&b| b == b' ' || b == b'\t') {
             return false;
         }
-        let mut values = [0.0; 8];
+        let mut values = self.constants.map(|c| c.unwrap_or(0.0));
         let mut field = 0;
         let mut start = 0;
         let mut commas = memchr::memchr_iter(b',', bytes);
@@ -255,8 +282,24 @@ impl BlockEvaluator {
                 return false;
             }
             let end = commas.next().unwrap_or(bytes.len());
-            if let Some(param) = self.slot[field] {
-                match read_value(&line[start..end], param) {
+            if let Some((param, shift, dimensions)) = self.slot[field] {
+                let text = &line[start..end];
+                let value = if dimensions {
+                    match text {
+                        "1" => Some(0.0),
+                        "2" => Some(1.0),
+                        "3" => Some(2.0),
+                        _ => None,
+                    }
+                } else if shift == 0 {
+                    read_value(text, param)
+                } else if shift_into(&mut self.shifted, text, shift) {
+                    // Exactly the typed decimal in SI, read once.
+                    read_value(&self.shifted, param)
+                } else {
+                    None
+                };
+                match value {
                     Some(x) => values[param] = x,
                     None => return false,
                 }
@@ -294,12 +337,15 @@ impl BlockEvaluator {
             &mut self.quoted,
         )
         .map_err(Problem::Malformed)?;
+        self.cells.clear();
         let cell = self
             .slow_rows
-            .evaluate(Cells::new(&self.record, &self.located));
+            .evaluate(Cells::new(&self.record, &self.sources), &mut self.cells);
         match cell {
-            Ok(dt) => {
-                self.record.push_field(&dt);
+            Ok(()) => {
+                for dt in &self.cells {
+                    self.record.push_field(dt);
+                }
                 // The CSV writer quotes what needs quoting; rows on this
                 // path are rare, so a writer per row costs nothing.
                 let mut writer = csv::WriterBuilder::new().from_writer(Vec::new());
@@ -339,6 +385,23 @@ fn read_value(text: &str, param: usize) -> Option<f64> {
     }
     let x: f64 = text.parse().ok()?;
     (x.is_finite() && x > 0.0).then_some(x)
+}
+
+/// Writes `text` · 10^`shift` into `buffer` as `dtcheck::scene::shifted`
+/// does (the mantissa as written, the exponent moved), or says no when the
+/// exponent is not a plain integer.
+fn shift_into(buffer: &mut String, text: &str, shift: i32) -> bool {
+    use std::fmt::Write as _;
+    let (mantissa, exponent) = match text.find(['e', 'E']) {
+        Some(i) => (&text[..i], text[i + 1..].parse::<i64>()),
+        None => (text, Ok(0)),
+    };
+    let Ok(exponent) = exponent else {
+        return false;
+    };
+    buffer.clear();
+    buffer.push_str(mantissa);
+    write!(buffer, "e{}", exponent.saturating_add(i64::from(shift))).is_ok()
 }
 
 /// Appends `,` and Δt as `shortest_f64` prints it (the same shortest
@@ -514,7 +577,7 @@ mod tests {
     /// The row-by-row path: each row's output line (as the CSV writer
     /// writes it) or its problem, as `batch::run_batch` computes them.
     fn row_by_row(arith: Arithmetic, lines: &[&str]) -> Vec<Result<Vec<u8>, (u64, String)>> {
-        let mut eval = BlockEvaluator::new(arith, 10, &LOCATED);
+        let mut eval = BlockEvaluator::new(arith, 10, &located());
         lines
             .iter()
             .enumerate()
@@ -533,8 +596,20 @@ mod tests {
             .collect()
     }
 
-    /// The header `id,A,B,C,H,sigma,nu,eta,rho,note`.
-    const LOCATED: [usize; 8] = [1, 2, 3, 4, 5, 6, 7, 8];
+    /// The header `id,A,B,C,H,sigma,nu,eta,rho,note`, located.
+    fn located() -> Sources {
+        let header = csv::StringRecord::from(vec![
+            "id", "A", "B", "C", "H", "sigma", "nu", "eta", "rho", "note",
+        ]);
+        Sources::resolve(
+            &header,
+            &NoteRows::note_wanted(),
+            &[],
+            &["dt".into()],
+            "in.csv",
+        )
+        .expect("every parameter is a column")
+    }
 
     #[test]
     fn a_block_writes_what_the_row_path_writes_row_for_row() {
@@ -584,7 +659,7 @@ mod tests {
         }
         for arith in [Arithmetic::F64, Arithmetic::F64Naive, Arithmetic::Correct] {
             let want = row_by_row(arith, &lines);
-            let got = BlockEvaluator::new(arith, 10, &LOCATED).evaluate(&block, 2);
+            let got = BlockEvaluator::new(arith, 10, &located()).evaluate(&block, 2);
             assert_eq!(got.rows, want.len() as u64);
             let mut at = 0;
             let mut issues = got.issues.iter().peekable();

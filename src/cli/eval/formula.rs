@@ -6,6 +6,7 @@
 //! that does not follow from its inputs is not worth a number.
 
 use super::batch::{Cells, Rows};
+use super::inputs::Wanted;
 use crate::cli::{stdout_is_terminal, write_stdout, CliError, Format};
 use dtcheck::check::{check, Options};
 use dtcheck::criterion::{Arithmetic, Decimal};
@@ -239,7 +240,8 @@ impl FormulaRows<'_> {
         let formula = &self.certified.formula;
         self.binary64.clear();
         for (i, input) in formula.inputs().iter().enumerate() {
-            let text = cells.get(i);
+            let text = cells.get(i)?;
+            let text = text.as_ref();
             let reading = dtcheck::criterion::read_binary64(text)
                 .map_err(|problem| (input.name.clone(), format!("`{}` {problem}", text.trim())))?;
             let x = formula
@@ -260,15 +262,35 @@ impl FormulaRows<'_> {
 }
 
 impl Rows for FormulaRows<'_> {
-    fn columns(&self) -> Vec<String> {
+    fn wanted(&self) -> Vec<Wanted> {
         self.certified
             .formula
             .inputs()
             .iter()
-            .map(|i| i.name.clone())
+            .map(|input| Wanted {
+                name: input.name.clone(),
+                dimension: declared_dimension(&self.certified.derivation, &input.name),
+                default: None,
+                dimensions_alias: false,
+            })
             .collect()
     }
 
+    fn outputs(&self) -> Vec<String> {
+        vec![self.output()]
+    }
+
+    fn evaluate(
+        &mut self,
+        cells: Cells<'_>,
+        out: &mut Vec<String>,
+    ) -> Result<(), (String, String)> {
+        out.push(self.evaluate_cell(cells)?);
+        Ok(())
+    }
+}
+
+impl FormulaRows<'_> {
     fn output(&self) -> String {
         // The column is named after what the result bounds (`dt`), or
         // `result` when that is not a lone symbol.
@@ -278,7 +300,7 @@ impl Rows for FormulaRows<'_> {
             .unwrap_or_else(|| "result".to_string())
     }
 
-    fn evaluate(&mut self, cells: Cells<'_>) -> Result<String, (String, String)> {
+    fn evaluate_cell(&mut self, cells: Cells<'_>) -> Result<String, (String, String)> {
         if matches!(
             self.arith,
             Arithmetic::F64Naive | Arithmetic::F64 | Arithmetic::Correct
@@ -287,8 +309,8 @@ impl Rows for FormulaRows<'_> {
         }
         self.values.clear();
         for (i, input) in self.certified.formula.inputs().iter().enumerate() {
-            let text = cells.get(i);
-            let value = Decimal::parse(text)
+            let text = cells.get(i)?;
+            let value = Decimal::parse(&text)
                 .map_err(|problem| (input.name.clone(), format!("`{}` {problem}", text.trim())))?;
             self.values.push(value);
         }
@@ -298,4 +320,22 @@ impl Rows for FormulaRows<'_> {
             .map(|v| v.to_string())
             .map_err(|e| (self.output(), e.to_string()))
     }
+}
+
+/// The SI dimension `symbol` declares, in the unit parser's terms (kg, m
+/// and s only; `None` for a symbol with another base unit, whose values
+/// then take no unit).
+fn declared_dimension(derivation: &Derivation, symbol: &str) -> Option<dtcheck::scene::Dimension> {
+    let decl = derivation.symbols.iter().find(|s| s.name.value == symbol)?;
+    let mut dimension = dtcheck::scene::Dimension::NONE;
+    for factor in &decl.dimension {
+        let exponent = factor.exponent;
+        match factor.unit.as_str() {
+            "kg" => dimension.kg += exponent,
+            "m" => dimension.m += exponent,
+            "s" => dimension.s += exponent,
+            _ => return None,
+        }
+    }
+    Some(dimension)
 }

@@ -6,7 +6,9 @@
 
 mod batch;
 mod block;
+mod columns;
 pub(crate) mod formula;
+mod inputs;
 mod pipeline;
 mod records;
 
@@ -20,8 +22,18 @@ use std::path::PathBuf;
 /// Arguments of `dtcheck eval`.
 #[derive(Debug, clap::Args)]
 pub struct EvalArgs {
-    /// The eight parameters as NAME=VALUE: A, B, C, H, sigma, nu, eta, rho.
-    #[arg(value_name = "NAME=VALUE")]
+    /// The parameters as NAME=VALUE: A, B, C, H, sigma, nu, eta, rho.
+    #[arg(
+        value_name = "NAME=VALUE",
+        long_help = "The parameters as NAME=VALUE: A, B, C, H, sigma, nu, eta, rho.\n\
+        A value may carry a unit (H=1mm, sigma=72.8mN/m, eta=1mPa*s, rho=998.2kg/m^3; quote it \
+        when it has a space: \"eta=1 mPa s\"); a bare number is in SI units. nu may be given as \
+        dimensions=1, 2 or 3 (nu = dimensions - 1). A, B and C default to 0.5, 0.5 and 4, as in \
+        scenes: A is the fraction of the disturbance D a particle may travel in one step, B the \
+        fraction of H over which the pressure drops to zero, C the central coefficient of the \
+        discrete Laplacian in units of 1/H^2 (2 for the 1-D three-point stencil, 4 for the 2-D \
+        five-point one, 6 for the 3-D seven-point one)."
+    )]
     pub params: Vec<String>,
     /// The arithmetic: f32, f64-naive, f64, dd, correct, mpfr:BITS, interval:BITS.
     #[arg(
@@ -71,25 +83,67 @@ pub struct EvalArgs {
     /// stopping; exit status 3 if any row was skipped.
     #[arg(long, requires = "input")]
     pub skip_invalid: bool,
+    /// A value for every row of the input, as NAME=VALUE with an optional
+    /// unit (`--set A=0.5 --set "H=1 mm" --set dimensions=3`); repeatable.
+    /// A value the input also has as a column is an error.
+    #[arg(long = "set", value_name = "NAME=VALUE", requires = "input")]
+    pub set: Vec<inputs::Setting>,
+    /// The columns added to each row, in order, from dt, b, c, Z, regime
+    /// (`--columns dt,Z,regime`; default: dt). Only dt alone takes the
+    /// two-thread fast path of f64, f64-naive and correct.
+    #[arg(
+        long,
+        value_name = "LIST",
+        requires = "input",
+        conflicts_with = "derivation"
+    )]
+    pub columns: Option<columns::OutputColumns>,
+    /// Print at most N significant digits of each number (rounded to
+    /// nearest; an interval's ends outward, so it still encloses the
+    /// result). For mpfr:BITS, interval:BITS and dd, which otherwise print
+    /// every digit their precision holds; 1 to 100000.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub digits: Option<u32>,
 }
 
 /// Runs `dtcheck eval`.
 pub fn run(args: EvalArgs) -> Result<(), CliError> {
     let certified = args.derivation.as_deref().map(formula::load).transpose()?;
+    let digits = args.digits.map(|d| d as usize);
+    if certified.is_some() && digits.is_some() {
+        return Err(CliError::usage(
+            "--digits applies to the note's (1.9), not yet to a derivation's result",
+            Some(
+                "drop --digits; a derivation's result prints every digit its arithmetic holds"
+                    .into(),
+            ),
+        ));
+    }
+    let columns = args.columns.clone().unwrap_or_default();
     match (&args.input, &certified) {
         (Some(input), Some(certified)) => batch::run_batch(
             input,
             args.output.as_deref(),
             &mut formula::FormulaRows::new(certified, args.arith),
+            &args.set,
             args.skip_invalid,
         ),
-        (Some(input), None) if block::has_fast_path(args.arith) => {
-            pipeline::run(input, args.output.as_deref(), args.arith, args.skip_invalid)
+        (Some(input), None)
+            if block::has_fast_path(args.arith) && columns.is_dt_only() && digits.is_none() =>
+        {
+            pipeline::run(
+                input,
+                args.output.as_deref(),
+                args.arith,
+                &args.set,
+                args.skip_invalid,
+            )
         }
         (Some(input), None) => batch::run_batch(
             input,
             args.output.as_deref(),
-            &mut batch::NoteRows::new(args.arith),
+            &mut batch::NoteRows::new(args.arith, columns, digits),
+            &args.set,
             args.skip_invalid,
         ),
         (None, Some(certified)) => {
@@ -99,8 +153,10 @@ pub fn run(args: EvalArgs) -> Result<(), CliError> {
     }
 }
 
-/// The eight values as typed, in the order of [`ParamName::ALL`].
-fn parse_words(words: &[String]) -> Result<[String; 8], CliError> {
+/// The eight values as typed (in SI, a unit converted exactly), in the
+/// order of [`ParamName::ALL`], and the defaults used for A, B and C.
+fn parse_words(words: &[String]) -> Result<([String; 8], Vec<String>), CliError> {
+    let wanted = batch::NoteRows::note_wanted();
     let mut texts: [Option<String>; 8] = Default::default();
     for word in words {
         let Some((name, value)) = word.split_once('=') else {
@@ -110,35 +166,65 @@ fn parse_words(words: &[String]) -> Result<[String; 8], CliError> {
             ));
         };
         let name = name.trim();
-        let Some(param) = ParamName::from_name(name) else {
-            let hint = match ParamName::suggest(name) {
-                Some(p) => format!("did you mean `{p}`?"),
-                None => "the parameters are A, B, C, H, sigma, nu, eta, rho".to_string(),
+        let dimensions = name == inputs::DIMENSIONS;
+        let param = if dimensions {
+            ParamName::Nu
+        } else {
+            let Some(param) = ParamName::from_name(name) else {
+                let hint = match ParamName::suggest(name) {
+                    Some(p) => format!("did you mean `{p}`?"),
+                    None => "the parameters are A, B, C, H, sigma, nu (or dimensions), eta, rho"
+                        .to_string(),
+                };
+                return Err(CliError::usage(
+                    format!("unknown parameter `{name}`"),
+                    Some(hint),
+                ));
             };
-            return Err(CliError::usage(
-                format!("unknown parameter `{name}`"),
-                Some(hint),
-            ));
+            param
         };
-        let slot = &mut texts[ParamName::ALL
+        let k = ParamName::ALL
             .iter()
             .position(|&p| p == param)
-            .expect("every name is listed")];
-        if slot.is_some() {
+            .expect("every name is listed");
+        if texts[k].is_some() {
             return Err(CliError::usage(
-                format!("parameter `{param}` is given twice"),
+                if param == ParamName::Nu {
+                    "nu is given twice (nu and dimensions are the same value; keep one)".to_string()
+                } else {
+                    format!("parameter `{param}` is given twice")
+                },
                 None,
             ));
         }
         let value = value.trim();
-        // A word that is no number is named before any missing one.
-        if read_binary64(value).is_err() {
-            return Err(CliError::usage(
-                format!("`{value}` is not a number (parameter `{param}`)"),
-                None,
-            ));
+        let text = if dimensions {
+            inputs::nu_from_dimensions(value)
+                .map_err(|m| CliError::usage(m, None))?
+                .to_string()
+        } else {
+            if read_binary64(value).is_ok() {
+                value.to_string()
+            } else if !value.starts_with(|c: char| c.is_ascii_digit() || "+-.".contains(c)) {
+                // A word that is no number is named before any missing one.
+                return Err(CliError::usage(
+                    format!("`{value}` is not a number (parameter `{param}`)"),
+                    None,
+                ));
+            } else {
+                inputs::constant_text(&wanted[k], value).map_err(|m| CliError::usage(m, None))?
+            }
+        };
+        texts[k] = Some(text);
+    }
+    let mut defaults = Vec::new();
+    for (text, w) in texts.iter_mut().zip(&wanted) {
+        if text.is_none() {
+            if let Some(default) = &w.default {
+                *text = Some(default.clone());
+                defaults.push(format!("{} = {default}", w.name));
+            }
         }
-        *slot = Some(value.to_string());
     }
     let missing: Vec<&str> = ParamName::ALL
         .into_iter()
@@ -150,12 +236,13 @@ fn parse_words(words: &[String]) -> Result<[String; 8], CliError> {
         return Err(CliError::usage(
             format!("missing parameter(s): {}", missing.join(", ")),
             Some(
-                "example: dtcheck eval A=0.5 B=0.5 C=4 H=1e-3 sigma=0.0728 nu=2 eta=1e-3 rho=998.2"
+                "example: dtcheck eval H=1mm sigma=72.8mN/m dimensions=3 eta=1mPa*s rho=998.2 \
+                 (A, B and C default to 0.5, 0.5 and 4)"
                     .to_string(),
             ),
         ));
     }
-    Ok(texts.map(|t| t.expect("none is missing")))
+    Ok((texts.map(|t| t.expect("none is missing")), defaults))
 }
 
 /// b, c or Z as printed, or why there is no number to print: `overflow`
@@ -172,7 +259,12 @@ fn scale(value: &Value, may_be_zero: bool) -> Result<String, &'static str> {
 }
 
 fn run_single(args: &EvalArgs) -> Result<(), CliError> {
-    let texts = parse_words(&args.params)?;
+    let (texts, defaults) = parse_words(&args.params)?;
+    let digits = args.digits.map(|d| d as usize);
+    let print = |v: &Value| match digits {
+        Some(d) => v.to_string_digits(d),
+        None => v.to_string(),
+    };
     let refused = |e: &dyn std::fmt::Display| CliError::usage(e.to_string(), None);
     let point =
         Point::read(args.arith, texts.each_ref().map(String::as_str)).map_err(|e| refused(&e))?;
@@ -189,23 +281,26 @@ fn run_single(args: &EvalArgs) -> Result<(), CliError> {
                     "limited": false,
                     "dt": null,
                     "dt_f64": null,
+                    "defaults": defaults,
                 }),
                 Bound::Limited(limit) => {
                     let z = limit.z.to_f64();
                     let json_scale = |v: &Value, may_be_zero| match scale(v, may_be_zero) {
-                        Ok(text) => serde_json::json!(text),
+                        Ok(_) => serde_json::json!(print(v)),
                         Err(_) => serde_json::Value::Null,
                     };
                     serde_json::json!({
                         "arith": args.arith.to_string(),
                         "status": "limited",
                         "limited": true,
-                        "dt": limit.dt.to_string(),
+                        "dt": print(&limit.dt),
+                        "unit": "s",
                         "dt_f64": binary64_or_null(limit.dt.to_f64()),
                         "b": json_scale(&limit.b, inviscid),
                         "c": json_scale(&limit.c, false),
                         "z": json_scale(&limit.z, inviscid),
                         "regime": Regime::from_z(z).as_str(),
+                        "defaults": defaults,
                     })
                 }
             };
@@ -219,17 +314,24 @@ fn run_single(args: &EvalArgs) -> Result<(), CliError> {
             Bound::Limited(limit) if stdout_is_terminal() => {
                 let z = limit.z.to_f64();
                 let text_scale = |v: &Value, may_be_zero| {
-                    scale(v, may_be_zero).unwrap_or_else(|why| {
-                        format!(
-                            "{why} (outside the range of {}; use --arith mpfr:BITS)",
-                            args.arith
-                        )
-                    })
+                    scale(v, may_be_zero)
+                        .map(|_| print(v))
+                        .unwrap_or_else(|why| {
+                            format!(
+                                "{why} (outside the range of {}; use --arith mpfr:BITS)",
+                                args.arith
+                            )
+                        })
+                };
+                let defaults_line = if defaults.is_empty() {
+                    String::new()
+                } else {
+                    format!("\n(defaults: {}, as in scenes)", defaults.join(", "))
                 };
                 writeln!(
                     out,
-                    "dt     = {}   [{}]\nb      = {}   (viscous time scale ABCηH/(σν), s)\nc      = {}   (capillary scale ABρH³/(σν), s²)\nZ      = {}   (b/(2√c))\nregime = {}",
-                    limit.dt,
+                    "dt     = {} s   [{}]\nb      = {}   (viscous time scale ABCηH/(σν), s)\nc      = {}   (capillary scale ABρH³/(σν), s²)\nZ      = {}   (b/(2√c))\nregime = {}{defaults_line}",
+                    print(&limit.dt),
                     args.arith,
                     text_scale(&limit.b, inviscid),
                     text_scale(&limit.c, false),
@@ -237,7 +339,7 @@ fn run_single(args: &EvalArgs) -> Result<(), CliError> {
                     Regime::from_z(z).as_str()
                 )
             }
-            Bound::Limited(limit) => writeln!(out, "{}", limit.dt),
+            Bound::Limited(limit) => writeln!(out, "{}", print(&limit.dt)),
         },
     };
     written.map_err(|source| CliError::Io {

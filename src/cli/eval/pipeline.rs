@@ -11,8 +11,9 @@
 //! still appear as their lines arrive. A first bad row stops the run at
 //! once (the threads are left to end with the process).
 
-use super::batch::{locate_columns, NoteRows, Rows};
+use super::batch::{names, say_defaults, NoteRows};
 use super::block::{BlockEvaluator, Evaluated, Problem};
+use super::inputs::{Setting, Sources};
 use super::records::{Failure, Malformed, Next, Records, MAX_LINE_BYTES};
 use crate::cli::output::{Output, Plan};
 use crate::cli::{progress, say, CliError};
@@ -47,6 +48,7 @@ pub(super) fn run(
     input: &Path,
     output: Option<&Path>,
     arith: Arithmetic,
+    settings: &[Setting],
     skip_invalid: bool,
 ) -> Result<(), CliError> {
     let input_name = input.display().to_string();
@@ -64,7 +66,7 @@ pub(super) fn run(
         hint: None,
     };
 
-    let rows_spec = NoteRows::new(arith);
+    let wanted = NoteRows::note_wanted();
     let mut records = Records::new(file);
     let mut headers = csv::StringRecord::new();
     match records.next(&mut headers, &mut || Ok(())) {
@@ -75,14 +77,21 @@ pub(super) fn run(
                 path: input_name,
                 message: format!(
                     "is empty; its first line must be a header naming the columns {}",
-                    rows_spec.columns().join(",")
+                    names(&wanted)
                 ),
             })
         }
         Err(Failure::Read(source) | Failure::BeforeWait(source)) => return Err(read_error(source)),
     }
-    let output_column = rows_spec.output();
-    let columns = locate_columns(&headers, &rows_spec.columns(), &output_column, &input_name)?;
+    let output_column = "dt".to_string();
+    let sources = Sources::resolve(
+        &headers,
+        &wanted,
+        settings,
+        std::slice::from_ref(&output_column),
+        &input_name,
+    )?;
+    say_defaults(&sources);
     let fields = headers.len();
 
     let output = plan.open()?;
@@ -110,7 +119,7 @@ pub(super) fn run(
     for _ in 0..EVALUATORS {
         let block_rx = Arc::clone(&block_rx);
         let done_tx = done_tx.clone();
-        let mut evaluator = BlockEvaluator::new(arith, fields, &columns);
+        let mut evaluator = BlockEvaluator::new(arith, fields, &sources);
         std::thread::spawn(move || evaluate_blocks(&mut evaluator, &block_rx, &done_tx));
     }
     drop(done_tx);
