@@ -233,7 +233,7 @@ impl Context {
 
     // ----- the work limit ----------------------------------------------
 
-    /// Allow `limit` units of work from now on (see [`Work`]), forgetting
+    /// Allow `limit` units of work from now on (see `Work`), forgetting
     /// what was done before.
     pub fn set_work_limit(&self, limit: u64) {
         self.work.used.set(0);

@@ -1,7 +1,7 @@
 //! What a certified step claims, in a form the numeric cross-check can test
 //! without the exact layer's polynomials.
 //!
-//! The rules of [`super::rules`] certify more than one identity: a sign
+//! The rules (`check::rules`) certify more than one identity: a sign
 //! (`F − E ≥ 0` for `weaken`), that one difference is a positive multiple of
 //! another (`d_S / (a² − b²) > 0` for `square both sides`), that two middle
 //! terms agree (`transitivity`). Each such fact is stated here as
@@ -61,7 +61,7 @@ pub enum Claim {
 }
 
 /// What the numeric cross-check tests for a step checked by one of the
-/// rules of [`super::rules`] (or a rearrangement that cancelled a factor).
+/// rules of `check::rules` (or a rearrangement that cancelled a factor).
 #[derive(Clone, Debug, Default)]
 pub struct Claims {
     /// Facts true at every admissible point (none for a step that is not

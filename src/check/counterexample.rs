@@ -4,7 +4,7 @@
 //! a concrete point where every premise holds and the step does not. Points
 //! are drawn (deterministically, seeded by the step id) from the symbols'
 //! domains with exact rational values; equations among the premises are
-//! satisfied by solving each for one of its symbols ([`super::exact_solve`]:
+//! satisfied by solving each for one of its symbols (`exact_solve`:
 //! exactly, or by a rigorous enclosure of a root). Truth is decided with
 //! exact rational intervals, so a reported counterexample is a proof, not a
 //! floating-point impression. A search that finds nothing says what it

@@ -55,7 +55,7 @@ pub struct Outcome {
     /// Whether the step is unproved because its check reached the work
     /// limit (its reason then says so), not because the algebra fails.
     pub too_large: bool,
-    /// For the rules of [`super::rules`]: what the numeric cross-check
+    /// For the rules (`check::rules`): what the numeric cross-check
     /// tests instead of `d_S = k·m·d_P` (`None`: that identity).
     pub claims: Option<Claims>,
 }

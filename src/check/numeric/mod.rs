@@ -538,7 +538,7 @@ pub struct PointEvaluator {
 
 impl PointEvaluator {
     /// Compile `exprs` over `names` (the order of the values given to
-    /// [`PointEvaluator::at`]); `None` if an expression uses another name.
+    /// [`PointEvaluator::value`]); `None` if an expression uses another name.
     pub fn new(exprs: &[&Expr], names: &[&str], prec: u32) -> Option<Self> {
         let slot = |s: &str| names.iter().position(|n| *n == s);
         let programs = exprs
