@@ -18,18 +18,16 @@ mod linear;
 pub mod numeric;
 pub mod report;
 mod rules;
+mod schedule;
 pub mod setup;
 pub mod step;
 
-use crate::algebra::context::Consulted;
 use crate::algebra::dimension::{dimension_of, is_zero_literal, same, Dimension, Mismatch};
 use crate::syntax::ast::{Derivation, Expr, Justification, RuleKind, Step};
 use crate::syntax::span::Span;
 pub use report::*;
 pub use rules::weaken::implies;
-use setup::{display_name, domain_words, Setup, WorkBudget, FINDINGS_WORK, LIMITS_WORK, STEP_WORK};
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::{mpsc, Mutex, OnceLock};
+use setup::{display_name, domain_words, Setup};
 
 /// Settings of a check.
 #[derive(Clone, Debug)]
@@ -66,211 +64,30 @@ impl Default for Options {
     }
 }
 
-/// A piece of a check that is independent of the others once the exact
-/// verdicts are known.
-enum Task {
-    /// The unstated-condition search for the symbol at this index.
-    Unstated(usize),
-    /// The numeric cross-check of the step at this index.
-    Numeric(usize),
-}
-
-enum TaskResult {
-    Unstated(Option<Finding>),
-    Numeric(Option<NumericReport>),
-}
-
 /// Check a whole derivation.
 ///
 /// The exact verdicts come first, on the calling thread; meanwhile another
 /// thread computes the limits, which do not need them. Then the numeric
 /// cross-checks and the unstated-condition searches, which do, are shared
 /// out among all threads from one queue, heaviest first, so that the cores
-/// stay balanced whatever the derivation.
+/// stay balanced whatever the derivation ([`schedule`]).
 pub fn check(derivation: &Derivation, options: &Options) -> Report {
     let mut setup = Setup::new(derivation);
     setup.search_counterexamples = options.counterexamples;
-    let mut tasks = Vec::new();
-    if options.findings {
-        tasks.extend(
-            findings::weakened_symbols(derivation)
-                .into_iter()
-                .map(Task::Unstated),
-        );
-    }
-    if options.numeric {
-        tasks.extend((0..derivation.steps.len()).map(Task::Numeric));
-    }
-    let helpers = if tasks.is_empty() && !options.limits {
-        0
-    } else {
-        std::thread::available_parallelism().map_or(1, |n| n.get().clamp(2, 4)) - 1
-    };
-    // The exact verdicts, and the symbols whose signs each one read.
-    let outcomes_cell: OnceLock<(Vec<step::Outcome>, Vec<Consulted>)> = OnceLock::new();
-    let next = AtomicUsize::new(0);
-    // The unstated-condition search shares one budget evenly, so that what
-    // each symbol may do depends on the derivation only.
-    let unstated_tasks = tasks
-        .iter()
-        .filter(|t| matches!(t, Task::Unstated(_)))
-        .count()
-        .max(1) as u64;
-    let unstated_budget = WorkBudget::new(STEP_WORK, FINDINGS_WORK / unstated_tasks);
-    let run = |own: &mut Setup<'_>,
-               (outcomes, consulted): &(Vec<step::Outcome>, Vec<Consulted>)| {
-        let mut done = Vec::new();
-        loop {
-            let i = next.fetch_add(1, Ordering::Relaxed);
-            let Some(task) = tasks.get(i) else { break };
-            done.push((
-                i,
-                match *task {
-                    Task::Unstated(k) => TaskResult::Unstated(findings::unstated_condition(
-                        own,
-                        derivation,
-                        &derivation.symbols[k],
-                        outcomes,
-                        consulted,
-                        unstated_budget,
-                    )),
-                    Task::Numeric(k) => TaskResult::Numeric(numeric::cross_check(
-                        derivation,
-                        &derivation.steps[k],
-                        &outcomes[k],
-                        options,
-                    )),
-                },
-            ));
-        }
-        done
-    };
-    let (send, receive) = mpsc::channel::<Setup<'_>>();
-    let receive = Mutex::new(receive);
-    let (limits, mut results, (inputs, inputs_finding)) = std::thread::scope(|scope| {
-        let handles: Vec<_> = (0..helpers)
-            .map(|h| {
-                let (receive, outcomes_cell, run) = (&receive, &outcomes_cell, &run);
-                scope.spawn(move || {
-                    let limits: Vec<LimitReport> = if h == 0 && options.limits {
-                        let mut own = Setup::new(derivation);
-                        own.search_counterexamples = options.counterexamples;
-                        own.work = WorkBudget::new(STEP_WORK, LIMITS_WORK);
-                        derivation
-                            .limits
-                            .iter()
-                            .map(|l| limits::check_limit(&mut own, l, options))
-                            .collect()
-                    } else {
-                        Vec::new()
-                    };
-                    // The setup arrives once the exact verdicts are in the cell.
-                    let received = receive.lock().map(|r| r.recv());
-                    let done = match (received, outcomes_cell.get()) {
-                        (Ok(Ok(mut own)), Some(outcomes)) => run(&mut own, outcomes),
-                        _ => Vec::new(),
-                    };
-                    (limits, done)
-                })
-            })
-            .collect();
-        let outcomes: Vec<(step::Outcome, Consulted)> = derivation
-            .steps
-            .iter()
-            .map(|s| {
-                setup.cx.take_consulted();
-                let outcome = step::check_step(&mut setup, s);
-                (outcome, setup.cx.take_consulted())
-            })
-            .collect();
-        let outcomes = outcomes_cell.get_or_init(|| outcomes.into_iter().unzip());
-        for _ in 0..helpers {
-            // A helper that has gone has nothing left to receive.
-            let _ = send.send(setup.clone());
-        }
-        // Cheap once the verdicts have lowered every relation.
-        let inputs = consistency::check_inputs(&mut setup);
-        let mut own = setup.clone();
-        let mut results = run(&mut own, outcomes);
-        let mut limits = Vec::new();
-        for h in handles {
-            let (l, done) = h.join().unwrap_or_else(|e| std::panic::resume_unwind(e));
-            limits.extend(l);
-            results.extend(done);
-        }
-        (limits, results, inputs)
-    });
-    results.sort_by_key(|(i, _)| *i);
-    let (outcomes, _) = outcomes_cell.into_inner().unwrap_or_default();
-    let mut numerics: Vec<Option<NumericReport>> = vec![None; derivation.steps.len()];
-    let mut unstated = Vec::new();
-    for ((_, r), task) in results.into_iter().zip(&tasks) {
-        match (r, task) {
-            (TaskResult::Numeric(n), Task::Numeric(k)) => numerics[*k] = n,
-            (TaskResult::Unstated(f), _) => unstated.extend(f),
-            _ => {}
-        }
-    }
+    let schedule::Done {
+        outcomes,
+        numerics,
+        unstated,
+        limits,
+        inputs,
+        inputs_finding,
+    } = schedule::run(derivation, options, &mut setup);
     let mut steps = Vec::with_capacity(derivation.steps.len());
     let mut findings = Vec::new();
     for ((s, outcome), numeric) in derivation.steps.iter().zip(outcomes).zip(numerics) {
-        let dimension = dimension_report(&setup, s);
-        if let Some(m) = &dimension.mismatch {
-            findings.push(Finding {
-                kind: FindingKind::Dimension,
-                subject: format!("step {}", s.id.value),
-                message: m.clone(),
-                steps: vec![s.id.value.clone()],
-            });
-        }
-        if let Some(n) = &numeric {
-            if !n.agrees {
-                findings.push(Finding {
-                    kind: FindingKind::Internal,
-                    subject: format!("step {}", s.id.value),
-                    message: format!(
-                        "the numeric re-evaluation ({} points at {} bits, largest residual \
-                         {:.3e}) disagrees with the exact verdict `{}`: this is a bug in \
-                         dtcheck, please report it",
-                        n.points, n.precision, n.max_residual, outcome.verdict
-                    ),
-                    steps: vec![s.id.value.clone()],
-                });
-            }
-        }
-        let (rule, premises) = match &s.justification {
-            Justification::Given { reason, .. } => (
-                reason
-                    .as_ref()
-                    .map_or_else(|| "given".to_string(), |r| format!("given: {}", r.value)),
-                Vec::new(),
-            ),
-            Justification::Derived { premises, rule } => (
-                step::rule_words(rule),
-                premises.iter().map(|p| p.value.clone()).collect(),
-            ),
-        };
-        steps.push(StepReport {
-            id: s.id.value.clone(),
-            title: s.title.as_ref().map(|t| t.value.clone()),
-            relation: std::iter::once(&s.relation)
-                .chain(&s.cases)
-                .map(|r| r.to_string())
-                .collect::<Vec<_>>()
-                .join(" or "),
-            verdict: outcome.verdict,
-            implication: outcome.implication,
-            rule,
-            premises,
-            certificate: outcome.certificate,
-            conditions: outcome.conditions,
-            reason: outcome.reason,
-            counterexample: outcome.counterexample,
-            notes: outcome.notes,
-            uncertified_premises: Vec::new(),
-            dimension,
-            numeric,
-        });
+        let (step, step_findings) = step_report(&setup, s, outcome, numeric);
+        steps.push(step);
+        findings.extend(step_findings);
     }
     mark_uncertified_premises(&mut steps);
     rules::instance::refuse_unproved_laws(&mut steps, |id| {
@@ -293,26 +110,97 @@ pub fn check(derivation: &Derivation, options: &Options) -> Report {
     findings.extend(findings::unused_given(derivation));
     Report {
         title: derivation.title.as_ref().map(|t| t.value.clone()),
-        symbols: derivation
-            .symbols
-            .iter()
-            .map(|s| SymbolReport {
-                name: s.name.value.clone(),
-                display: display_name(s),
-                meaning: s.meaning.value.clone(),
-                assumed: domain_words(&s.domain.value),
-                stated: domain_words(&s.stated.as_ref().unwrap_or(&s.domain).value),
-                dimension: Dimension::from_units(&s.dimension)
-                    .unwrap_or_default()
-                    .to_string(),
-            })
-            .collect(),
+        symbols: derivation.symbols.iter().map(symbol_report).collect(),
         steps,
         findings,
         limits,
         inputs,
         result,
     }
+}
+
+/// A symbol as the report lists it.
+fn symbol_report(s: &crate::syntax::ast::SymbolDecl) -> SymbolReport {
+    SymbolReport {
+        name: s.name.value.clone(),
+        display: display_name(s),
+        meaning: s.meaning.value.clone(),
+        assumed: domain_words(&s.domain.value),
+        stated: domain_words(&s.stated.as_ref().unwrap_or(&s.domain).value),
+        dimension: Dimension::from_units(&s.dimension)
+            .unwrap_or_default()
+            .to_string(),
+    }
+}
+
+/// One step's report from its exact outcome and numeric cross-check, with
+/// the findings it raises on its own (a dimension mismatch, a numeric
+/// disagreement with the exact verdict).
+fn step_report(
+    setup: &Setup<'_>,
+    s: &Step,
+    outcome: step::Outcome,
+    numeric: Option<NumericReport>,
+) -> (StepReport, Vec<Finding>) {
+    let mut findings = Vec::new();
+    let dimension = dimension_report(setup, s);
+    if let Some(m) = &dimension.mismatch {
+        findings.push(Finding {
+            kind: FindingKind::Dimension,
+            subject: format!("step {}", s.id.value),
+            message: m.clone(),
+            steps: vec![s.id.value.clone()],
+        });
+    }
+    if let Some(n) = &numeric {
+        if !n.agrees {
+            findings.push(Finding {
+                kind: FindingKind::Internal,
+                subject: format!("step {}", s.id.value),
+                message: format!(
+                    "the numeric re-evaluation ({} points at {} bits, largest residual \
+                     {:.3e}) disagrees with the exact verdict `{}`: this is a bug in \
+                     dtcheck, please report it",
+                    n.points, n.precision, n.max_residual, outcome.verdict
+                ),
+                steps: vec![s.id.value.clone()],
+            });
+        }
+    }
+    let (rule, premises) = match &s.justification {
+        Justification::Given { reason, .. } => (
+            reason
+                .as_ref()
+                .map_or_else(|| "given".to_string(), |r| format!("given: {}", r.value)),
+            Vec::new(),
+        ),
+        Justification::Derived { premises, rule } => (
+            step::rule_words(rule),
+            premises.iter().map(|p| p.value.clone()).collect(),
+        ),
+    };
+    let report = StepReport {
+        id: s.id.value.clone(),
+        title: s.title.as_ref().map(|t| t.value.clone()),
+        relation: std::iter::once(&s.relation)
+            .chain(&s.cases)
+            .map(|r| r.to_string())
+            .collect::<Vec<_>>()
+            .join(" or "),
+        verdict: outcome.verdict,
+        implication: outcome.implication,
+        rule,
+        premises,
+        certificate: outcome.certificate,
+        conditions: outcome.conditions,
+        reason: outcome.reason,
+        counterexample: outcome.counterexample,
+        notes: outcome.notes,
+        uncertified_premises: Vec::new(),
+        dimension,
+        numeric,
+    };
+    (report, findings)
 }
 
 /// The declared result and whether its step is certified.
