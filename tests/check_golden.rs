@@ -45,44 +45,29 @@ fn rendered(name: &str) -> String {
     render_report(&report, false)
 }
 
-macro_rules! golden {
-    ($($name:ident),* $(,)?) => {
-        $(
-            #[test]
-            fn $name() {
-                insta::assert_snapshot!(rendered(stringify!($name)));
-            }
-        )*
-        const FIXTURES: &[&str] = &[$(stringify!($name)),*];
-    };
-}
-
-golden! {
-    refuted_step,
-    dimension_mismatch,
-    unprovable_sign,
-    uncertified_divisor,
-    wrong_solve,
-    square_root_of_wrong_form,
-    false_identity,
+/// Every fixture in the folder, snapshotted under its own name
+/// (`snapshots/check_golden__NAME.snap`).
+fn fixtures() -> Vec<String> {
+    common::file_stems("tests/fixtures/check", ".deriv")
 }
 
 #[test]
-fn every_fixture_has_a_test() {
-    let names = common::file_stems("tests/fixtures/check", ".deriv");
-    let mut tested: Vec<String> = FIXTURES.iter().map(|s| s.to_string()).collect();
-    tested.sort();
-    assert_eq!(names, tested);
+fn every_fixture_renders_its_snapshot() {
+    let names = fixtures();
+    assert!(names.len() >= 7, "{names:?}");
+    for name in names {
+        insta::assert_snapshot!(name.clone(), rendered(&name));
+    }
 }
 
 /// The snapshots are only meaningful if the report does not change from run
 /// to run.
 #[test]
 fn reports_are_reproducible() {
-    for name in FIXTURES {
-        let first = rendered(name);
+    for name in fixtures() {
+        let first = rendered(&name);
         for _ in 0..3 {
-            assert_eq!(rendered(name), first, "{name}.deriv");
+            assert_eq!(rendered(&name), first, "{name}.deriv");
         }
     }
 }
