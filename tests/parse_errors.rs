@@ -50,7 +50,13 @@ fn every_diagnostic_code_has_a_fixture() {
         }
     }
     let mut emitted = std::collections::BTreeSet::new();
-    for file in ["lexer.rs", "parser.rs", "resolve.rs", "quantifier.rs", "scheme.rs"] {
+    for file in [
+        "lexer.rs",
+        "parser.rs",
+        "resolve.rs",
+        "quantifier.rs",
+        "scheme.rs",
+    ] {
         let path = format!("{}/src/syntax/{file}", env!("CARGO_MANIFEST_DIR"));
         let Ok(text) = std::fs::read_to_string(&path) else {
             continue;
@@ -58,7 +64,10 @@ fn every_diagnostic_code_has_a_fixture() {
         // Codes are written as `Diagnostic::error(` then the code string
         // on the next non-blank text.
         for piece in text.split("Diagnostic::error(").skip(1) {
-            let code = piece.trim_start().strip_prefix('"').and_then(|rest| rest.split('"').next());
+            let code = piece
+                .trim_start()
+                .strip_prefix('"')
+                .and_then(|rest| rest.split('"').next());
             if let Some(code) = code {
                 emitted.insert(code.to_string());
             }

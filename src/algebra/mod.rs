@@ -9,3 +9,6 @@ pub mod series;
 pub mod sign;
 pub mod squares;
 pub mod text;
+
+#[cfg(test)]
+mod laws;
