@@ -172,6 +172,26 @@ impl Default for Work {
     }
 }
 
+/// Rounds of rationalising a denominator in [`Context::normalize`]: each
+/// removes one square-root or absolute-value atom, and no expression of the
+/// format nests more than a few (a denominator still holding one after
+/// that is left as it is, which is correct, only less tidy).
+const RATIONALISE_ROUNDS: usize = 8;
+
+/// How deep the sign rules may recurse into atoms (√ inside |·| inside √ …)
+/// before settling for what is known: deeper nests do not occur in real
+/// derivations, and each level multiplies the work.
+const SIGN_RULE_DEPTH: u32 = 6;
+
+/// Which atom [`Context::atom`] interns.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum AtomKind {
+    /// √p.
+    Sqrt,
+    /// |p|.
+    Abs,
+}
+
 /// Variables, their meaning and their signs.
 #[derive(Clone, Debug, Default)]
 pub struct Context {
@@ -528,6 +548,7 @@ impl Context {
 
     /// `1 / a`; the caller has certified `a ≠ 0`.
     pub fn inv(&self, a: &RatFun) -> Result<RatFun, TooLarge> {
+        debug_assert!(!a.num.is_zero(), "inv of zero: the caller must certify a ≠ 0");
         self.normalize(RatFun {
             num: a.den.clone(),
             den: a.num.clone(),
@@ -536,6 +557,7 @@ impl Context {
 
     /// `a / b`; the caller has certified `b ≠ 0`.
     pub fn div(&self, a: &RatFun, b: &RatFun) -> Result<RatFun, TooLarge> {
+        debug_assert!(!b.num.is_zero(), "division by zero: the caller must certify b ≠ 0");
         self.mul(a, &self.inv(b)?)
     }
 
@@ -602,7 +624,7 @@ impl Context {
             return Ok(RatFun::constant(Rational::new()));
         }
         // Rationalise: (n)/(a + b·t) = n·(a − b·t)/(a² − b²·t²).
-        for _ in 0..8 {
+        for _ in 0..RATIONALISE_ROUNDS {
             if !self.has_atom(&den) {
                 break;
             }
@@ -668,11 +690,10 @@ impl Context {
 
     // ----- atoms ----------------------------------------------------------
 
-    fn atom(&mut self, is_sqrt: bool, p: Poly) -> Var {
-        self.intern(if is_sqrt {
-            VarKind::Sqrt { radicand: p }
-        } else {
-            VarKind::Abs { inner: p }
+    fn atom(&mut self, kind: AtomKind, p: Poly) -> Var {
+        self.intern(match kind {
+            AtomKind::Sqrt => VarKind::Sqrt { radicand: p },
+            AtomKind::Abs => VarKind::Abs { inner: p },
         })
     }
 
@@ -863,7 +884,7 @@ impl Context {
             out = out.mul(&Monomial::var(w, whole));
             if r > 0 {
                 let atom = if d == 2 {
-                    self.atom(true, Poly::var(w))
+                    self.atom(AtomKind::Sqrt, Poly::var(w))
                 } else {
                     self.intern(VarKind::Root {
                         radicand: Poly::var(w),
@@ -996,7 +1017,7 @@ impl Context {
             } else if sv.within(SignSet::NONPOS) {
                 Poly::monomial(Monomial::var(v, e), Rational::from(-1))
             } else {
-                let a = self.atom(false, Poly::var(v));
+                let a = self.atom(AtomKind::Abs, Poly::var(v));
                 Poly::monomial(
                     Monomial::var(v, e - 1).mul(&Monomial::var(a, 1)),
                     Rational::from(1),
@@ -1018,7 +1039,7 @@ impl Context {
             if oriented.as_constant().is_some() {
                 oriented
             } else {
-                Poly::var(self.atom(false, oriented))
+                Poly::var(self.atom(AtomKind::Abs, oriented))
             }
         };
         self.mul_reduced(&out, &rest_abs)
@@ -1055,7 +1076,7 @@ impl Context {
                 } else if sv.within(SignSet::NONPOS) {
                     Poly::monomial(Monomial::var(v, half), Rational::from(-1))
                 } else {
-                    let a = self.atom(false, Poly::var(v));
+                    let a = self.atom(AtomKind::Abs, Poly::var(v));
                     Poly::monomial(
                         Monomial::var(v, half - 1).mul(&Monomial::var(a, 1)),
                         Rational::from(1),
@@ -1069,7 +1090,7 @@ impl Context {
         }
         let root = match inside.as_constant() {
             Some(c) if c == 1 => Poly::one(),
-            _ => Poly::var(self.atom(true, inside)),
+            _ => Poly::var(self.atom(AtomKind::Sqrt, inside)),
         };
         let num = self.mul_reduced(&outside, &root)?;
         let num = RatFun::poly(num);
@@ -1340,7 +1361,7 @@ impl Context {
                 return best;
             }
         }
-        if depth >= 6 {
+        if depth >= SIGN_RULE_DEPTH {
             return best;
         }
         best = best.intersect(self.sqrt_rule(p, depth));
