@@ -548,7 +548,10 @@ impl Context {
 
     /// `1 / a`; the caller has certified `a ≠ 0`.
     pub fn inv(&self, a: &RatFun) -> Result<RatFun, TooLarge> {
-        debug_assert!(!a.num.is_zero(), "inv of zero: the caller must certify a ≠ 0");
+        debug_assert!(
+            !a.num.is_zero(),
+            "inv of zero: the caller must certify a ≠ 0"
+        );
         self.normalize(RatFun {
             num: a.den.clone(),
             den: a.num.clone(),
@@ -557,7 +560,10 @@ impl Context {
 
     /// `a / b`; the caller has certified `b ≠ 0`.
     pub fn div(&self, a: &RatFun, b: &RatFun) -> Result<RatFun, TooLarge> {
-        debug_assert!(!b.num.is_zero(), "division by zero: the caller must certify b ≠ 0");
+        debug_assert!(
+            !b.num.is_zero(),
+            "division by zero: the caller must certify b ≠ 0"
+        );
         self.mul(a, &self.inv(b)?)
     }
 

@@ -979,7 +979,10 @@ impl<'a> Parser<'a> {
                                 "a relative tolerance lies strictly between 0 and 1",
                             )
                             .with_label("not in (0, 1)")
-                            .with_hint("write the relative error allowed, such as `1e-3`"),
+                            .with_hint(
+                                "write the relative error allowed as a fraction, not a \
+                                 percentage: `1e-3` for 0.1 %, `0.05` for 5 %",
+                            ),
                         );
                         return Err(Recover);
                     }
@@ -1365,7 +1368,11 @@ impl<'a> Parser<'a> {
                     )
                     .with_label("second unit")
                     .with_related(first.span, "first unit")
-                    .with_hint("the other side's dimension comes from its symbols"),
+                    .with_hint(
+                        "give one side's number its unit; the other side takes its dimension \
+                         from its symbols (to relate two bare quantities, such as \
+                         `6371 km = 6.371e6 m`, name one with a symbol)",
+                    ),
                 );
                 return Err(Recover);
             }
@@ -1705,7 +1712,7 @@ impl<'a> Parser<'a> {
                         "bad-root-index",
                         token.span,
                         format!(
-                            "`{}` is not the denominator of an exponent",
+                            "`{}` cannot be the denominator of a fractional exponent (the root index)",
                             shorten(self.text(token.span))
                         ),
                     )

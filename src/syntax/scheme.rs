@@ -170,7 +170,16 @@ pub(crate) fn resolve(derivation: &Derivation) -> Vec<Diagnostic> {
                         format!("`{}` is not a state variable of this scheme", n.of.value),
                     )
                     .with_label("not in `state`")
-                    .with_hint("neighbours are values of a state variable: name it in `state`"),
+                    .with_hint(
+                        match scheme.state.iter().find(|s| s.new.value == n.of.value) {
+                            Some(s) => format!(
+                                "`{}` is the new value of `{}`: neighbours are of the old value, `{}`",
+                                s.new.value, s.old.value, s.old.value
+                            ),
+                            None => "neighbours are values of a state variable: name it in `state`"
+                                .to_string(),
+                        },
+                    ),
                 );
             }
         }
@@ -211,9 +220,9 @@ pub(crate) fn resolve(derivation: &Derivation) -> Vec<Diagnostic> {
                     "scheme-arity",
                     scheme.name.span,
                     format!(
-                        "the scheme has {} state variable(s) and {} update(s)",
-                        scheme.state.len(),
-                        scheme.updates.len()
+                        "the scheme has {} and {}",
+                        counted(scheme.state.len(), "state variable"),
+                        counted(scheme.updates.len(), "update")
                     ),
                 )
                 .with_label("one update per state variable")
@@ -271,4 +280,13 @@ pub(crate) fn resolve(derivation: &Derivation) -> Vec<Diagnostic> {
         }
     }
     errors
+}
+
+/// `n` and the noun, in the plural unless `n` is 1.
+fn counted(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
 }
