@@ -214,29 +214,14 @@ pub(super) fn run_batch(
 
     let mut records = Records::new(file);
     let mut record = csv::StringRecord::new();
-    let mut headers = match records.next(&mut record, &mut || Ok(())) {
-        Ok(Next::Record { .. }) => record.clone(),
-        Ok(Next::Malformed(bad)) => return Err(located(bad)),
-        Ok(Next::End) => {
-            return Err(CliError::BadInput {
-                path: input_name,
-                message: format!(
-                    "is empty; its first line must be a header naming the columns {}",
-                    names(&evaluator.wanted())
-                ),
-            })
-        }
-        Err(Failure::Read(source) | Failure::BeforeWait(source)) => return Err(read_error(source)),
-    };
     let output_columns = evaluator.outputs();
-    let sources = Sources::resolve(
-        &headers,
+    let (mut headers, sources) = read_header(
+        &mut records,
+        input,
         &evaluator.wanted(),
         settings,
         &output_columns,
-        &input_name,
     )?;
-    say_defaults(&sources);
 
     let output = plan.open()?;
     let output_name = output.name().to_path_buf();
@@ -330,6 +315,48 @@ pub(super) fn run_batch(
     Ok(())
 }
 
+/// Reads the header of `input` and finds in it (or in `settings`, or the
+/// defaults) every wanted value; says which defaults stand in, once.
+pub(super) fn read_header<R: io::Read>(
+    records: &mut Records<R>,
+    input: &Path,
+    wanted: &[Wanted],
+    settings: &[Setting],
+    outputs: &[String],
+) -> Result<(csv::StringRecord, Sources), CliError> {
+    let input_name = input.display().to_string();
+    let mut headers = csv::StringRecord::new();
+    match records.next(&mut headers, &mut || Ok(())) {
+        Ok(Next::Record { .. }) => {}
+        Ok(Next::Malformed(bad)) => {
+            return Err(CliError::Located {
+                location: format!("{input_name}:{}:{}", bad.line, bad.column),
+                message: bad.message,
+                hint: None,
+            })
+        }
+        Ok(Next::End) => {
+            return Err(CliError::BadInput {
+                path: input_name,
+                message: format!(
+                    "is empty; its first line must be a header naming the columns {}",
+                    names(wanted)
+                ),
+            })
+        }
+        Err(Failure::Read(source) | Failure::BeforeWait(source)) => {
+            return Err(CliError::Io {
+                action: "read",
+                path: input.to_path_buf(),
+                source,
+            })
+        }
+    }
+    let sources = Sources::resolve(&headers, wanted, settings, outputs, &input_name)?;
+    say_defaults(&sources);
+    Ok((headers, sources))
+}
+
 /// The wanted names as a header would list them.
 pub(super) fn names(wanted: &[Wanted]) -> String {
     wanted
@@ -340,7 +367,7 @@ pub(super) fn names(wanted: &[Wanted]) -> String {
 }
 
 /// Says on stderr which defaults stand in for absent columns, once.
-pub(super) fn say_defaults(sources: &Sources) {
+fn say_defaults(sources: &Sources) {
     let used = sources.defaults_used();
     if !used.is_empty() {
         let names: Vec<&str> = used.iter().filter_map(|d| d.split(" = ").next()).collect();

@@ -153,6 +153,112 @@ pub(super) fn constant_text(wanted: &Wanted, value: &str) -> Result<String, Stri
     }
 }
 
+/// Which wanted value `name` gives, and whether as `dimensions`.
+fn position(wanted: &[Wanted], name: &str) -> Option<(usize, bool)> {
+    wanted
+        .iter()
+        .position(|w| w.name == name)
+        .map(|k| (k, false))
+        .or_else(|| {
+            (name == DIMENSIONS)
+                .then(|| wanted.iter().position(|w| w.dimensions_alias))
+                .flatten()
+                .map(|k| (k, true))
+        })
+}
+
+/// The wanted value header field `index` holds, if any, and how to read
+/// it; an error for a field the output would add, a value given twice, or
+/// a unit of the wrong dimension.
+fn column_source(
+    wanted: &[Wanted],
+    output: &[String],
+    index: usize,
+    field: &str,
+    sources: &[Option<Source>],
+) -> Result<Option<(usize, Source)>, String> {
+    let (name, unit) = split_header(field);
+    if let Some(out) = output.iter().find(|o| o.as_str() == name) {
+        return Err(format!(
+            "the input already has a `{out}` column, which the output would add"
+        ));
+    }
+    let Some((k, dimensions)) = position(wanted, name) else {
+        return Ok(None);
+    };
+    if sources[k].is_some() {
+        return Err(if dimensions || wanted[k].dimensions_alias {
+            format!(
+                "the header gives {} twice (columns `{}` and `{DIMENSIONS}` are the same value; keep one)",
+                wanted[k].name, wanted[k].name
+            )
+        } else {
+            format!("column `{name}` appears twice in the header")
+        });
+    }
+    let shift = match unit {
+        Some(_) if dimensions => {
+            return Err(format!(
+                "column `{}`: dimensions take no unit",
+                field.trim()
+            ))
+        }
+        Some(unit) => unit_shift(&wanted[k], unit, &format!("column `{}`", field.trim()))?,
+        None => 0,
+    };
+    Ok(Some((
+        k,
+        Source::Column {
+            index,
+            shift,
+            dimensions,
+        },
+    )))
+}
+
+/// The wanted value a `--set` gives, as a constant; an error for a name
+/// the rows do not need or a value already given.
+fn set_source(
+    wanted: &[Wanted],
+    setting: &Setting,
+    sources: &[Option<Source>],
+) -> Result<(usize, Source), CliError> {
+    let Some((k, dimensions)) = position(wanted, &setting.name) else {
+        let names: Vec<&str> = wanted.iter().map(|w| w.name.as_str()).collect();
+        return Err(CliError::usage(
+            format!(
+                "--set {}: `{}` is not a value the rows need",
+                setting.value, setting.name
+            ),
+            Some(format!("the values are {}", names.join(", "))),
+        ));
+    };
+    if let Some(given) = &sources[k] {
+        return Err(CliError::usage(
+            format!(
+                "--set {}={} gives {}, which {} already gives",
+                setting.name,
+                setting.value,
+                wanted[k].name,
+                match given {
+                    Source::Column { .. } => "a column of the input",
+                    Source::Constant(_) => "another --set",
+                }
+            ),
+            Some("drop the --set or the column".to_string()),
+        ));
+    }
+    let text = if dimensions {
+        nu_from_dimensions(&setting.value)
+            .map_err(|m| CliError::usage(format!("--set: {m}"), None))?
+            .to_string()
+    } else {
+        constant_text(&wanted[k], &setting.value)
+            .map_err(|m| CliError::usage(format!("--set {m}"), None))?
+    };
+    Ok((k, Source::Constant(text)))
+}
+
 impl Sources {
     /// Matches the header and the `--set` constants to what is wanted.
     /// `output` lists the columns the run adds (the input must not have
@@ -169,90 +275,16 @@ impl Sources {
             message,
         };
         let mut sources: Vec<Option<Source>> = vec![None; wanted.len()];
-        let position = |name: &str| -> Option<(usize, bool)> {
-            wanted
-                .iter()
-                .position(|w| w.name == name)
-                .map(|k| (k, false))
-                .or_else(|| {
-                    (name == DIMENSIONS)
-                        .then(|| wanted.iter().position(|w| w.dimensions_alias))
-                        .flatten()
-                        .map(|k| (k, true))
-                })
-        };
         for (index, field) in headers.iter().enumerate() {
-            let (name, unit) = split_header(field);
-            if let Some(out) = output.iter().find(|o| o.as_str() == name) {
-                return Err(bad(format!(
-                    "the input already has a `{out}` column, which the output would add"
-                )));
+            if let Some((k, source)) =
+                column_source(wanted, output, index, field, &sources).map_err(bad)?
+            {
+                sources[k] = Some(source);
             }
-            let Some((k, dimensions)) = position(name) else {
-                continue;
-            };
-            if sources[k].is_some() {
-                return Err(bad(if dimensions || wanted[k].dimensions_alias {
-                    format!(
-                        "the header gives {} twice (columns `{}` and `{DIMENSIONS}` are the same value; keep one)",
-                        wanted[k].name, wanted[k].name
-                    )
-                } else {
-                    format!("column `{name}` appears twice in the header")
-                }));
-            }
-            let shift = match unit {
-                Some(_) if dimensions => {
-                    return Err(bad(format!(
-                        "column `{}`: dimensions take no unit",
-                        field.trim()
-                    )))
-                }
-                Some(unit) => unit_shift(&wanted[k], unit, &format!("column `{}`", field.trim()))
-                    .map_err(bad)?,
-                None => 0,
-            };
-            sources[k] = Some(Source::Column {
-                index,
-                shift,
-                dimensions,
-            });
         }
         for setting in settings {
-            let Some((k, dimensions)) = position(&setting.name) else {
-                let names: Vec<&str> = wanted.iter().map(|w| w.name.as_str()).collect();
-                return Err(CliError::usage(
-                    format!(
-                        "--set {}: `{}` is not a value the rows need",
-                        setting.value, setting.name
-                    ),
-                    Some(format!("the values are {}", names.join(", "))),
-                ));
-            };
-            if sources[k].is_some() {
-                return Err(CliError::usage(
-                    format!(
-                        "--set {}={} gives {}, which {} already gives",
-                        setting.name,
-                        setting.value,
-                        wanted[k].name,
-                        match &sources[k] {
-                            Some(Source::Column { .. }) => "a column of the input",
-                            _ => "another --set",
-                        }
-                    ),
-                    Some("drop the --set or the column".to_string()),
-                ));
-            }
-            let text = if dimensions {
-                nu_from_dimensions(&setting.value)
-                    .map_err(|m| CliError::usage(format!("--set: {m}"), None))?
-                    .to_string()
-            } else {
-                constant_text(&wanted[k], &setting.value)
-                    .map_err(|m| CliError::usage(format!("--set {m}"), None))?
-            };
-            sources[k] = Some(Source::Constant(text));
+            let (k, source) = set_source(wanted, setting, &sources)?;
+            sources[k] = Some(source);
         }
         let mut defaults_used = Vec::new();
         for (source, w) in sources.iter_mut().zip(wanted) {

@@ -11,10 +11,10 @@
 //! still appear as their lines arrive. A first bad row stops the run at
 //! once (the threads are left to end with the process).
 
-use super::batch::{names, say_defaults, NoteRows};
+use super::batch::{read_header, NoteRows};
 use super::block::{BlockEvaluator, Evaluated, Problem};
-use super::inputs::{Setting, Sources};
-use super::records::{Failure, Malformed, Next, Records, MAX_LINE_BYTES};
+use super::inputs::Setting;
+use super::records::{Records, MAX_LINE_BYTES};
 use crate::cli::output::{Output, Plan};
 use crate::cli::{progress, say, CliError};
 use dtcheck::timestep::Arithmetic;
@@ -60,38 +60,15 @@ pub(super) fn run(
     let file = File::open(input).map_err(read_error)?;
     let input_meta = file.metadata().map_err(read_error)?;
     let plan = Plan::new(output, &[(input, &input_meta)])?;
-    let located = |bad: Malformed| CliError::Located {
-        location: format!("{input_name}:{}:{}", bad.line, bad.column),
-        message: bad.message,
-        hint: None,
-    };
-
-    let wanted = NoteRows::note_wanted();
     let mut records = Records::new(file);
-    let mut headers = csv::StringRecord::new();
-    match records.next(&mut headers, &mut || Ok(())) {
-        Ok(Next::Record { .. }) => {}
-        Ok(Next::Malformed(bad)) => return Err(located(bad)),
-        Ok(Next::End) => {
-            return Err(CliError::BadInput {
-                path: input_name,
-                message: format!(
-                    "is empty; its first line must be a header naming the columns {}",
-                    names(&wanted)
-                ),
-            })
-        }
-        Err(Failure::Read(source) | Failure::BeforeWait(source)) => return Err(read_error(source)),
-    }
     let output_column = "dt".to_string();
-    let sources = Sources::resolve(
-        &headers,
-        &wanted,
+    let (mut headers, sources) = read_header(
+        &mut records,
+        input,
+        &NoteRows::note_wanted(),
         settings,
         std::slice::from_ref(&output_column),
-        &input_name,
     )?;
-    say_defaults(&sources);
     let fields = headers.len();
 
     let output = plan.open()?;
