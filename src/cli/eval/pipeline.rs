@@ -137,42 +137,13 @@ pub(super) fn run(
             out.write_all(&evaluated.out[written..issue.at])
                 .map_err(write_error)?;
             written = issue.at;
-            let row = rows + issue.row;
-            if !skip_invalid {
+            if let Err(stop) =
+                skip_or_stop(&issue.problem, rows + issue.row, &input_name, skip_invalid)
+            {
                 bar.finish_and_clear();
-                return Err(match &issue.problem {
-                    Problem::Malformed(bad) => CliError::Located {
-                        location: format!("{input_name}:{}:{}", bad.line, bad.column),
-                        message: bad.message.clone(),
-                        hint: None,
-                    },
-                    Problem::Bad {
-                        line,
-                        column,
-                        message,
-                    } => CliError::BadRow {
-                        path: input_name,
-                        row,
-                        line: *line,
-                        column: column.clone(),
-                        message: message.clone(),
-                    },
-                });
+                return Err(stop);
             }
             skipped += 1;
-            match &issue.problem {
-                Problem::Malformed(bad) => say!(
-                    "skipped row {row} (line {}, column {}): {}",
-                    bad.line,
-                    bad.column,
-                    bad.message
-                ),
-                Problem::Bad {
-                    line,
-                    column,
-                    message,
-                } => say!("skipped row {row} (line {line}), column `{column}`: {message}"),
-            }
         }
         out.write_all(&evaluated.out[written..])
             .map_err(write_error)?;
@@ -191,6 +162,51 @@ pub(super) fn run(
         return Err(CliError::RowsSkipped { skipped, rows });
     }
     Ok(())
+}
+
+/// Lists a bad row on stderr when `skip_invalid`, or the error that stops
+/// the run.
+fn skip_or_stop(
+    problem: &Problem,
+    row: u64,
+    input_name: &str,
+    skip_invalid: bool,
+) -> Result<(), CliError> {
+    match problem {
+        Problem::Malformed(bad) if !skip_invalid => Err(CliError::Located {
+            location: format!("{input_name}:{}:{}", bad.line, bad.column),
+            message: bad.message.clone(),
+            hint: None,
+        }),
+        Problem::Bad {
+            line,
+            column,
+            message,
+        } if !skip_invalid => Err(CliError::BadRow {
+            path: input_name.to_string(),
+            row,
+            line: *line,
+            column: column.clone(),
+            message: message.clone(),
+        }),
+        Problem::Malformed(bad) => {
+            say!(
+                "skipped row {row} (line {}, column {}): {}",
+                bad.line,
+                bad.column,
+                bad.message
+            );
+            Ok(())
+        }
+        Problem::Bad {
+            line,
+            column,
+            message,
+        } => {
+            say!("skipped row {row} (line {line}), column `{column}`: {message}");
+            Ok(())
+        }
+    }
 }
 
 /// The evaluator threads' loop: take the next block, evaluate it, hand it
