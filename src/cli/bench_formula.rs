@@ -398,69 +398,96 @@ pub fn run(
         }
         rows.extend(hand);
     }
-    let text =
-        match format {
-            Format::Json => {
-                let json = serde_json::json!({
-                    "derivation": name,
-                    "result": formula.source(),
-                    "points": sample.len(),
-                    "dropped": dropped,
-                    "seed": seed,
-                    "reference_bits": reference.bits(),
-                    "rows": rows,
-                    "ratios": ratios,
-                });
-                format!("{json:#}\n")
-            }
-            Format::Text => {
-                let mut out = String::new();
-                let _ = writeln!(
-                out,
-                "{name}: {} ({} points of the declared domains, seed {seed}; {dropped} more left \
-                 out: their exact value is not a normal binary64; reference MPFR {} bits)",
-                formula.source(),
-                sample.len(),
-                reference.bits()
-            );
-                let _ = writeln!(
-                    out,
-                    "{:<10} {:<28} {:<9} {:>9} {:>9} {:>8}  note",
-                    "arithmetic", "path", "mode", "ns/eval", "max ulp", "failures"
-                );
-                for r in &rows {
-                    let _ = writeln!(
-                        out,
-                        "{:<10} {:<28} {:<9} {:>9.1} {:>9} {:>8}  {}",
-                        r.arith,
-                        r.path,
-                        r.mode,
-                        r.ns_per_eval,
-                        r.max_ulp.map_or("–".into(), |u| if u < 1e6 {
-                            format!("{u:.3}")
-                        } else {
-                            format!("{u:.2e}")
-                        }),
-                        r.failures,
-                        r.note
-                    );
-                }
-                for r in &ratios {
-                    let _ =
-                        writeln!(
-                    out,
-                    "{}: general (with fast path) / hand = {:.2}× as batch, {:.2}× per point; \
-                     general program alone / hand batch = {:.1}×",
-                    r["arith"].as_str().unwrap_or(""),
-                    r["general_batch_over_hand_batch"].as_f64().unwrap_or(f64::NAN),
-                    r["general_point_over_hand_point"].as_f64().unwrap_or(f64::NAN),
-                    r["general_only_batch_over_hand_batch"].as_f64().unwrap_or(f64::NAN),
-                );
-                }
-                out
-            }
-        };
+    let text = match format {
+        Format::Json => {
+            let json = serde_json::json!({
+                "derivation": name,
+                "result": formula.source(),
+                "points": sample.len(),
+                "dropped": dropped,
+                "seed": seed,
+                "reference_bits": reference.bits(),
+                "rows": rows,
+                "ratios": ratios,
+            });
+            format!("{json:#}\n")
+        }
+        Format::Text => text_table(
+            name,
+            formula,
+            sample.len(),
+            dropped,
+            seed,
+            reference,
+            &rows,
+            &ratios,
+        ),
+    };
     write_stdout(text.as_bytes())
+}
+
+/// The text form of `bench --derivation`: a heading, one line per row,
+/// one line per ratio to the hand kernels.
+#[allow(clippy::too_many_arguments)]
+fn text_table(
+    name: &str,
+    formula: &Formula,
+    points: usize,
+    dropped: usize,
+    seed: u64,
+    reference: Precision,
+    rows: &[Row],
+    ratios: &[serde_json::Value],
+) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{name}: {} ({} points of the declared domains, seed {seed}; {dropped} more left \
+         out: their exact value is not a normal binary64; reference MPFR {} bits)",
+        formula.source(),
+        points,
+        reference.bits()
+    );
+    let _ = writeln!(
+        out,
+        "{:<10} {:<28} {:<9} {:>9} {:>9} {:>8}  note",
+        "arithmetic", "path", "mode", "ns/eval", "max ulp", "failures"
+    );
+    for r in rows {
+        let _ = writeln!(
+            out,
+            "{:<10} {:<28} {:<9} {:>9.1} {:>9} {:>8}  {}",
+            r.arith,
+            r.path,
+            r.mode,
+            r.ns_per_eval,
+            r.max_ulp.map_or("–".into(), |u| if u < 1e6 {
+                format!("{u:.3}")
+            } else {
+                format!("{u:.2e}")
+            }),
+            r.failures,
+            r.note
+        );
+    }
+    for r in ratios {
+        let _ = writeln!(
+            out,
+            "{}: general (with fast path) / hand = {:.2}× as batch, {:.2}× per point; \
+             general program alone / hand batch = {:.1}×",
+            r["arith"].as_str().unwrap_or(""),
+            r["general_batch_over_hand_batch"]
+                .as_f64()
+                .unwrap_or(f64::NAN),
+            r["general_point_over_hand_point"]
+                .as_f64()
+                .unwrap_or(f64::NAN),
+            r["general_only_batch_over_hand_batch"]
+                .as_f64()
+                .unwrap_or(f64::NAN),
+        );
+    }
+    out
 }
 
 /// The speed/accuracy trade of a derivation's result for its report: the
