@@ -15,7 +15,7 @@ use crate::algebra::series::{Expander, Point};
 use crate::algebra::sign::SignSet;
 use crate::algebra::text::ratfun_text;
 use crate::check::{Finding, FindingKind, Options, Verdict};
-use crate::syntax::ast::{Derivation, LimitPoint, Side};
+use crate::syntax::ast::{Derivation, Justification, LimitPoint, Side};
 use crate::syntax::scheme::SchemeDecl;
 use rug::ops::Pow;
 use rug::{Float, Rational};
@@ -445,11 +445,16 @@ pub fn analyse(derivation: &Derivation, options: &Options) -> Option<StabilityRe
         schemes: Vec::new(),
         findings: Vec::new(),
         derivation: text,
+        accuracy: None,
     };
     for (i, p) in prepared.into_iter().enumerate() {
         let scheme = assemble(derivation, p, i, &checked, &mut report.findings);
         report.schemes.push(scheme);
     }
+    report.accuracy = report
+        .schemes
+        .first()
+        .and_then(|s| accuracy_sentence(derivation, s));
     Some(report)
 }
 
@@ -477,6 +482,7 @@ fn assemble(
         steps: Vec::new(),
         comparison: None,
         evidence: None,
+        sampler: None,
     };
     let model = match p.model {
         Ok(m) => m,
@@ -598,6 +604,7 @@ fn assemble(
             derivation, &model, decl, beta, &p.leads, index, report, mode_value,
         );
         out.evidence = evidence(&model, decl, beta, mode_value);
+        out.sampler = sampler(derivation, &model, decl, beta, mode_value).map(Box::new);
         if let Some(c) = &out.comparison {
             if out.certified {
                 if let Some(f) = finding(&out.name, c, out.bound.as_deref().unwrap_or_default()) {
@@ -695,6 +702,13 @@ fn comparison(
             ),
             RatioLimit::Unknown(why) => (format!("unknown: {why}"), None, None),
         };
+        let result_over_scheme = match &lead.ratio {
+            RatioLimit::Finite(q) if !q.is_zero() => cx
+                .div(&RatFun::constant(Rational::from(1)), q)
+                .ok()
+                .map(|w| ratfun_text(&cx, &w)),
+            _ => None,
+        };
         let result_is = ratio_at_point.map(|r| {
             if r > 1.0 {
                 "stricter".to_string()
@@ -711,6 +725,7 @@ fn comparison(
             certified,
             ratio,
             coincide_when,
+            result_over_scheme,
             ratio_at_point,
             result_is,
             checked,
@@ -958,4 +973,121 @@ fn finding(name: &str, c: &Comparison, bound: &str) -> Option<Finding> {
         ),
         steps: Vec::new(),
     })
+}
+
+/// The exact objects of a bounded scheme, for evaluation elsewhere.
+fn sampler(
+    derivation: &Derivation,
+    model: &LinearModel,
+    decl: &SchemeDecl,
+    beta: &RatFun,
+    mode_value: Option<i64>,
+) -> Option<super::sampler::Sampler> {
+    let mut cx = model.cx.clone();
+    let result = result_side(derivation).and_then(|(_, expr, _)| {
+        let mut l = crate::algebra::lower::Lowerer::new(&mut cx, &model.vars);
+        l.lower(expr).ok()
+    });
+    let z = result.as_ref().and_then(|r| z_of(&mut cx, r));
+    Some(super::sampler::Sampler::new(
+        cx,
+        model.vars.clone(),
+        model.g.clone(),
+        model.bound,
+        beta.clone(),
+        result,
+        z,
+        at_point(model, decl, mode_value),
+    ))
+}
+
+/// One sentence on what the accuracy requirement behind the result means
+/// against `scheme`'s stability limit, from its certified limit
+/// comparison: the exact limit of (result)/(scheme bound) in each limit,
+/// and where the two coincide. The requirement is the given step that
+/// introduces the symbol the coincidence is solved for (the note's (1.6)
+/// and its `A`); without one the sentence speaks of the result alone.
+fn accuracy_sentence(derivation: &Derivation, scheme: &SchemeReport) -> Option<String> {
+    let c = scheme.comparison.as_ref()?;
+    if !scheme.certified {
+        return None;
+    }
+    let limits: Vec<&LimitComparison> = c.limits.iter().filter(|l| l.certified).collect();
+    if limits.is_empty() {
+        return None;
+    }
+    let result = c.result.rsplit(' ').next().unwrap_or(&c.result).to_string();
+    let mut parts = Vec::new();
+    let mut at_point = Vec::new();
+    let mut coincide = Vec::new();
+    for l in &limits {
+        let what = if parts.is_empty() {
+            "the certified stability limit of scheme".to_string()
+        } else {
+            "it".to_string()
+        };
+        let how = match (l.ratio.as_str(), &l.result_over_scheme) {
+            ("0", _) => format!("above {what} by a factor without bound"),
+            ("inf", _) => format!("below {what} by a factor without bound"),
+            (_, Some(w)) => {
+                if let Some(r) = l.ratio_at_point.filter(|r| *r > 0.0) {
+                    at_point.push(format!("{:.3}", 1.0 / r));
+                }
+                if let Some(when) = &l.coincide_when {
+                    coincide.push(format!("{when} ({})", l.approach));
+                }
+                format!("{w} times {what}")
+            }
+            _ => continue,
+        };
+        let how = if parts.is_empty() {
+            format!("{how} \"{}\"", scheme.name)
+        } else {
+            how
+        };
+        parts.push(format!("{how} as {}", l.approach));
+    }
+    if parts.is_empty() {
+        return None;
+    }
+    // The symbol the coincidence is solved for names the requirement.
+    let symbol = limits.iter().find_map(|l| {
+        l.coincide_when
+            .as_ref()?
+            .split(" = ")
+            .next()
+            .map(str::to_string)
+    });
+    let requirement = symbol.as_ref().and_then(|name| {
+        derivation.steps.iter().find(|s| {
+            matches!(s.justification, Justification::Given { .. })
+                && s
+                    .relation
+                    .to_string()
+                    .split(|ch: char| !ch.is_alphanumeric() && ch != '_')
+                    .any(|w| w == name)
+        })
+    });
+    let mut sentence = match requirement {
+        Some(s) => format!(
+            "With the accuracy requirement ({}), {}, ({result}) is ",
+            s.id.value, s.relation
+        ),
+        None => format!("({result}) is "),
+    };
+    sentence.push_str(&parts.join(" and "));
+    if !at_point.is_empty() {
+        sentence.push_str(&format!(
+            " ({} at the scheme's point)",
+            at_point.join(" and ")
+        ));
+    }
+    if !coincide.is_empty() {
+        sentence.push_str(&format!(
+            "; the two coincide only at {}",
+            coincide.join(" and ")
+        ));
+    }
+    sentence.push('.');
+    Some(sentence)
 }

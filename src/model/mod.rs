@@ -26,6 +26,8 @@ pub mod matrix;
 pub mod numeric;
 pub mod reduce;
 pub mod report;
+pub mod sampler;
 
 pub use analysis::analyse;
 pub use report::*;
+pub use sampler::{Sample, Sampler};

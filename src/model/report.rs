@@ -17,6 +17,10 @@ pub struct StabilityReport {
     /// The generated derivation the chains were certified in (runnable
     /// with `dtcheck verify`).
     pub derivation: String,
+    /// What the accuracy requirement behind the result means against the
+    /// first scheme's stability limit, in one sentence generated from the
+    /// certified limit comparison (`None` without one).
+    pub accuracy: Option<String>,
 }
 
 impl StabilityReport {
@@ -75,6 +79,10 @@ pub struct SchemeReport {
     pub comparison: Option<Comparison>,
     /// MPFR evidence at the scheme's `at` point.
     pub evidence: Option<Evidence>,
+    /// The exact `G`, bound and result, to be evaluated at other points
+    /// (the report's figures); `None` without a bound.
+    #[serde(skip)]
+    pub sampler: Option<Box<super::sampler::Sampler>>,
 }
 
 /// One Jury condition.
@@ -126,6 +134,9 @@ pub struct LimitComparison {
     pub ratio: String,
     /// When the ratio is a finite expression: for which values it is 1.
     pub coincide_when: Option<String>,
+    /// The inverse limit, (result)/(scheme bound), exact, when the ratio
+    /// is a finite nonzero expression.
+    pub result_over_scheme: Option<String>,
     /// The ratio at the `at` point.
     pub ratio_at_point: Option<f64>,
     /// `stricter`, `looser` or `equal`: the result against the scheme's

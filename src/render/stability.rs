@@ -141,6 +141,9 @@ pub fn render_stability(report: &StabilityReport, color: bool) -> String {
             }
         }
     }
+    if let Some(sentence) = &report.accuracy {
+        let _ = writeln!(out, "\n{sentence}");
+    }
     if !report.findings.is_empty() {
         let _ = writeln!(out, "\n{}", bold(color, "Stability findings"));
         for f in &report.findings {
