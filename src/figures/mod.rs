@@ -17,6 +17,7 @@ mod published;
 mod render;
 mod scenes;
 mod spacing;
+mod stability;
 mod ticks;
 mod trade;
 mod universal;
@@ -36,6 +37,9 @@ pub use published::published_comparison;
 pub use render::{render_png, render_png_with, render_svg, render_svg_with, Options};
 pub use scenes::{scenes_against_spacing, ScenePoints};
 pub use spacing::dt_against_spacing;
+pub use stability::{
+    bound_ratio_against_z, spectral_radius_against_step, RadiusCurve, RatioCurve, RADIUS_CEILING,
+};
 pub use trade::{speed_accuracy, TradePoint, TRADE_FLOOR};
 pub use universal::{universal_curve, universal_ratio};
 pub use viscosity::dt_against_viscosity;

@@ -1061,8 +1061,7 @@ fn accuracy_sentence(derivation: &Derivation, scheme: &SchemeReport) -> Option<S
     let requirement = symbol.as_ref().and_then(|name| {
         derivation.steps.iter().find(|s| {
             matches!(s.justification, Justification::Given { .. })
-                && s
-                    .relation
+                && s.relation
                     .to_string()
                     .split(|ch: char| !ch.is_alphanumeric() && ch != '_')
                     .any(|w| w == name)

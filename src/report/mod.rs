@@ -16,6 +16,7 @@
 pub mod guard;
 
 mod math_font;
+pub mod stability;
 pub mod views;
 
 use crate::check::Report;
@@ -119,6 +120,11 @@ pub struct Page {
     /// wording) rather than another derivation.
     #[serde(skip)]
     pub about_the_note: bool,
+    /// The stability analysis of the derivation's schemes, with its
+    /// figures (the "Stability of the scheme" section; `None` without
+    /// schemes).
+    #[serde(skip)]
+    pub stability: Option<(crate::model::StabilityReport, Vec<FigureRef>)>,
 }
 
 /// The templates to render with.
@@ -210,6 +216,13 @@ pub fn render(
     if let Some(m) = &page.mutation {
         context.insert("mutation_score", &format!("{:.1} %", 100.0 * m.score));
     }
+    context.insert(
+        "stability",
+        &page
+            .stability
+            .as_ref()
+            .map(|(s, figures)| views::stability(s, figures, derivation)),
+    );
     context.insert("style", &templates.style);
     guard::screen("index.html", &templates.index)?;
     let mut tera = tera::Tera::new();

@@ -472,3 +472,20 @@ pub fn typeset(page: &super::Page, derivation: &Derivation) -> Typeset {
         limits_settings: prose.html(&page.settings.limits),
     }
 }
+
+/// The "Stability of the scheme" section, its formulas typeset with the
+/// derivation's symbol names.
+pub fn stability(
+    report: &crate::model::StabilityReport,
+    figures: &[super::FigureRef],
+    derivation: &Derivation,
+) -> super::stability::StabilityView {
+    let names: HashMap<String, String> = derivation
+        .symbols
+        .iter()
+        .map(|s| (s.name.value.clone(), crate::check::setup::display_name(s)))
+        .collect();
+    let math = MathMl::new(&names);
+    let prose = Prose::new(&math, &names);
+    super::stability::view(report, figures, &prose)
+}

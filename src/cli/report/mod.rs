@@ -225,7 +225,17 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
         let (m, ms) = mutation.join().expect("the mutation self-test panicked");
         (verify, m, trade, ms, scenes, drawn)
     });
-    let (figures, files_figures) = drawn?;
+    let (figures, mut files_figures) = drawn?;
+    // The schemes' stability section and its two figures.
+    let stability = match dtcheck::model::analyse(&derivation, &options) {
+        Some(s) => {
+            let (refs, files) =
+                render_figures(&dtcheck::report::stability::figures(&s), args.titles)?;
+            files_figures.extend(files);
+            Some((s, refs))
+        }
+        None => None,
+    };
     timings.push(Timing {
         part: format!(
             "mutation self-test ({} mutants, beside the above)",
@@ -264,6 +274,7 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
         },
         timings,
         about_the_note,
+        stability,
     };
     if !about_the_note {
         page.settings.limits = "limits and figures: MPFR at 1024 bits (approach) and 128 bits \
