@@ -1022,7 +1022,10 @@ fn accuracy_sentence(derivation: &Derivation, scheme: &SchemeReport) -> Option<S
     let mut coincide = Vec::new();
     for l in &limits {
         let what = if parts.is_empty() {
-            "the certified stability limit of scheme".to_string()
+            format!(
+                "the certified stability limit of scheme \"{}\"",
+                scheme.name
+            )
         } else {
             "it".to_string()
         };
@@ -1039,11 +1042,6 @@ fn accuracy_sentence(derivation: &Derivation, scheme: &SchemeReport) -> Option<S
                 format!("{w} times {what}")
             }
             _ => continue,
-        };
-        let how = if parts.is_empty() {
-            format!("{how} \"{}\"", scheme.name)
-        } else {
-            how
         };
         parts.push(format!("{how} as {}", l.approach));
     }
