@@ -119,7 +119,10 @@ pub fn radius_curves(report: &StabilityReport) -> Option<(String, Vec<RadiusCurv
             continue;
         };
         let bound_ratio = sample.bound / result;
-        let high = (bound_ratio * 2.0).max(4.0).min(1e3);
+        if !bound_ratio.is_finite() {
+            continue;
+        }
+        let high = (bound_ratio * 2.0).clamp(4.0, 1e3);
         let points = log_space(0.1, high, 241)
             .into_iter()
             .filter_map(|x| Some((x, sampler.spectral_radius(&overrides, x * result)?)))
