@@ -133,6 +133,12 @@ pub enum SceneErrorKind {
     /// A tolerance outside (0, 1) (as written, in SI).
     #[error("`tolerance` = {0} must lie strictly between 0 and 1")]
     BadTolerance(String),
+    /// A `position_update` that is none of the three.
+    #[error("unknown `position_update` = \"{0}\"")]
+    UnknownPositionUpdate(String),
+    /// A safety factor outside (0, 1].
+    #[error("`safety` = {0} must lie in (0, 1]")]
+    BadSafety(String),
 }
 
 /// Levenshtein distance, for "did you mean" hints.
@@ -283,6 +289,12 @@ impl SceneError {
             K::BadTolerance(_) => {
                 "the tolerance is the relative accuracy required of Δt, e.g. 1e-6".to_string()
             }
+            K::UnknownPositionUpdate(_) => "write \"symplectic\" (D+ = D + dt*V+, the note's \
+                reading), \"explicit\" (D+ = D + dt*V) or \"trapezoidal\" (D+ = D + dt*(V + V+)/2)"
+                .to_string(),
+            K::BadSafety(_) => "the recommended step is safety × the smaller of the note's Δt \
+                and the stable Δt; e.g. safety = 0.8"
+                .to_string(),
         })
     }
 }

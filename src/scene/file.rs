@@ -11,6 +11,8 @@
 //! B = 0.5                   # default 0.5
 //! C = 4                     # default 4
 //! tolerance = 1e-6          # relative accuracy required of Δt; default 1e-6
+//! position_update = "symplectic"  # or "explicit", "trapezoidal"; default symplectic
+//! safety = 0.8              # recommended Δt = safety × min(Δt, stable Δt); default 1
 //! ```
 //!
 //! Every value is kept as written (a decimal, in SI: TOML floats are read
@@ -27,6 +29,7 @@
 
 use super::error::{nearest, SceneError, SceneErrorKind};
 use super::schema::{DEFAULT_TOLERANCE, MAX_COUNT};
+use super::stability::PositionUpdate;
 use super::units::{parse_quantity, Dimension};
 use crate::criterion::{Decimal, TypedParams};
 use crate::physics::{fluid, Fluid, Scheme, FLUIDS};
@@ -50,6 +53,11 @@ pub struct Scene {
     pub spacing: Spacing,
     /// The relative accuracy required of Δt.
     pub tolerance: f64,
+    /// How the scheme advances the position (its stability limit is
+    /// reported beside the note's Δt).
+    pub position_update: PositionUpdate,
+    /// The factor in (0, 1] of the recommended step.
+    pub safety: f64,
     /// The values as written, which the arithmetics with more precision
     /// than binary64 read exactly.
     #[serde(skip)]
@@ -329,6 +337,8 @@ struct RawScene {
     #[serde(rename = "C")]
     c: Option<Spanned<RawQuantity>>,
     tolerance: Option<Spanned<RawQuantity>>,
+    position_update: Option<Spanned<String>>,
+    safety: Option<Spanned<RawQuantity>>,
 }
 
 /// What a quantity may be: its dimension and whether zero is allowed.
@@ -569,6 +579,7 @@ pub fn parse_scene(source: &str) -> Result<Scene, Vec<SceneError>> {
     let a = constant(&raw.a, "A", defaults.a);
     let b = constant(&raw.b, "B", defaults.b);
     let c = constant(&raw.c, "C", defaults.c);
+    let safety = constant(&raw.safety, "safety", 1.0);
     let tolerance = match constant(&raw.tolerance, "tolerance", DEFAULT_TOLERANCE) {
         // Below 1 as typed and as read: 0.99999999999999999 rounds to 1.
         Some(t) if t.exact().is_some_and(|r| *r < 1) && t.to_f64() < 1.0 => Some(t.to_f64()),
@@ -583,6 +594,31 @@ pub fn parse_scene(source: &str) -> Result<Scene, Vec<SceneError>> {
         None => None,
     };
 
+    let safety = match safety {
+        Some(f) if f.exact().is_some_and(|r| *r > 0 && *r <= 1) => Some(f.to_f64()),
+        Some(f) => {
+            errors.push(SceneError {
+                kind: SceneErrorKind::BadSafety(f.text().to_string()),
+                span: raw.safety.as_ref().map(Spanned::span),
+            });
+            None
+        }
+        None => None,
+    };
+
+    let position_update = match &raw.position_update {
+        None => Some(PositionUpdate::default()),
+        Some(name) => {
+            let found = PositionUpdate::from_name(name.get_ref().trim());
+            if found.is_none() {
+                errors.push(SceneError::at(
+                    SceneErrorKind::UnknownPositionUpdate(name.get_ref().clone()),
+                    name.span(),
+                ));
+            }
+            found
+        }
+    };
     let length = |key| rule(key, Dimension::LENGTH, false);
     let spacing_span = raw.spacing.span();
     let spacing = match raw.spacing.into_inner() {
@@ -651,7 +687,18 @@ pub fn parse_scene(source: &str) -> Result<Scene, Vec<SceneError>> {
         return Err(errors);
     }
     match (
-        dimensions, fluid, sigma, rho, eta, a, b, c, spacing, tolerance,
+        dimensions,
+        fluid,
+        sigma,
+        rho,
+        eta,
+        a,
+        b,
+        c,
+        spacing,
+        tolerance,
+        position_update,
+        safety,
     ) {
         (
             Some(dimensions),
@@ -664,6 +711,8 @@ pub fn parse_scene(source: &str) -> Result<Scene, Vec<SceneError>> {
             Some(c),
             Some((from, to, count)),
             Some(tolerance),
+            Some(position_update),
+            Some(safety),
         ) => Ok(Scene {
             name: raw.name.into_inner(),
             fluid,
@@ -682,6 +731,8 @@ pub fn parse_scene(source: &str) -> Result<Scene, Vec<SceneError>> {
                 },
             },
             tolerance,
+            position_update,
+            safety,
             typed: TypedScene {
                 a,
                 b,

@@ -33,6 +33,7 @@ mod file;
 mod precision;
 mod report;
 mod schema;
+mod stability;
 mod terms;
 mod text;
 pub(crate) mod units;

@@ -7,6 +7,7 @@
 use super::cost::ns_per_eval;
 use super::file::Scene;
 use super::precision::{binary64_safe, candidates, choose, Candidate};
+use super::stability::StabilityAt;
 use super::terms::{term_checks, TermCheck};
 use crate::criterion::{
     dd_right_digits, Arithmetic, Bound, Evaluator, Point, Precision, Regime, TypedParams, Value,
@@ -100,6 +101,9 @@ pub struct PointReport {
     pub note: Option<NoteBound>,
     /// The published criteria at this H.
     pub published: Vec<PublishedValue>,
+    /// The stability limit of the scene's position update, and the
+    /// recommended step (absent without a limit).
+    pub stability: Option<StabilityAt>,
 }
 
 /// The note's bound (1.9) at one spacing.
@@ -320,7 +324,15 @@ pub fn evaluate(scene: &Scene, options: EvalOptions) -> SceneReport {
                     }
                 })
                 .collect();
-            PointReport { h, note, published }
+            let stability = note
+                .as_ref()
+                .and_then(|n| super::stability::stability_at(scene, h, n.dt));
+            PointReport {
+                h,
+                note,
+                published,
+                stability,
+            }
         })
         .collect();
     SceneReport {

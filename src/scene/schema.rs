@@ -15,6 +15,8 @@ pub const KEYS: &[&str] = &[
     "B",
     "C",
     "tolerance",
+    "position_update",
+    "safety",
 ];
 
 /// The most spacings one range may ask for.

@@ -201,6 +201,8 @@ fn render_one(out: &mut String, r: &SceneReport) {
     }
     out.push('\n');
 
+    stability_table(out, r);
+
     let Some(first) = r.points.first() else {
         return;
     };
@@ -239,6 +241,48 @@ fn render_one(out: &mut String, r: &SceneReport) {
         out,
         "  (free surface: the outer phase has zero density and viscosity; ×note = criterion / note's Δt)"
     );
+}
+
+/// The scheme's stability limit beside the note's Δt, and the
+/// recommended step, per spacing.
+fn stability_table(out: &mut String, r: &SceneReport) {
+    let Some(scheme) = r.points.iter().find_map(|p| p.stability.as_ref()) else {
+        return;
+    };
+    let s = &r.scene;
+    let _ = writeln!(
+        out,
+        "  stability   position update `{}`: {} (exact limit certified by `dtcheck verify`); \
+         recommended = {} × the smaller step",
+        s.position_update.as_str(),
+        scheme.scheme,
+        short(s.safety)
+    );
+    let _ = writeln!(
+        out,
+        "              {:<10}  {:<13} {:<13} {:<12} {:<13} limited by",
+        "H (m)", "Δt (s)", "stable (s)", "Δt/stable", "recommended"
+    );
+    for p in &r.points {
+        if let (Some(n), Some(st)) = (&p.note, &p.stability) {
+            let _ = writeln!(
+                out,
+                "              {:<10}  {:<13} {:<13} {:<12} {:<13} {}",
+                sci(p.h),
+                sci(n.dt),
+                st.dt_stable.map_or("none".to_string(), sci),
+                st.note_over_stable
+                    .map_or("—".to_string(), |x| format!("{x:.4}")),
+                st.recommended.map_or("none".to_string(), sci),
+                if st.dt_stable.is_none() {
+                    "unstable for every Δt > 0: choose another position update"
+                } else {
+                    st.limited_by
+                }
+            );
+        }
+    }
+    out.push('\n');
 }
 
 fn max_of(
