@@ -251,3 +251,12 @@ fn the_capillary_time_step_matches_its_independent_reference() {
         include_str!("data/capillary-time-step-reference.csv"),
     ));
 }
+
+#[test]
+fn the_geostationary_radius_matches_its_independent_reference() {
+    // A fractional power: r = (G·M·T²/(4π²))^(1/3).
+    check_against_reference(&reference(
+        include_str!("../derivation/examples/geostationary-orbit.deriv"),
+        include_str!("data/geostationary-orbit-reference.csv"),
+    ));
+}

@@ -5,6 +5,7 @@ derivations, computed with mpmath, for tests/formula_reference.rs.
     python3 scripts/reference/results.py galusinski-vigneaux > tests/data/galusinski-vigneaux-reference.csv
     python3 scripts/reference/results.py explicit-viscous-limit > tests/data/explicit-viscous-limit-reference.csv
     python3 scripts/reference/results.py capillary-time-step > tests/data/capillary-time-step-reference.csv
+    python3 scripts/reference/results.py geostationary-orbit > tests/data/geostationary-orbit-reference.csv
 
 Each formula is written here again, by hand, from the derivation's text
 (not read from the file), so that the reference is independent of the
@@ -50,6 +51,11 @@ def capillary_time_step(rho_bar, h, sigma):
     return mpmath.sqrt(mp(rho_bar) * mp(h) ** 3 / (2 * mpmath.pi * mp(sigma)))
 
 
+def geostationary_orbit(g, m, t):
+    # The real cube root (mpmath's cbrt of a positive number).
+    return mpmath.cbrt(mp(g) * mp(m) * mp(t) ** 2 / (4 * mpmath.pi**2))
+
+
 # Name: (columns in the formula's input order, function, which columns may be zero, rows, seed)
 DERIVATIONS = {
     "galusinski-vigneaux": (
@@ -61,6 +67,7 @@ DERIVATIONS = {
     ),
     "explicit-viscous-limit": (["H", "C", "nu_k"], explicit_viscous_limit, set(), 1500, 20261221),
     "capillary-time-step": (["rho_bar", "H", "sigma"], capillary_time_step, set(), 1500, 20261222),
+    "geostationary-orbit": (["G", "M", "T"], geostationary_orbit, set(), 1500, 20261223),
 }
 
 

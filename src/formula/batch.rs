@@ -14,7 +14,10 @@
 //! their vectorised batch kernels.
 
 use super::bounded::{Bounded, Decision};
-use super::{correct, EvaluationError, Formula, Op, Path, Workspace};
+use super::{
+    correct, EvaluationError, Formula, Op, Path, Workspace, DIVISION_BY_ZERO, LOG_OF_NON_POSITIVE,
+    NEGATIVE_POWER_OF_ZERO, ROOT_OF_NEGATIVE, SQRT_OF_NEGATIVE,
+};
 use crate::criterion::{Arithmetic, ParamColumns};
 use crate::syntax::ast::SignClass;
 
@@ -141,7 +144,7 @@ impl Formula {
                 self.chunk_naive(columns, start, len, &mut ws.naive, &mut undefined);
                 // The results, apart from the registers the rare rows below
                 // evaluate in again.
-                let last = (self.ops.len() - 1) * CHUNK;
+                let last = (self.program.len() - 1) * CHUNK;
                 let mut results = [0.0; CHUNK];
                 results[..len].copy_from_slice(&ws.naive[last..last + len]);
                 for j in 0..len {
@@ -165,7 +168,7 @@ impl Formula {
             }
             Arithmetic::F64 | Arithmetic::Correct => {
                 self.chunk_bounded_widest(columns, start, len, &mut ws.bounded, &mut undefined);
-                let last = (self.ops.len() - 1) * CHUNK;
+                let last = (self.program.len() - 1) * CHUNK;
                 let mut results = [Bounded::default(); CHUNK];
                 results[..len].copy_from_slice(&ws.bounded[last..last + len]);
                 for j in 0..len {
@@ -264,13 +267,13 @@ impl Formula {
         undefined: &mut [RowError; CHUNK],
     ) {
         regs.clear();
-        regs.resize(self.ops.len() * CHUNK, 0.0);
-        for (k, op) in self.ops.iter().enumerate() {
+        regs.resize(self.program.len() * CHUNK, 0.0);
+        for (k, op) in self.program.ops().iter().enumerate() {
             let (done, rest) = regs.split_at_mut(k * CHUNK);
             let dst = &mut rest[..len];
             let reg = |r: usize| &done[r * CHUNK..r * CHUNK + len];
             match op {
-                Op::Number(_, dd, _) => dst.fill(dd.hi),
+                Op::Constant(c) => dst.fill(self.constants[*c].dd.hi),
                 Op::Input(i) => dst.copy_from_slice(&columns[*i][start..start + len]),
                 Op::Pi => dst.fill(std::f64::consts::PI),
                 Op::Neg(a) => dst.iter_mut().zip(reg(*a)).for_each(|(d, x)| *d = -x),
@@ -281,7 +284,7 @@ impl Formula {
                     zip2(dst, reg(*a), reg(*b), |x, y| x / y);
                     for (j, y) in reg(*b).iter().enumerate() {
                         if *y == 0.0 {
-                            undefined[j].get_or_insert("division by zero");
+                            undefined[j].get_or_insert(DIVISION_BY_ZERO);
                         }
                     }
                 }
@@ -289,7 +292,7 @@ impl Formula {
                     let n = *n;
                     for (j, (d, x)) in dst.iter_mut().zip(reg(*a)).enumerate() {
                         if n < 0 && *x == 0.0 {
-                            undefined[j].get_or_insert("a negative power of zero");
+                            undefined[j].get_or_insert(NEGATIVE_POWER_OF_ZERO);
                         }
                         *d = x.powi(n);
                     }
@@ -298,9 +301,22 @@ impl Formula {
                 Op::Sqrt(a) => {
                     for (j, (d, x)) in dst.iter_mut().zip(reg(*a)).enumerate() {
                         if *x < 0.0 {
-                            undefined[j].get_or_insert("the square root of a negative number");
+                            undefined[j].get_or_insert(SQRT_OF_NEGATIVE);
                         }
                         *d = x.sqrt();
+                    }
+                }
+                // The functions, one row at a time as the per-point loop
+                // does them (the operand is this row's register).
+                Op::Root(..) | Op::Sin(_) | Op::Cos(_) | Op::Exp(_) | Op::Log(_) => {
+                    for (j, d) in dst.iter_mut().enumerate() {
+                        let row = |r: usize| done[r * CHUNK + j];
+                        *d = super::naive_op(*op, row, |_| f64::NAN, |_| f64::NAN).unwrap_or_else(
+                            |why| {
+                                undefined[j].get_or_insert(why);
+                                f64::NAN
+                            },
+                        );
                     }
                 }
             }
@@ -354,13 +370,25 @@ impl Formula {
         undefined: &mut [RowError; CHUNK],
     ) {
         regs.clear();
-        regs.resize(self.ops.len() * CHUNK, Bounded::default());
-        for (k, op) in self.ops.iter().enumerate() {
+        regs.resize(self.program.len() * CHUNK, Bounded::default());
+        for (k, op) in self.program.ops().iter().enumerate() {
             let (done, rest) = regs.split_at_mut(k * CHUNK);
             let dst = &mut rest[..len];
             let reg = |r: usize| &done[r * CHUNK..r * CHUNK + len];
+            let each = |dst: &mut [Bounded],
+                        undefined: &mut [RowError; CHUNK],
+                        a: usize,
+                        why: &'static str,
+                        f: &dyn Fn(Bounded) -> Option<Bounded>| {
+                for (j, (d, x)) in dst.iter_mut().zip(reg(a)).enumerate() {
+                    *d = f(*x).unwrap_or_else(|| {
+                        undefined[j].get_or_insert(why);
+                        Bounded::default()
+                    });
+                }
+            };
             match op {
-                Op::Number(_, _, b) => dst.fill(*b),
+                Op::Constant(c) => dst.fill(self.constants[*c].bounded),
                 Op::Input(i) => {
                     for (d, x) in dst.iter_mut().zip(&columns[*i][start..start + len]) {
                         *d = Bounded::binary64(*x);
@@ -374,7 +402,7 @@ impl Formula {
                 Op::Div(a, b) => {
                     for (j, ((d, x), y)) in dst.iter_mut().zip(reg(*a)).zip(reg(*b)).enumerate() {
                         *d = x.div::<F>(*y).unwrap_or_else(|| {
-                            undefined[j].get_or_insert("division by zero");
+                            undefined[j].get_or_insert(DIVISION_BY_ZERO);
                             Bounded::default()
                         });
                     }
@@ -382,7 +410,7 @@ impl Formula {
                 Op::Pow(a, n) => {
                     for (j, (d, x)) in dst.iter_mut().zip(reg(*a)).enumerate() {
                         *d = x.powi::<F>(*n).unwrap_or_else(|| {
-                            undefined[j].get_or_insert("a negative power of zero");
+                            undefined[j].get_or_insert(NEGATIVE_POWER_OF_ZERO);
                             Bounded::default()
                         });
                     }
@@ -391,11 +419,16 @@ impl Formula {
                 Op::Sqrt(a) => {
                     for (j, (d, x)) in dst.iter_mut().zip(reg(*a)).enumerate() {
                         *d = x.sqrt::<F>().unwrap_or_else(|| {
-                            undefined[j].get_or_insert("the square root of a negative number");
+                            undefined[j].get_or_insert(SQRT_OF_NEGATIVE);
                             Bounded::default()
                         });
                     }
                 }
+                Op::Root(a, n) => each(dst, undefined, *a, ROOT_OF_NEGATIVE, &|x| x.root::<F>(*n)),
+                Op::Sin(a) => each(dst, undefined, *a, "", &|x| Some(x.sin())),
+                Op::Cos(a) => each(dst, undefined, *a, "", &|x| Some(x.cos())),
+                Op::Exp(a) => each(dst, undefined, *a, "", &|x| Some(x.exp())),
+                Op::Log(a) => each(dst, undefined, *a, LOG_OF_NON_POSITIVE, &|x| x.ln()),
             }
         }
     }

@@ -17,6 +17,16 @@
 //! - `√X`: `err_x/√V_x + 4u²·|V|` (as `√X − √V = (X − V)/(√X + √V)`),
 //!   `√err_x` at `V_x = 0`.
 //!
+//! - `X^(1/n)`: an a-posteriori bound. The root `y` of the mantissa
+//!   (scaled by 2^r, r = e mod n, into [1, 2ⁿ)) is computed in double-double
+//!   without a proof; then the residual `yⁿ − V` is bounded with the rules
+//!   above, `|yⁿ − X| ≤ δ`, and the mean value theorem gives
+//!   `|y − X^(1/n)| ≤ δ/(n·ξⁿ⁻¹)` with ξ between them, bounded below from
+//!   `yⁿ` once δ is small (else the result is undecided);
+//! - `sin`, `cos`, `exp`, `log`: the interval `V ± err` is taken to MPFR at
+//!   128 bits, the function applied with outward rounding (as `interval`
+//!   does), and the enclosure brought back as its midpoint and half-width.
+//!
 //! The bound is itself computed in binary64, rounded to nearest: each
 //! expression of at most six operations on non-negative numbers errs by
 //! less than 6u relative, so it is multiplied by `1 + 2⁻⁵⁰` (two factors
@@ -31,8 +41,11 @@
 //! the rounded double-double is within 1 ulp; results that are subnormal or
 //! beyond the binary64 range are left to the Ziv loop.
 
+use super::number::{dd_root, Enclosure, Number, FUNCTION_BITS};
 use crate::criterion::DoubleDouble;
-use rug::Rational;
+use rug::float::Round;
+use rug::{Float, Rational};
+use std::cmp::Ordering::{Equal, Greater, Less};
 
 /// u² = 2⁻¹⁰⁶.
 const U2: f64 = f64::from_bits((1023 - 106) << 52);
@@ -368,6 +381,175 @@ impl Bounded {
         }
     }
 
+    /// A value the bound says nothing about (a divisor or radicand whose
+    /// sign it cannot tell): every decision on it is undecided.
+    fn unknown(e: i64) -> Bounded {
+        Bounded {
+            m: DoubleDouble::default(),
+            e,
+            err: f64::INFINITY,
+        }
+    }
+
+    /// The non-negative `n`-th root, `n ≥ 2` (`None` when the value is
+    /// certainly negative; undecided when the bound cannot tell its sign
+    /// or is too wide for the a-posteriori bound).
+    pub(crate) fn root<const F: bool>(self, n: u32) -> Option<Bounded> {
+        let n64 = i64::from(n);
+        let (q, r) = (self.e.div_euclid(n64), self.e.rem_euclid(n64));
+        if self.m.hi < 0.0 {
+            return if self.err <= self.m.hi.abs() * 0.5 {
+                None
+            } else {
+                Some(Bounded::unknown(q))
+            };
+        }
+        // Scaling by 2^r, r < n ≤ 64, is exact (or makes an ∞ bound).
+        let scale = pow2(r);
+        if self.m.hi == 0.0 {
+            if self.err == 0.0 {
+                return Some(Bounded::default());
+            }
+            // |X| ≤ err·2^r·2^(qn): the root is at most (err·2^r)^(1/n)·2^q.
+            // libm's power errs by far less than the factor 1 + 2⁻²⁰ here,
+            // where |log₂(err·2^r)| < 1200.
+            let a = self.err * scale;
+            let widened = 1.0 + f64::from_bits((1023 - 20) << 52);
+            return Some(Bounded {
+                m: DoubleDouble::default(),
+                e: q,
+                err: a.powf(1.0 / f64::from(n)) * widened + TINY,
+            });
+        }
+        let a = DoubleDouble {
+            hi: self.m.hi * scale,
+            lo: self.m.lo * scale,
+        };
+        let err_a = self.err * scale;
+        if n > 64 {
+            return Some(Bounded::unknown(q));
+        }
+        let y = dd_root::<F>(a, n);
+        // The residual yⁿ − X, bounded by the rules of + and × (y exact).
+        let Some(power) = Bounded::normalised(y, 0, 0.0).powi::<F>(n as i32) else {
+            return Some(Bounded::unknown(q));
+        };
+        let residual = power.sub::<F>(Bounded::normalised(a, 0, err_a));
+        let delta = UP * scaled_bound(UP * magnitude(residual.m) + residual.err, residual.e) + TINY;
+        // With a ≥ 1 − 2⁻⁵³ and δ, err_a ≤ 2⁻³⁰, both y and X^(1/n) are
+        // at least 1 − 2⁻²⁸, and X^(1/n) ≥ y·(1 − δ/yⁿ)^(1/n) ≥ y(1 − 2⁻²⁹):
+        // ξⁿ⁻¹ ≥ yⁿ⁻¹·(1 − 2⁻²²) for n ≤ 64. (Also false for NaN.)
+        let limit = f64::from_bits((1023 - 30) << 52);
+        let small = |x: f64| matches!(x.partial_cmp(&limit), Some(Less | Equal));
+        if !(small(delta) && small(err_a)) {
+            return Some(Bounded::unknown(q));
+        }
+        // yⁿ⁻¹ ≥ (|power| − its bound)/y, rounded down.
+        let power_low =
+            ((power.m.hi.abs() - power.m.lo.abs()) * DOWN - power.err) * DOWN * pow2(power.e);
+        let y_high = (y.hi.abs() + y.lo.abs()) * UP;
+        let slope_low = f64::from(n) * (power_low / y_high) * DOWN * DOWN * (1.0 - 2.0 * limit);
+        if slope_low.partial_cmp(&0.0) != Some(Greater) {
+            return Some(Bounded::unknown(q));
+        }
+        let err = UP * (delta / slope_low) + TINY;
+        Some(Bounded::normalised(y, q, err))
+    }
+
+    /// `f` of the value, through an MPFR enclosure of `V ± err` at 128
+    /// bits (`None` where `f` is certainly undefined there).
+    pub(crate) fn through_mpfr(
+        self,
+        f: impl Fn(&Enclosure) -> Option<Enclosure>,
+    ) -> Option<Bounded> {
+        // A bound that says nothing, or an exponent beyond MPFR's shifts:
+        // nothing to say of f either.
+        let exponent = match i32::try_from(self.e) {
+            Ok(e) if self.err.is_finite() => e,
+            _ => return Some(Bounded::unknown(0)),
+        };
+        let bits = FUNCTION_BITS;
+        // V and err·2^e are exact at 128 bits (a double-double's two parts
+        // are at most 107 bits apart); only V ± err rounds, outward.
+        let mut v = Float::with_val(bits, self.m.hi) + self.m.lo;
+        v <<= exponent;
+        let mut err = Float::with_val(bits, self.err);
+        err <<= exponent;
+        let x = Enclosure {
+            lo: Float::with_val_round(bits, &v - &err, Round::Down).0,
+            hi: Float::with_val_round(bits, &v + &err, Round::Up).0,
+        };
+        Some(Bounded::from_enclosure(&f(&x)?))
+    }
+
+    /// The midpoint of an enclosure, as a bounded double-double whose bound
+    /// covers the half-width and the rounding of the midpoint.
+    fn from_enclosure(x: &Enclosure) -> Bounded {
+        if x.lo.is_zero() && x.hi.is_zero() {
+            return Bounded::default();
+        }
+        if !x.lo.is_finite() || !x.hi.is_finite() {
+            return Bounded::unknown(0);
+        }
+        let bits = x.lo.prec() + 2;
+        let mid = Float::with_val(bits, &x.lo + &x.hi) / 2u32;
+        let Some(e) = mid.get_exp() else {
+            // A zero midpoint: |X| ≤ the half-width, at its own scale.
+            let half = Float::with_val_round(bits, &x.hi - &x.lo, Round::Up).0 / 2u32;
+            let Some(k) = half.get_exp() else {
+                return Bounded::default();
+            };
+            let err = Float::with_val_round(53, &half >> k, Round::Up).0.to_f64();
+            return Bounded {
+                m: DoubleDouble::default(),
+                e: i64::from(k),
+                err: UP * err + TINY,
+            };
+        };
+        // mid = f·2^e, |f| ∈ [½, 1): scaled into [1, 2).
+        let k = e - 1;
+        let scaled = Float::with_val(bits, &mid >> k);
+        let hi = scaled.to_f64();
+        let lo = Float::with_val(bits, &scaled - hi).to_f64();
+        let rest = Float::with_val(bits, &scaled - hi) - lo;
+        let half = {
+            let up = Float::with_val_round(bits, &x.hi - &mid, Round::Up).0;
+            let down = Float::with_val_round(bits, &mid - &x.lo, Round::Up).0;
+            if up > down {
+                up
+            } else {
+                down
+            }
+        };
+        let spread = Float::with_val_round(53, (half >> k) + rest.abs(), Round::Up).0;
+        let err = UP * spread.to_f64() + TINY;
+        Bounded::normalised(DoubleDouble { hi, lo }, i64::from(k), err)
+    }
+
+    /// sin, cos, exp or the logarithm, by [`Bounded::through_mpfr`].
+    pub(crate) fn sin(self) -> Bounded {
+        self.through_mpfr(|x| Some(Enclosure::sin(x)))
+            .unwrap_or(Bounded::unknown(0))
+    }
+
+    /// See [`Bounded::sin`].
+    pub(crate) fn cos(self) -> Bounded {
+        self.through_mpfr(|x| Some(Enclosure::cos(x)))
+            .unwrap_or(Bounded::unknown(0))
+    }
+
+    /// See [`Bounded::sin`].
+    pub(crate) fn exp(self) -> Bounded {
+        self.through_mpfr(|x| Some(Enclosure::exp(x)))
+            .unwrap_or(Bounded::unknown(0))
+    }
+
+    /// See [`Bounded::sin`]; `None` where the argument is certainly not
+    /// positive.
+    pub(crate) fn ln(self) -> Option<Bounded> {
+        self.through_mpfr(Enclosure::ln)
+    }
+
     /// Whether the exact value is certainly not zero.
     pub(crate) fn is_nonzero(self) -> bool {
         self.m.hi != 0.0 && self.err < 0.5
@@ -454,6 +636,76 @@ mod tests {
                 within(third, &want);
             }
         }
+    }
+
+    #[test]
+    fn roots_keep_the_exact_value_within_their_bound_and_decide_it() {
+        let xs = [
+            0.1,
+            3.0,
+            1e-300,
+            7e250,
+            2.5,
+            1.0 / 3.0,
+            1e10,
+            5e-324,
+            1.0,
+            8.0,
+        ];
+        for &a in &xs {
+            for n in [2, 3, 5, 7, 64] {
+                let root = Bounded::binary64(a).root::<false>(n).expect("positive");
+                let exact = Float::with_val(300, Float::with_val(300, a).root_ref(n));
+                within(root, &exact);
+                // The a-posteriori bound is tight enough to decide: the
+                // rounding of the double-double root, to within 1 ulp.
+                assert_ne!(root.decide(), Decision::Undecided, "{a}^(1/{n})");
+                let fused = Bounded::binary64(a).root::<true>(n).expect("positive");
+                within(fused, &exact);
+            }
+        }
+        // An operand that carries a bound of its own.
+        let third = Bounded::one()
+            .div::<false>(Bounded::binary64(3.0))
+            .expect("nonzero");
+        let exact = Float::with_val(300, Float::with_val(300, 1) / 3u32);
+        within(
+            third.root::<false>(3).expect("positive"),
+            &Float::with_val(300, exact.cbrt_ref()),
+        );
+        assert!(Bounded::binary64(-2.0).root::<false>(3).is_none());
+        assert_eq!(
+            Bounded::default().root::<false>(3).map(|b| b.decide()),
+            Some(Decision::Undecided),
+            "an exact zero is left to the Ziv loop, as for √"
+        );
+    }
+
+    #[test]
+    fn functions_through_mpfr_keep_the_exact_value_within_their_bound() {
+        let third = Bounded::one()
+            .div::<false>(Bounded::binary64(3.0))
+            .expect("nonzero");
+        let exact_third = Float::with_val(300, Float::with_val(300, 1) / 3u32);
+        let mut cases: Vec<(Bounded, Float)> = [0.1, 3.0, 1e-300, 2.5, 700.0, -40.0, 1e300]
+            .iter()
+            .map(|&x| (Bounded::binary64(x), Float::with_val(300, x)))
+            .collect();
+        cases.push((third, exact_third));
+        for (b, x) in &cases {
+            within(b.sin(), &Float::with_val(300, x.sin_ref()));
+            within(b.cos(), &Float::with_val(300, x.cos_ref()));
+            within(b.exp(), &Float::with_val(300, x.exp_ref()));
+            if x.is_sign_positive() {
+                within(b.ln().expect("positive"), &Float::with_val(300, x.ln_ref()));
+            } else {
+                assert!(b.ln().is_none());
+            }
+        }
+        assert_eq!(Bounded::binary64(2.0).ln().map(|b| b.decide()), {
+            let ln2 = Float::with_val(300, 2).ln().to_f64();
+            Some(Decision::Correct(ln2))
+        });
     }
 
     #[test]

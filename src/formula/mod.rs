@@ -32,6 +32,7 @@ mod bounded;
 mod correct;
 mod note;
 mod number;
+pub(crate) mod program;
 
 pub use approach::{approach_arithmetics, approaches, Approach, ApproachPoint};
 pub use correct::MAX_ZIV_BITS;
@@ -41,29 +42,27 @@ use bounded::{Bounded, Decision};
 use note::NoteMap;
 
 use crate::criterion::{Arithmetic, Decimal, DoubleDouble};
-use crate::syntax::ast::{Constant, Derivation, Expr, ExprKind, Func, Side, SignClass};
+use crate::syntax::ast::{Constant, Derivation, Expr, Side, SignClass};
 use number::Number;
+use program::{Missing, Op, Program};
 use rug::{Float, Rational};
 
-/// Index of a register (the operation that writes it).
-type Reg = usize;
-
-#[derive(Clone, Debug)]
-enum Op {
-    /// A constant: its exact value, its nearest double-double, and that
-    /// with its error bound.
-    Number(Rational, DoubleDouble, Bounded),
-    Input(usize),
-    Pi,
-    Neg(Reg),
-    Add(Reg, Reg),
-    Sub(Reg, Reg),
-    Mul(Reg, Reg),
-    Div(Reg, Reg),
-    Pow(Reg, i32),
-    Abs(Reg),
-    Sqrt(Reg),
+/// A constant of the program in the forms the fast arithmetics read
+/// (prepared once, so that they need no GMP per evaluation).
+#[derive(Clone, Copy, Debug)]
+struct Prepared {
+    /// The nearest double-double.
+    dd: DoubleDouble,
+    /// That, with its error bound.
+    bounded: Bounded,
 }
+
+/// Why an operation has no value.
+const DIVISION_BY_ZERO: &str = "division by zero";
+const NEGATIVE_POWER_OF_ZERO: &str = "a negative power of zero";
+const SQRT_OF_NEGATIVE: &str = "the square root of a negative number";
+const ROOT_OF_NEGATIVE: &str = "the root of a negative number";
+const LOG_OF_NON_POSITIVE: &str = "the logarithm of a number that is not positive";
 
 /// One input of a formula: a symbol of the derivation.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -81,7 +80,9 @@ pub struct Input {
 /// A derivation's result as a straight-line program.
 #[derive(Clone, Debug)]
 pub struct Formula {
-    ops: Vec<Op>,
+    program: Program,
+    /// [`Program::constants`], prepared.
+    constants: Vec<Prepared>,
     inputs: Vec<Input>,
     /// `rhs of 1.9`: where the formula comes from.
     source: String,
@@ -123,8 +124,8 @@ pub enum FormulaError {
     /// A symbol of the result is not declared.
     #[error("the result uses `{0}`, which is not a declared symbol")]
     UnknownSymbol(String),
-    /// The result uses a function the evaluators do not have yet.
-    #[error("the result uses `{0}`, which `eval` cannot evaluate yet (only + − × ÷, integer powers, sqrt and abs)")]
+    /// The result uses an operation the evaluators do not have.
+    #[error("the result uses {0}, which `eval` cannot evaluate")]
     Unsupported(String),
 }
 
@@ -292,80 +293,51 @@ impl Formula {
 
     /// Compile `expr` over `derivation`'s symbols.
     pub fn compile(derivation: &Derivation, expr: &Expr) -> Result<Formula, FormulaError> {
+        let mut inputs: Vec<Input> = Vec::new();
+        let mut leaf = |name: &str| {
+            let decl = derivation.symbols.iter().find(|s| s.name.value == name)?;
+            if let Some(Constant::Pi) = decl.constant.as_ref().map(|c| c.value) {
+                return Some(Op::Pi);
+            }
+            let index = inputs
+                .iter()
+                .position(|i| i.name == name)
+                .unwrap_or_else(|| {
+                    inputs.push(Input {
+                        name: name.to_string(),
+                        display: decl
+                            .display
+                            .as_ref()
+                            .map_or_else(|| name.to_string(), |d| d.value.clone()),
+                        sign: decl.domain.value.sign,
+                        integer: decl.domain.value.integer,
+                    });
+                    inputs.len() - 1
+                });
+            Some(Op::Input(index))
+        };
+        let program = Program::compile(expr, &mut leaf).map_err(|e| match e {
+            Missing::Symbol(name) => FormulaError::UnknownSymbol(name),
+            Missing::Exponent(n) => FormulaError::Unsupported(format!("the power {n}")),
+        })?;
+        let constants = program
+            .constants()
+            .iter()
+            .map(|q| Prepared {
+                dd: number::nearest_dd(q),
+                bounded: Bounded::rational(q),
+            })
+            .collect();
         let mut formula = Formula {
-            ops: Vec::new(),
-            inputs: Vec::new(),
+            program,
+            constants,
+            inputs,
             source: expr.to_string(),
             expr: expr.clone(),
             note: None,
         };
-        formula.emit(derivation, expr)?;
         formula.note = NoteMap::recognise(&formula, expr);
         Ok(formula)
-    }
-
-    fn emit(&mut self, derivation: &Derivation, e: &Expr) -> Result<Reg, FormulaError> {
-        let op = match &e.kind {
-            ExprKind::Number(q) => Op::Number(
-                q.clone(),
-                DoubleDouble::rational(q, ()),
-                Bounded::rational(q),
-            ),
-            ExprKind::Symbol(name) => {
-                let decl = derivation
-                    .symbols
-                    .iter()
-                    .find(|s| s.name.value == *name)
-                    .ok_or_else(|| FormulaError::UnknownSymbol(name.clone()))?;
-                match decl.constant.as_ref().map(|c| c.value) {
-                    Some(Constant::Pi) => Op::Pi,
-                    None => {
-                        let index = match self.inputs.iter().position(|i| i.name == *name) {
-                            Some(i) => i,
-                            None => {
-                                self.inputs.push(Input {
-                                    name: name.clone(),
-                                    display: decl
-                                        .display
-                                        .as_ref()
-                                        .map_or_else(|| name.clone(), |d| d.value.clone()),
-                                    sign: decl.domain.value.sign,
-                                    integer: decl.domain.value.integer,
-                                });
-                                self.inputs.len() - 1
-                            }
-                        };
-                        Op::Input(index)
-                    }
-                }
-            }
-            ExprKind::Neg(a) => Op::Neg(self.emit(derivation, a)?),
-            ExprKind::Add(a, b) => Op::Add(self.emit(derivation, a)?, self.emit(derivation, b)?),
-            ExprKind::Sub(a, b) => Op::Sub(self.emit(derivation, a)?, self.emit(derivation, b)?),
-            ExprKind::Mul(a, b) => Op::Mul(self.emit(derivation, a)?, self.emit(derivation, b)?),
-            ExprKind::Div(a, b) => Op::Div(self.emit(derivation, a)?, self.emit(derivation, b)?),
-            // Exponents are bounded by the parser (|n| ≤ 64).
-            ExprKind::Pow(a, n) => Op::Pow(self.emit(derivation, a)?, n.value as i32),
-            ExprKind::Call(f, a) => {
-                let a = self.emit(derivation, a)?;
-                match f.value {
-                    Func::Abs => Op::Abs(a),
-                    Func::Sqrt => Op::Sqrt(a),
-                    Func::Root(n) => return Err(FormulaError::Unsupported(format!("^(1/{n})"))),
-                    other => {
-                        return Err(FormulaError::Unsupported(
-                            other.name().unwrap_or("function").to_string(),
-                        ))
-                    }
-                }
-            }
-        };
-        // The same operation on the same registers is computed once.
-        if let Some(k) = self.ops.iter().position(|o| same_op(o, &op)) {
-            return Ok(k);
-        }
-        self.ops.push(op);
-        Ok(self.ops.len() - 1)
     }
 
     /// The inputs, in order of first occurrence in the formula.
@@ -397,8 +369,8 @@ impl Formula {
     /// Storage for evaluating this formula at many binary64 points.
     pub fn workspace(&self) -> Workspace {
         Workspace {
-            bounded: Vec::with_capacity(self.ops.len()),
-            naive: Vec::with_capacity(self.ops.len()),
+            bounded: Vec::with_capacity(self.program.len()),
+            naive: Vec::with_capacity(self.program.len()),
             ..Workspace::default()
         }
     }
@@ -436,26 +408,26 @@ impl Formula {
         regs: &mut Vec<Bounded>,
     ) -> Result<Bounded, EvaluationError> {
         regs.clear();
-        for op in &self.ops {
+        let undefined = EvaluationError::Undefined;
+        for &op in self.program.ops() {
             let r = &regs;
             let value = match op {
-                Op::Number(_, _, b) => *b,
-                Op::Input(i) => Bounded::binary64(xs[*i]),
+                Op::Constant(k) => self.constants[k].bounded,
+                Op::Input(i) => Bounded::binary64(xs[i]),
                 Op::Pi => Bounded::pi(),
-                Op::Neg(a) => r[*a].neg(),
-                Op::Add(a, b) => r[*a].add::<F>(r[*b]),
-                Op::Sub(a, b) => r[*a].sub::<F>(r[*b]),
-                Op::Mul(a, b) => r[*a].mul::<F>(r[*b]),
-                Op::Div(a, b) => r[*a]
-                    .div::<F>(r[*b])
-                    .ok_or(EvaluationError::Undefined("division by zero"))?,
-                Op::Pow(a, n) => r[*a]
-                    .powi::<F>(*n)
-                    .ok_or(EvaluationError::Undefined("a negative power of zero"))?,
-                Op::Abs(a) => r[*a].abs(),
-                Op::Sqrt(a) => r[*a].sqrt::<F>().ok_or(EvaluationError::Undefined(
-                    "the square root of a negative number",
-                ))?,
+                Op::Neg(a) => r[a].neg(),
+                Op::Add(a, b) => r[a].add::<F>(r[b]),
+                Op::Sub(a, b) => r[a].sub::<F>(r[b]),
+                Op::Mul(a, b) => r[a].mul::<F>(r[b]),
+                Op::Div(a, b) => r[a].div::<F>(r[b]).ok_or(undefined(DIVISION_BY_ZERO))?,
+                Op::Pow(a, n) => r[a].powi::<F>(n).ok_or(undefined(NEGATIVE_POWER_OF_ZERO))?,
+                Op::Abs(a) => r[a].abs(),
+                Op::Sqrt(a) => r[a].sqrt::<F>().ok_or(undefined(SQRT_OF_NEGATIVE))?,
+                Op::Root(a, n) => r[a].root::<F>(n).ok_or(undefined(ROOT_OF_NEGATIVE))?,
+                Op::Sin(a) => r[a].sin(),
+                Op::Cos(a) => r[a].cos(),
+                Op::Exp(a) => r[a].exp(),
+                Op::Log(a) => r[a].ln().ok_or(undefined(LOG_OF_NON_POSITIVE))?,
             };
             regs.push(value);
         }
@@ -467,38 +439,10 @@ impl Formula {
     /// Run the program in binary64 as written, in `regs`.
     fn run_naive(&self, xs: &[f64], regs: &mut Vec<f64>) -> Result<f64, EvaluationError> {
         regs.clear();
-        for op in &self.ops {
+        for &op in self.program.ops() {
             let r = &regs;
-            let value = match op {
-                Op::Number(_, dd, _) => dd.hi,
-                Op::Input(i) => xs[*i],
-                Op::Pi => std::f64::consts::PI,
-                Op::Neg(a) => -r[*a],
-                Op::Add(a, b) => r[*a] + r[*b],
-                Op::Sub(a, b) => r[*a] - r[*b],
-                Op::Mul(a, b) => r[*a] * r[*b],
-                Op::Div(a, b) => {
-                    if r[*b] == 0.0 {
-                        return Err(EvaluationError::Undefined("division by zero"));
-                    }
-                    r[*a] / r[*b]
-                }
-                Op::Pow(a, n) => {
-                    if *n < 0 && r[*a] == 0.0 {
-                        return Err(EvaluationError::Undefined("a negative power of zero"));
-                    }
-                    r[*a].powi(*n)
-                }
-                Op::Abs(a) => r[*a].abs(),
-                Op::Sqrt(a) => {
-                    if r[*a] < 0.0 {
-                        return Err(EvaluationError::Undefined(
-                            "the square root of a negative number",
-                        ));
-                    }
-                    r[*a].sqrt()
-                }
-            };
+            let value = naive_op(op, |a| r[a], |k| self.constants[k].dd.hi, |i| xs[i])
+                .map_err(EvaluationError::Undefined)?;
             regs.push(value);
         }
         regs.last()
@@ -677,26 +621,28 @@ impl Formula {
 
     /// Run the program in one number type.
     fn run<N: Number>(&self, values: &[N], cx: N::Context) -> Result<N, EvaluationError> {
-        let mut regs: Vec<N> = Vec::with_capacity(self.ops.len());
-        for op in &self.ops {
+        let mut regs: Vec<N> = Vec::with_capacity(self.program.len());
+        let undefined = EvaluationError::Undefined;
+        let exact = self.program.constants();
+        for &op in self.program.ops() {
             let r = &regs;
             let value = match op {
-                Op::Number(q, dd, _) => N::constant(q, *dd, cx),
-                Op::Input(i) => N::clone_value(&values[*i]),
+                Op::Constant(k) => N::constant(&exact[k], self.constants[k].dd, cx),
+                Op::Input(i) => N::clone_value(&values[i]),
                 Op::Pi => N::pi(cx),
-                Op::Neg(a) => N::neg(&r[*a]),
-                Op::Add(a, b) => N::add(&r[*a], &r[*b]),
-                Op::Sub(a, b) => N::sub(&r[*a], &r[*b]),
-                Op::Mul(a, b) => N::mul(&r[*a], &r[*b]),
-                Op::Div(a, b) => {
-                    N::div(&r[*a], &r[*b]).ok_or(EvaluationError::Undefined("division by zero"))?
-                }
-                Op::Pow(a, n) => N::powi(&r[*a], *n)
-                    .ok_or(EvaluationError::Undefined("a negative power of zero"))?,
-                Op::Abs(a) => N::abs(&r[*a]),
-                Op::Sqrt(a) => N::sqrt(&r[*a]).ok_or(EvaluationError::Undefined(
-                    "the square root of a negative number",
-                ))?,
+                Op::Neg(a) => N::neg(&r[a]),
+                Op::Add(a, b) => N::add(&r[a], &r[b]),
+                Op::Sub(a, b) => N::sub(&r[a], &r[b]),
+                Op::Mul(a, b) => N::mul(&r[a], &r[b]),
+                Op::Div(a, b) => N::div(&r[a], &r[b]).ok_or(undefined(DIVISION_BY_ZERO))?,
+                Op::Pow(a, n) => N::powi(&r[a], n).ok_or(undefined(NEGATIVE_POWER_OF_ZERO))?,
+                Op::Abs(a) => N::abs(&r[a]),
+                Op::Sqrt(a) => N::sqrt(&r[a]).ok_or(undefined(SQRT_OF_NEGATIVE))?,
+                Op::Root(a, n) => N::root(&r[a], n).ok_or(undefined(ROOT_OF_NEGATIVE))?,
+                Op::Sin(a) => N::sin(&r[a]),
+                Op::Cos(a) => N::cos(&r[a]),
+                Op::Exp(a) => N::exp(&r[a]),
+                Op::Log(a) => N::ln(&r[a]).ok_or(undefined(LOG_OF_NON_POSITIVE))?,
             };
             regs.push(value);
         }
@@ -877,20 +823,64 @@ impl Formula {
     }
 }
 
-/// Whether two operations compute the same value (for sharing registers).
-fn same_op(a: &Op, b: &Op) -> bool {
-    match (a, b) {
-        (Op::Number(p, _, _), Op::Number(q, _, _)) => p == q,
-        (Op::Input(i), Op::Input(j)) => i == j,
-        (Op::Pi, Op::Pi) => true,
-        (Op::Neg(x), Op::Neg(y)) | (Op::Abs(x), Op::Abs(y)) | (Op::Sqrt(x), Op::Sqrt(y)) => x == y,
-        (Op::Add(x, y), Op::Add(u, v))
-        | (Op::Sub(x, y), Op::Sub(u, v))
-        | (Op::Mul(x, y), Op::Mul(u, v))
-        | (Op::Div(x, y), Op::Div(u, v)) => x == u && y == v,
-        (Op::Pow(x, n), Op::Pow(y, m)) => x == y && n == m,
-        _ => false,
-    }
+/// One operation of the program in binary64 as written (`f64-naive`), from
+/// the registers before it, with libm's functions; the reason when it has
+/// no value. Shared by the per-point and the batch loops.
+#[inline(always)]
+fn naive_op(
+    op: Op,
+    reg: impl Fn(usize) -> f64,
+    constant: impl Fn(usize) -> f64,
+    input: impl Fn(usize) -> f64,
+) -> Result<f64, &'static str> {
+    let r = |a| reg(a);
+    Ok(match op {
+        Op::Constant(k) => constant(k),
+        Op::Input(i) => input(i),
+        Op::Pi => std::f64::consts::PI,
+        Op::Neg(a) => -r(a),
+        Op::Add(a, b) => r(a) + r(b),
+        Op::Sub(a, b) => r(a) - r(b),
+        Op::Mul(a, b) => r(a) * r(b),
+        Op::Div(a, b) => {
+            if r(b) == 0.0 {
+                return Err(DIVISION_BY_ZERO);
+            }
+            r(a) / r(b)
+        }
+        Op::Pow(a, n) => {
+            if n < 0 && r(a) == 0.0 {
+                return Err(NEGATIVE_POWER_OF_ZERO);
+            }
+            r(a).powi(n)
+        }
+        Op::Abs(a) => r(a).abs(),
+        Op::Sqrt(a) => {
+            if r(a) < 0.0 {
+                return Err(SQRT_OF_NEGATIVE);
+            }
+            r(a).sqrt()
+        }
+        Op::Root(a, n) => {
+            if r(a) < 0.0 {
+                return Err(ROOT_OF_NEGATIVE);
+            }
+            match n {
+                2 => r(a).sqrt(),
+                3 => r(a).cbrt(),
+                _ => r(a).powf(1.0 / f64::from(n)),
+            }
+        }
+        Op::Sin(a) => r(a).sin(),
+        Op::Cos(a) => r(a).cos(),
+        Op::Exp(a) => r(a).exp(),
+        Op::Log(a) => {
+            if r(a) <= 0.0 {
+                return Err(LOG_OF_NON_POSITIVE);
+            }
+            r(a).ln()
+        }
+    })
 }
 
 /// A hand kernel's binary64 result: ∞ is an overflow and 0 an underflow

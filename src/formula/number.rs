@@ -53,6 +53,16 @@ pub(super) trait Number: Sized {
     fn sqrt(a: &Self) -> Option<Self>;
     /// `|a|`.
     fn abs(a: &Self) -> Self;
+    /// The non-negative `n`-th root of `a ≥ 0`, `n ≥ 2`.
+    fn root(a: &Self, n: u32) -> Option<Self>;
+    /// `sin a`, `a` in radians.
+    fn sin(a: &Self) -> Self;
+    /// `cos a`, `a` in radians.
+    fn cos(a: &Self) -> Self;
+    /// `eᵃ`.
+    fn exp(a: &Self) -> Self;
+    /// The natural logarithm of `a > 0`.
+    fn ln(a: &Self) -> Option<Self>;
     /// `aⁿ` for a small integer n (a zero base with n < 0 is undefined).
     fn powi(a: &Self, n: i32) -> Option<Self> {
         let base = if n < 0 {
@@ -109,6 +119,26 @@ macro_rules! hardware {
             fn abs(a: &Self) -> Self {
                 a.abs()
             }
+            fn root(a: &Self, n: u32) -> Option<Self> {
+                // As written: libm's root where it has one, else a power.
+                (*a >= 0.0).then(|| match n {
+                    2 => a.sqrt(),
+                    3 => a.cbrt(),
+                    _ => a.powf(1.0 / n as $t),
+                })
+            }
+            fn sin(a: &Self) -> Self {
+                a.sin()
+            }
+            fn cos(a: &Self) -> Self {
+                a.cos()
+            }
+            fn exp(a: &Self) -> Self {
+                a.exp()
+            }
+            fn ln(a: &Self) -> Option<Self> {
+                (*a > 0.0).then(|| a.ln())
+            }
             fn powi(a: &Self, n: i32) -> Option<Self> {
                 (n >= 0 || *a != 0.0).then(|| a.powi(n))
             }
@@ -124,68 +154,57 @@ macro_rules! hardware {
 hardware!(f32);
 hardware!(f64);
 
-impl Number for DoubleDouble {
-    type Context = ();
-    fn binary64(x: f64, _: ()) -> Self {
-        DoubleDouble::from_f64(x)
+/// The double-double nearest to `q` (its binary64 rounding, then the
+/// remainder's), ±∞ or 0 where `q` leaves the binary64 range.
+pub(super) fn nearest_dd(q: &Rational) -> DoubleDouble {
+    let hi = q.to_f64();
+    if !hi.is_finite() || hi == 0.0 {
+        return DoubleDouble::from_f64(hi);
     }
-    fn constant(_: &Rational, dd: DoubleDouble, _: ()) -> Self {
-        dd
-    }
-    fn rational(q: &Rational, _: ()) -> Self {
-        // The nearest binary64, then the remainder, exactly enough for 106 bits.
-        let hi = q.to_f64();
-        if !hi.is_finite() || hi == 0.0 {
-            return DoubleDouble::from_f64(hi);
-        }
-        let rest = q - Rational::from_f64(hi).unwrap_or_default();
-        DoubleDouble {
-            hi,
-            lo: rest.to_f64(),
-        }
-    }
-    fn pi(_: ()) -> Self {
-        // π = 0x1.921fb54442d18p1 + 0x1.1a62633145c07p-53, to 107 bits.
-        DoubleDouble {
-            hi: std::f64::consts::PI,
-            lo: 1.224_646_799_147_353_2e-16,
-        }
-    }
-    fn neg(a: &Self) -> Self {
-        DoubleDouble {
-            hi: -a.hi,
-            lo: -a.lo,
-        }
-    }
-    fn add(a: &Self, b: &Self) -> Self {
-        a.plus(*b)
-    }
-    fn sub(a: &Self, b: &Self) -> Self {
-        a.plus(Self::neg(b))
-    }
-    fn mul(a: &Self, b: &Self) -> Self {
-        a.times::<false>(*b)
-    }
-    fn div(a: &Self, b: &Self) -> Option<Self> {
-        (b.hi != 0.0).then(|| a.divided_by::<false>(*b))
-    }
-    fn sqrt(a: &Self) -> Option<Self> {
-        (a.hi >= 0.0).then(|| a.square_root::<false>())
-    }
-    fn abs(a: &Self) -> Self {
-        if a.hi < 0.0 {
-            Self::neg(a)
-        } else {
-            *a
-        }
-    }
-    fn one_like(_: &Self) -> Self {
-        DoubleDouble::from_f64(1.0)
-    }
-    fn clone_value(a: &Self) -> Self {
-        *a
+    let rest = q - Rational::from_f64(hi).unwrap_or_default();
+    DoubleDouble {
+        hi,
+        lo: rest.to_f64(),
     }
 }
+
+/// π = 0x1.921fb54442d18p1 + 0x1.1a62633145c07p-53, to 107 bits.
+pub(super) const PI_DD: DoubleDouble = DoubleDouble {
+    hi: std::f64::consts::PI,
+    lo: 1.224_646_799_147_353_2e-16,
+};
+
+/// The double-double nearest to the `n`-th root of `a ≥ 1` (`n ≥ 2`):
+/// libm's binary64 root, then one Newton step whose residual `a − y₀ⁿ`
+/// is formed in double-double, which doubles the correct bits (about 2⁻¹⁰⁴
+/// relative for small `n`; callers that need a proof bound it afterwards).
+pub(super) fn dd_root<const F: bool>(a: DoubleDouble, n: u32) -> DoubleDouble {
+    let y0 = match n {
+        2 => a.hi.sqrt(),
+        3 => a.hi.cbrt(),
+        _ => a.hi.powf(1.0 / f64::from(n)),
+    };
+    let mut p = DoubleDouble::from_f64(1.0);
+    for _ in 0..n {
+        p = p.times_f64::<F>(y0);
+    }
+    let residual = a.plus(DoubleDouble {
+        hi: -p.hi,
+        lo: -p.lo,
+    });
+    let slope = f64::from(n) * p.hi / y0;
+    let step = residual.hi / slope;
+    // |step| is far below half an ulp of y0: the sum is exact as hi + lo.
+    let hi = y0 + step;
+    DoubleDouble {
+        hi,
+        lo: step - (hi - y0),
+    }
+}
+
+/// The working precision of the functions that [`ScaledDd`] and the
+/// bounded double-double evaluate through MPFR.
+pub(super) const FUNCTION_BITS: u32 = 128;
 
 /// `m · 2^e` with a double-double significand `|m| ∈ [1, 2)` (or `m = 0`)
 /// and an unbounded exponent: double-double accuracy with no overflow or
@@ -256,6 +275,32 @@ impl ScaledDd {
     pub fn exponent(self) -> Option<i64> {
         (self.m.hi != 0.0).then_some(self.e)
     }
+
+    /// The MPFR number `x` rounded to double-double, whatever its exponent
+    /// (±∞ stays infinite).
+    fn from_float(x: &Float) -> Self {
+        let Some(e) = x.get_exp() else {
+            return if x.is_infinite() {
+                ScaledDd {
+                    m: DoubleDouble::from_f64(x.to_f64()),
+                    e: 0,
+                }
+            } else {
+                Self::zero()
+            };
+        };
+        // x = f·2^e with |f| ∈ [½, 1): scale into [1, 2) exactly.
+        let k = i64::from(e) - 1;
+        let scaled = Float::with_val(x.prec(), x >> (e - 1));
+        let hi = scaled.to_f64();
+        let lo = Float::with_val(x.prec(), &scaled - hi).to_f64();
+        Self::normalised(DoubleDouble { hi, lo }, k)
+    }
+
+    /// `f(self)` through MPFR at [`FUNCTION_BITS`], rounded back.
+    fn through_mpfr(self, f: impl Fn(&Float) -> Float) -> Self {
+        Self::from_float(&f(&self.to_float(FUNCTION_BITS)))
+    }
 }
 
 impl Number for ScaledDd {
@@ -290,14 +335,17 @@ impl Number for ScaledDd {
         } else {
             Rational::from(q << ((-bits) as u32))
         };
-        Self::normalised(DoubleDouble::rational(&scaled, ()), bits)
+        Self::normalised(nearest_dd(&scaled), bits)
     }
     fn pi(_: ()) -> Self {
-        Self::normalised(DoubleDouble::pi(()), 0)
+        Self::normalised(PI_DD, 0)
     }
     fn neg(a: &Self) -> Self {
         ScaledDd {
-            m: DoubleDouble::neg(&a.m),
+            m: DoubleDouble {
+                hi: -a.m.hi,
+                lo: -a.m.lo,
+            },
             e: a.e,
         }
     }
@@ -354,10 +402,41 @@ impl Number for ScaledDd {
         Some(Self::normalised(m.square_root::<false>(), e / 2))
     }
     fn abs(a: &Self) -> Self {
-        ScaledDd {
-            m: DoubleDouble::abs(&a.m),
-            e: a.e,
+        if a.m.hi < 0.0 {
+            Self::neg(a)
+        } else {
+            *a
         }
+    }
+    fn root(a: &Self, n: u32) -> Option<Self> {
+        if a.m.hi < 0.0 {
+            return None;
+        }
+        if a.m.hi == 0.0 {
+            return Some(Self::zero());
+        }
+        // m·2^e = (m·2^r)·2^(qn) with 0 ≤ r < n: the root of a number in
+        // [1, 2ⁿ), times the exact 2^q.
+        let n64 = i64::from(n);
+        let (q, r) = (a.e.div_euclid(n64), a.e.rem_euclid(n64));
+        let scale = crate::criterion::scale_f64;
+        let m = DoubleDouble {
+            hi: scale(a.m.hi, r),
+            lo: scale(a.m.lo, r),
+        };
+        Some(Self::normalised(dd_root::<false>(m, n), q))
+    }
+    fn sin(a: &Self) -> Self {
+        a.through_mpfr(|x| Float::with_val(x.prec(), x.sin_ref()))
+    }
+    fn cos(a: &Self) -> Self {
+        a.through_mpfr(|x| Float::with_val(x.prec(), x.cos_ref()))
+    }
+    fn exp(a: &Self) -> Self {
+        a.through_mpfr(|x| Float::with_val(x.prec(), x.exp_ref()))
+    }
+    fn ln(a: &Self) -> Option<Self> {
+        (a.m.hi > 0.0).then(|| a.through_mpfr(|x| Float::with_val(x.prec(), x.ln_ref())))
     }
     fn one_like(_: &Self) -> Self {
         ScaledDd {
@@ -398,6 +477,21 @@ impl Number for Float {
     }
     fn abs(a: &Self) -> Self {
         Float::with_val(a.prec(), a.abs_ref())
+    }
+    fn root(a: &Self, n: u32) -> Option<Self> {
+        (!a.is_sign_negative() || a.is_zero()).then(|| Float::with_val(a.prec(), a.root_ref(n)))
+    }
+    fn sin(a: &Self) -> Self {
+        Float::with_val(a.prec(), a.sin_ref())
+    }
+    fn cos(a: &Self) -> Self {
+        Float::with_val(a.prec(), a.cos_ref())
+    }
+    fn exp(a: &Self) -> Self {
+        Float::with_val(a.prec(), a.exp_ref())
+    }
+    fn ln(a: &Self) -> Option<Self> {
+        (a.is_sign_positive() && !a.is_zero()).then(|| Float::with_val(a.prec(), a.ln_ref()))
     }
     fn powi(a: &Self, n: i32) -> Option<Self> {
         use rug::ops::Pow;
@@ -545,6 +639,55 @@ impl Number for Enclosure {
             }
         }
     }
+    fn root(a: &Self, n: u32) -> Option<Self> {
+        // As for √: a lower bound below zero only by rounding is cut at
+        // zero; wholly negative is undefined. The root is increasing.
+        if a.hi.is_sign_negative() && !a.hi.is_zero() {
+            return None;
+        }
+        let p = a.prec();
+        let lo = if a.lo.is_sign_negative() {
+            Float::new(p)
+        } else {
+            rounded!(p, a.lo.root_ref(n), Round::Down)
+        };
+        Some(Enclosure {
+            lo,
+            hi: rounded!(p, a.hi.root_ref(n), Round::Up),
+        })
+    }
+    fn sin(a: &Self) -> Self {
+        periodic(a, Periodic::Sin)
+    }
+    fn cos(a: &Self) -> Self {
+        periodic(a, Periodic::Cos)
+    }
+    fn exp(a: &Self) -> Self {
+        // Increasing: MPFR's correctly rounded exp at each end, outward.
+        let p = a.prec();
+        Enclosure {
+            lo: rounded!(p, a.lo.exp_ref(), Round::Down),
+            hi: rounded!(p, a.hi.exp_ref(), Round::Up),
+        }
+    }
+    fn ln(a: &Self) -> Option<Self> {
+        // Undefined when certainly not positive; a lower bound at or below
+        // zero (by rounding: the argument is certified positive) gives −∞,
+        // which a higher precision narrows.
+        if a.hi.is_sign_negative() || a.hi.is_zero() {
+            return None;
+        }
+        let p = a.prec();
+        let lo = if a.lo.is_sign_negative() || a.lo.is_zero() {
+            Float::with_val(p, rug::float::Special::NegInfinity)
+        } else {
+            rounded!(p, a.lo.ln_ref(), Round::Down)
+        };
+        Some(Enclosure {
+            lo,
+            hi: rounded!(p, a.hi.ln_ref(), Round::Up),
+        })
+    }
     fn powi(a: &Self, n: i32) -> Option<Self> {
         // An even power of an enclosure that holds zero is at least zero.
         let base = if n % 2 == 0 { Self::abs(a) } else { a.clone() };
@@ -569,5 +712,176 @@ impl Number for Enclosure {
     }
     fn clone_value(a: &Self) -> Self {
         a.clone()
+    }
+}
+
+/// The precision beyond which the range reduction of [`periodic`] gives up
+/// and answers [−1, 1] (an argument beyond 2^65000 in magnitude).
+const MAX_REDUCTION_BITS: u32 = 1 << 16;
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Periodic {
+    Sin,
+    Cos,
+}
+
+/// sin or cos of an enclosure. Between two consecutive multiples of π/2
+/// each function is monotonic, so its range over `[lo, hi]` lies between
+/// its values at the ends (MPFR's, rounded outward) and the extrema ±1 at
+/// the multiples of π/2 inside. Which multiples are inside is decided from
+/// `t = x/(π/2)`, bounded outward with enough bits that its integer part
+/// is right (the argument's exponent more than the working precision); a
+/// multiple counted that is not inside only widens the enclosure.
+fn periodic(a: &Enclosure, f: Periodic) -> Enclosure {
+    let p = a.prec();
+    let full = Enclosure {
+        lo: Float::with_val(p, -1),
+        hi: Float::with_val(p, 1),
+    };
+    let magnitude = |x: &Float| x.get_exp().map_or(0, |e| e.max(0).unsigned_abs());
+    if !a.lo.is_finite() || !a.hi.is_finite() {
+        return full;
+    }
+    let bits = p
+        .saturating_add(magnitude(&a.lo).max(magnitude(&a.hi)))
+        .saturating_add(16);
+    if bits > MAX_REDUCTION_BITS {
+        return full;
+    }
+    let half_pi_lo = rounded!(bits, Constant::Pi, Round::Down) / 2u32;
+    let half_pi_hi = rounded!(bits, Constant::Pi, Round::Up) / 2u32;
+    // t_lo ≤ lo/(π/2) and t_hi ≥ hi/(π/2).
+    let t_lo = if a.lo.is_sign_negative() {
+        rounded!(bits, &a.lo / &half_pi_lo, Round::Down)
+    } else {
+        rounded!(bits, &a.lo / &half_pi_hi, Round::Down)
+    };
+    let t_hi = if a.hi.is_sign_negative() {
+        rounded!(bits, &a.hi / &half_pi_hi, Round::Up)
+    } else {
+        rounded!(bits, &a.hi / &half_pi_lo, Round::Up)
+    };
+    let (Some(q_lo), Some(q_hi)) = (t_lo.floor().to_integer(), t_hi.floor().to_integer()) else {
+        return full;
+    };
+    let crossings = rug::Integer::from(&q_hi - &q_lo);
+    if crossings >= 4 {
+        return full;
+    }
+    let value = |x: &Float, round: Round| match f {
+        Periodic::Sin => rounded!(p, x.sin_ref(), round),
+        Periodic::Cos => rounded!(p, x.cos_ref(), round),
+    };
+    let (l1, l2) = (value(&a.lo, Round::Down), value(&a.hi, Round::Down));
+    let (h1, h2) = (value(&a.lo, Round::Up), value(&a.hi, Round::Up));
+    let mut lo = if l1 < l2 { l1 } else { l2 };
+    let mut hi = if h1 > h2 { h1 } else { h2 };
+    // The multiples j·π/2 with q_lo < j ≤ q_hi, by j mod 4: sin is 1 at
+    // j ≡ 1 and −1 at j ≡ 3; cos is 1 at j ≡ 0 and −1 at j ≡ 2.
+    let (top, bottom) = match f {
+        Periodic::Sin => (1, 3),
+        Periodic::Cos => (0, 2),
+    };
+    let mut j = q_lo;
+    while j < q_hi {
+        j += 1u32;
+        let class = j.mod_u(4);
+        if class == top {
+            hi = Float::with_val(p, 1);
+        } else if class == bottom {
+            lo = Float::with_val(p, -1);
+        }
+    }
+    Enclosure { lo, hi }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn enclosure(lo: f64, hi: f64) -> Enclosure {
+        Enclosure {
+            lo: Float::with_val(64, lo),
+            hi: Float::with_val(64, hi),
+        }
+    }
+
+    fn holds(e: &Enclosure, x: &Float) -> bool {
+        e.lo <= *x && *x <= e.hi
+    }
+
+    #[test]
+    fn sin_and_cos_of_an_interval_hold_every_value_in_it() {
+        let intervals = [
+            (0.1, 0.2),
+            (1.5, 1.6), // holds π/2: sin reaches 1
+            (3.1, 3.2), // holds π: cos reaches −1
+            (4.7, 4.8), // holds 3π/2: sin reaches −1
+            (-0.1, 0.1),
+            (1e300, 1e300),
+            (1e22, 1e22 + 1e7),
+            (-7.0, -6.0),
+            (0.0, 10.0),
+        ];
+        for (lo, hi) in intervals {
+            let e = enclosure(lo, hi);
+            let (s, c) = (Enclosure::sin(&e), Enclosure::cos(&e));
+            let (l, h) = (Float::with_val(400, lo), Float::with_val(400, hi));
+            let width = Float::with_val(400, &h - &l);
+            for k in 0..=16u32 {
+                let x = Float::with_val(400, &l + Float::with_val(400, &width * k) / 16u32);
+                assert!(holds(&s, &Float::with_val(400, x.sin_ref())), "sin {x}");
+                assert!(holds(&c, &Float::with_val(400, x.cos_ref())), "cos {x}");
+            }
+        }
+        // The extrema are reached only where the interval holds them.
+        assert_eq!(Enclosure::sin(&enclosure(1.5, 1.6)).hi, 1);
+        assert!(Enclosure::sin(&enclosure(0.1, 0.2)).hi < 1);
+        assert_eq!(Enclosure::cos(&enclosure(3.1, 3.2)).lo, -1);
+        assert_eq!(Enclosure::sin(&enclosure(4.7, 4.8)).lo, -1);
+        // A point is enclosed tightly, even at 10³⁰⁰ radians.
+        let far = Enclosure::sin(&enclosure(1e300, 1e300));
+        let width = Float::with_val(64, &far.hi - &far.lo);
+        assert!(width < Float::with_val(64, 1e-18), "{width}");
+    }
+
+    #[test]
+    fn monotonic_functions_of_an_interval_are_rounded_outward() {
+        let e = enclosure(2.0, 3.0);
+        let exact = |x: f64, f: fn(&Float) -> Float| f(&Float::with_val(400, x));
+        let exp = Enclosure::exp(&e);
+        assert!(exp.lo <= exact(2.0, |x| x.clone().exp()));
+        assert!(exp.hi >= exact(3.0, |x| x.clone().exp()));
+        let ln = Enclosure::ln(&e).expect("positive");
+        assert!(ln.lo <= exact(2.0, |x| x.clone().ln()));
+        assert!(ln.hi >= exact(3.0, |x| x.clone().ln()));
+        let root = Enclosure::root(&e, 3).expect("positive");
+        assert!(root.lo <= exact(2.0, |x| x.clone().cbrt()));
+        assert!(root.hi >= exact(3.0, |x| x.clone().cbrt()));
+        // Below zero only by rounding: the logarithm's lower end is −∞ (a
+        // higher precision narrows it), the root's zero.
+        let straddles = enclosure(-1e-30, 2.0);
+        assert!(Enclosure::ln(&straddles)
+            .expect("maybe positive")
+            .lo
+            .is_infinite());
+        assert_eq!(
+            Enclosure::root(&straddles, 3).expect("maybe positive").lo,
+            0
+        );
+        assert!(Enclosure::ln(&enclosure(-2.0, 0.0)).is_none());
+        assert!(Enclosure::root(&enclosure(-2.0, -1.0), 3).is_none());
+    }
+
+    #[test]
+    fn the_scaled_double_double_root_keeps_its_exponent_apart() {
+        // 10⁹⁰⁰ is far beyond binary64; its cube root is 10³⁰⁰.
+        use rug::ops::Pow;
+        let big = ScaledDd::rational(&Rational::from(rug::Integer::from(10).pow(900u32)), ());
+        let root = ScaledDd::root(&big, 3).expect("positive");
+        assert_eq!(root.to_f64(), 1e300);
+        let tiny = ScaledDd::binary64(5e-324, ());
+        let exact = Float::with_val(300, Float::with_val(300, 5e-324).root_ref(7)).to_f64();
+        assert_eq!(ScaledDd::root(&tiny, 7).expect("positive").to_f64(), exact);
     }
 }

@@ -14,77 +14,31 @@
 //! itself needs MPFR's exponent range (10⁻¹⁸⁰⁰ … 10¹⁸⁰⁰ in a product of six
 //! extreme factors).
 
-use crate::syntax::ast::{Expr, ExprKind, Func};
+use crate::formula::program::{Op, Program as Straight};
+use crate::syntax::ast::Expr;
+use rug::float::Constant;
 use rug::ops::Pow;
-use rug::{Assign, Float, Rational};
+use rug::{Assign, Float};
 
-/// Index of a register (the operation that writes it).
-type Reg = usize;
-
-#[derive(Clone, Debug)]
-enum Op {
-    Number(Rational),
-    Symbol(usize),
-    Neg(Reg),
-    Add(Reg, Reg),
-    Sub(Reg, Reg),
-    Mul(Reg, Reg),
-    Div(Reg, Reg),
-    Pow(Reg, i32),
-    Abs(Reg),
-    Sqrt(Reg),
-    Root(Reg, u32),
-    Sin(Reg),
-    Cos(Reg),
-    Exp(Reg),
-    Log(Reg),
-}
-
-/// An expression as a straight-line program; its value is the last register.
+/// An expression as a straight-line program (the operations every
+/// evaluator shares, [`crate::formula::program`]); its value is the last
+/// register.
 #[derive(Clone, Debug)]
 pub struct Program {
-    ops: Vec<Op>,
+    inner: Straight,
 }
 
 impl Program {
     /// Compile `e`, with `slot` giving each symbol's index in the
     /// environment; `None` if some symbol has no slot.
     pub fn compile(e: &Expr, slot: &impl Fn(&str) -> Option<usize>) -> Option<Program> {
-        let mut ops = Vec::new();
-        emit(e, slot, &mut ops)?;
-        Some(Program { ops })
+        let inner = Straight::compile(e, &mut |s| slot(s).map(Op::Input)).ok()?;
+        Some(Program { inner })
     }
 
     fn len(&self) -> usize {
-        self.ops.len()
+        self.inner.len()
     }
-}
-
-fn emit(e: &Expr, slot: &impl Fn(&str) -> Option<usize>, ops: &mut Vec<Op>) -> Option<Reg> {
-    let op = match &e.kind {
-        ExprKind::Number(q) => Op::Number(q.clone()),
-        ExprKind::Symbol(s) => Op::Symbol(slot(s)?),
-        ExprKind::Neg(a) => Op::Neg(emit(a, slot, ops)?),
-        ExprKind::Add(a, b) => Op::Add(emit(a, slot, ops)?, emit(b, slot, ops)?),
-        ExprKind::Sub(a, b) => Op::Sub(emit(a, slot, ops)?, emit(b, slot, ops)?),
-        ExprKind::Mul(a, b) => Op::Mul(emit(a, slot, ops)?, emit(b, slot, ops)?),
-        ExprKind::Div(a, b) => Op::Div(emit(a, slot, ops)?, emit(b, slot, ops)?),
-        ExprKind::Pow(a, n) => Op::Pow(emit(a, slot, ops)?, i32::try_from(n.value).ok()?),
-        ExprKind::Call(f, a) => {
-            let a = emit(a, slot, ops)?;
-            match f.value {
-                Func::Abs => Op::Abs(a),
-                Func::Sqrt => Op::Sqrt(a),
-                Func::Root(n) => Op::Root(a, n),
-                Func::Sin => Op::Sin(a),
-                Func::Cos => Op::Cos(a),
-                Func::Exp => Op::Exp(a),
-                Func::Log => Op::Log(a),
-            }
-        }
-    };
-    ops.push(op);
-    Some(ops.len() - 1)
 }
 
 /// An upper bound of the binary logarithm of `|v|`, above it by less than
@@ -139,16 +93,22 @@ impl Machine {
             self.values.push(Float::new(self.prec));
             self.magnitudes.push(0.0);
         }
-        for (i, op) in p.ops.iter().enumerate() {
+        for (i, op) in p.inner.ops().iter().enumerate() {
             let (before, rest) = self.values.split_at_mut(i);
             let out = &mut rest[0];
             let m = &mut self.magnitudes;
             let mag = match *op {
-                Op::Number(ref q) => {
-                    out.assign(q);
+                Op::Constant(k) => {
+                    out.assign(&p.inner.constants()[k]);
                     log2_abs(out)
                 }
-                Op::Symbol(s) => {
+                // The checker gives π a slot of its own; a program compiled
+                // elsewhere may still name it.
+                Op::Pi => {
+                    out.assign(Constant::Pi);
+                    log2_abs(out)
+                }
+                Op::Input(s) => {
                     out.assign(&env[s]);
                     log2_abs(out)
                 }
