@@ -230,3 +230,36 @@ fn the_textbook_examples_results_are_evaluated_from_their_files() {
     let want = (500e-9f64 / (2.0 * std::f64::consts::PI * 0.07)).sqrt();
     assert!((dt / want - 1.0).abs() < 4e-16, "{dt} vs {want}");
 }
+
+#[test]
+fn the_geostationary_radius_a_fractional_power_is_evaluated_from_its_file() {
+    let file = format!(
+        "{}/derivation/examples/geostationary-orbit.deriv",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    // r = (G·M·T²/(4π²))^(1/3) for the Earth and one sidereal day:
+    // 42 163 111.825 458 721 821 343 28… m (mpmath, 50 digits).
+    let eval = |arith: &str| {
+        let o = run(&[
+            "eval",
+            "--derivation",
+            &file,
+            "G=6.674e-11",
+            "M=5.972e24",
+            "T=86164",
+            "--arith",
+            arith,
+        ]);
+        assert!(o.status.success(), "{arith}: {}", stderr(&o));
+        stdout(&o).trim().to_string()
+    };
+    assert_eq!(eval("correct"), "42163111.82545872");
+    assert_eq!(eval("f64"), "42163111.82545872");
+    assert!(
+        eval("mpfr:200").starts_with("42163111.825458721821343282361695025229130265"),
+        "{}",
+        eval("mpfr:200")
+    );
+    let interval = eval("interval:128");
+    assert!(interval.starts_with("[42163111.82545872182134328"), "{interval}");
+}
