@@ -261,5 +261,8 @@ fn the_geostationary_radius_a_fractional_power_is_evaluated_from_its_file() {
         eval("mpfr:200")
     );
     let interval = eval("interval:128");
-    assert!(interval.starts_with("[42163111.82545872182134328"), "{interval}");
+    assert!(
+        interval.starts_with("[42163111.82545872182134328"),
+        "{interval}"
+    );
 }

@@ -61,7 +61,15 @@ const CASES: &[Case] = &[
         result: "cos(x)",
         sign: "real",
         exact: |x| Float::with_val(BITS, x.cos_ref()),
-        points: &[0.0, 1e-310, 0.1, -3.0, 1.5707963267948966, 1e22, 1e300],
+        points: &[
+            0.0,
+            1e-310,
+            0.1,
+            -3.0,
+            std::f64::consts::FRAC_PI_2,
+            1e22,
+            1e300,
+        ],
         ill_conditioned: &[],
     },
     Case {
@@ -155,7 +163,10 @@ fn correct_is_the_nearest_binary64_of_the_exact_value_or_a_range_error() {
             }
         }
     }
-    assert!(checked >= 45 && beyond >= 3, "{checked} checked, {beyond} beyond");
+    assert!(
+        checked >= 45 && beyond >= 3,
+        "{checked} checked, {beyond} beyond"
+    );
 }
 
 #[test]
@@ -197,13 +208,19 @@ fn an_interval_holds_the_exact_value_and_mpfr_and_dd_carry_their_digits() {
                 "{} at {x}: [{lo}, {hi}] misses {exact}",
                 case.result
             );
-            if !(want.is_normal() || want == 0.0 && exact.is_zero()) || case.ill_conditioned.contains(&x) {
+            if !(want.is_normal() || want == 0.0 && exact.is_zero())
+                || case.ill_conditioned.contains(&x)
+            {
                 continue;
             }
             let mpfr = eval(&f, Arithmetic::Mpfr(bits(200)), x)
                 .unwrap_or_else(|e| panic!("{} at {x}: {e}", case.result));
             let err = relative(&mpfr.mpfr_value(BITS), &exact);
-            assert!(err < 2f64.powi(-180), "{} at {x}: mpfr:200 {err:e}", case.result);
+            assert!(
+                err < 2f64.powi(-180),
+                "{} at {x}: mpfr:200 {err:e}",
+                case.result
+            );
             let dd = eval(&f, Arithmetic::DoubleDouble, x)
                 .unwrap_or_else(|e| panic!("{} at {x}: {e}", case.result));
             let err = relative(&dd.mpfr_value(BITS), &exact);
@@ -223,7 +240,12 @@ fn f64_naive_is_the_formula_as_written_with_libms_functions() {
             let fair = want.is_normal() && !case.ill_conditioned.contains(&x);
             if let (true, Ok(got)) = (fair, eval(&f, Arithmetic::F64Naive, x)) {
                 let err = ((got.f64 - want) / want).abs();
-                assert!(err < 1e-12, "{} at {x}: {} for {want}", case.result, got.f64);
+                assert!(
+                    err < 1e-12,
+                    "{} at {x}: {} for {want}",
+                    case.result,
+                    got.f64
+                );
             }
         }
     }
@@ -231,10 +253,17 @@ fn f64_naive_is_the_formula_as_written_with_libms_functions() {
     // stable f64 none.
     let cancelling = formula(&CASES[6]);
     let exact = (CASES[6].exact)(&Float::with_val(BITS, 1e-8)).to_f64();
-    let naive = eval(&cancelling, Arithmetic::F64Naive, 1e-8).expect("a number").f64;
+    let naive = eval(&cancelling, Arithmetic::F64Naive, 1e-8)
+        .expect("a number")
+        .f64;
     assert!(((naive - exact) / exact).abs() > 1e-7, "{naive} vs {exact}");
-    let stable = eval(&cancelling, Arithmetic::F64, 1e-8).expect("a number").f64;
-    assert!(((stable - exact) / exact).abs() <= f64::EPSILON, "{stable} vs {exact}");
+    let stable = eval(&cancelling, Arithmetic::F64, 1e-8)
+        .expect("a number")
+        .f64;
+    assert!(
+        ((stable - exact) / exact).abs() <= f64::EPSILON,
+        "{stable} vs {exact}"
+    );
     // x^(2/3) as written squares the cube root: no overflow at the top.
     let f = formula(&CASES[0]);
     assert!(eval(&f, Arithmetic::F64Naive, f64::MAX).is_ok());
@@ -280,7 +309,8 @@ fn the_batch_gives_what_each_point_gives() {
 
 #[test]
 fn undefined_points_say_why() {
-    let source = "symbol x \"a number\" sign real  dim 1\nsymbol y \"its image\" sign real  dim 1\n\
+    let source =
+        "symbol x \"a number\" sign real  dim 1\nsymbol y \"its image\" sign real  dim 1\n\
                   step f.1\n    y = log(x - 1) + (2 - x)^(1/3)\n    given\n\nresult rhs of f.1\n";
     let f = Formula::from_result(&parse(source).expect("parses")).expect("compiles");
     for arith in [

@@ -7,10 +7,19 @@
 //! conversion rounds correctly there), every real number between them does,
 //! the exact value among them: that binary64 is the answer, proved.
 //!
+//! Roots and functions enter the enclosures through MPFR's correctly
+//! rounded `root`, `sin`, `cos`, `exp` and `log` with directed rounding
+//! (sin and cos also take in the extrema their argument's interval may
+//! hold), so the enclosure stays a proof at every operation.
+//!
 //! The loop ends for every value that is not itself a rounding boundary
 //! (a midpoint between two binary64 numbers, or zero reached by
 //! cancellation): the enclosure's width shrinks with the precision and
-//! eventually falls inside one rounding interval. A boundary is never
+//! eventually falls inside one rounding interval. exp, sin, cos and log of
+//! a nonzero algebraic number (other than log 1) are transcendental
+//! (Lindemann–Weierstrass), never a boundary; a composition may still make
+//! one (`sin(x)^2 + cos(x)^2 - 1` is zero), and so may an argument of sin
+//! or cos too large to reduce (beyond 2^65000), whose enclosure is [−1, 1]. A boundary is never
 //! decided by enclosures, so the loop is capped at [`MAX_ZIV_BITS`] and
 //! then says so with the last enclosure, rather than guess.
 

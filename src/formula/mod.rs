@@ -7,24 +7,35 @@
 //! it in the arithmetic asked for, from inputs as typed ([`Decimal`]s):
 //!
 //! - `f32`, `f64-naive`: the formula as written, in hardware floats, from
-//!   the binary64 reading of each input;
+//!   the binary64 reading of each input, with libm's functions (`cbrt` for
+//!   `x^(1/3)`, `powf(x, 1/n)` for other roots; each within an ulp or so
+//!   of its exact value, the formula's own conditioning aside);
 //! - `f64`: a double-double significand with an unbounded integer
-//!   exponent, rounded to binary64 once at the end, so that no intermediate
-//!   overflows or underflows anywhere in the binary64 range of the inputs
-//!   (its error is that of double-double arithmetic through the formula,
-//!   about 2⁻¹⁰⁰ relative for a well-conditioned formula, plus the final
-//!   rounding: within 1 ulp unless the formula cancels catastrophically);
-//! - `dd`: double-double in the binary64 exponent range, from the typed
-//!   decimals;
+//!   exponent and a running error bound ([`bounded`](self)), rounded to
+//!   binary64 once at the end, so that no intermediate overflows or
+//!   underflows anywhere in the binary64 range of the inputs. Roots get an
+//!   a-posteriori bound (the residual `yⁿ − x`), sin, cos, exp and log an
+//!   MPFR enclosure at 128 bits rounded outward; whatever the operations,
+//!   the result is proved within ½ ulp + 2⁻⁸ ulp of the exact value for
+//!   each evaluation, or else is the correctly rounded value (see
+//!   [`Formula::evaluate_binary64`]);
+//! - `dd`: double-double accuracy with the exponent kept apart, from the
+//!   typed decimals (roots by a Newton step in double-double, about 2⁻¹⁰⁴
+//!   relative; sin, cos, exp and log through MPFR at 128 bits, rounded to
+//!   double-double);
 //! - `mpfr:BITS`: MPFR at that precision, from the typed decimals;
 //! - `interval:BITS`: MPFR bounds rounded outward from enclosures of the
-//!   typed decimals, so the exact value lies between them;
+//!   typed decimals, so the exact value lies between them (MPFR's correctly
+//!   rounded roots and functions with directed rounding; sin and cos also
+//!   take in the extrema ±1 their argument's interval may hold);
 //! - `correct`: the correctly rounded binary64 of the exact value at the
 //!   binary64 inputs, by a Ziv loop over enclosures (see [`correct`]).
 //!
 //! Inputs are checked against the symbols' declared domains first: the
 //! result is certified only there. Nothing of the note is known here; the
 //! note's hand-written kernels in [`crate::criterion`] are its fast path.
+//! The compiled program is the one the checker's numeric cross-check runs
+//! too ([`program`]).
 
 mod approach;
 mod batch;

@@ -4,7 +4,6 @@
 //!
 //! - `f32`, `f64`: hardware floats, the formula as written (`f32`,
 //!   `f64-naive`).
-//! - [`DoubleDouble`]: about 106 bits in the binary64 exponent range (`dd`).
 //! - [`ScaledDd`]: a double-double significand in [1, 2) and an exponent
 //!   kept as an `i64`, so that no intermediate overflows or underflows
 //!   (`f64`, rounded to binary64 at the end).
@@ -13,9 +12,14 @@
 //!   exact value of the formula at the exact inputs lies between them
 //!   (`interval`, and `correct`'s Ziv loop).
 //!
+//! Roots, sin, cos, exp and log are each type's own where it has them
+//! (libm's, MPFR's); [`ScaledDd`] computes roots in double-double and the
+//! other functions through MPFR at [`FUNCTION_BITS`].
+//!
 //! An operation that is undefined at its arguments (division by zero, the
-//! root of a negative number, or for an enclosure one that cannot be shown
-//! defined) returns `None`.
+//! root of a negative number, the logarithm of a number that is not
+//! positive, or for an enclosure one that cannot be shown defined) returns
+//! `None`.
 
 use crate::criterion::DoubleDouble;
 use rug::float::{Constant, Round};

@@ -2,9 +2,11 @@
 //!
 //! The cross-check evaluates the same few expressions at many points. A
 //! [`Program`] is an expression flattened into a straight-line list of
-//! operations over registers, so that a [`Machine`] can run it again and
-//! again without allocating: every register is an MPFR float made once, and
-//! every operation writes its result into its own register in place.
+//! operations over registers — the same operations the evaluator of a
+//! derivation's result runs ([`crate::formula::program`]), so the two
+//! cannot drift apart — and a [`Machine`] runs it again and again without
+//! allocating: every register is an MPFR float made once, and every
+//! operation writes its result into its own register in place.
 //!
 //! Alongside each value the machine carries an upper bound of the magnitudes
 //! it was computed from (`|a| + |b|` for a sum, not `|a + b|`), which scales
