@@ -53,6 +53,8 @@ const U2: f64 = f64::from_bits((1023 - 106) << 52);
 const UP: f64 = 1.0 + f64::from_bits((1023 - 50) << 52);
 /// 1 − 2⁻⁵⁰: the same, for a quantity that must be bounded from below.
 const DOWN: f64 = 1.0 - f64::from_bits((1023 - 50) << 52);
+/// 2⁻²³: half the relative shortfall of ξⁿ⁻¹ below yⁿ⁻¹ in [`Bounded::root`].
+const TO_XI: f64 = f64::from_bits((1023 - 23) << 52);
 /// 2⁻¹⁰⁰⁰: covers underflow in the bound's own arithmetic.
 const TINY: f64 = f64::from_bits((1023 - 1000) << 52);
 /// Exponent differences beyond which the smaller term is not added.
@@ -397,6 +399,10 @@ impl Bounded {
     pub(crate) fn root<const F: bool>(self, n: u32) -> Option<Bounded> {
         let n64 = i64::from(n);
         let (q, r) = (self.e.div_euclid(n64), self.e.rem_euclid(n64));
+        // The parser's roots (at most the 64th); the bound below uses it.
+        if !(2..=64).contains(&n) {
+            return Some(Bounded::unknown(q));
+        }
         if self.m.hi < 0.0 {
             return if self.err <= self.m.hi.abs() * 0.5 {
                 None
@@ -426,9 +432,6 @@ impl Bounded {
             lo: self.m.lo * scale,
         };
         let err_a = self.err * scale;
-        if n > 64 {
-            return Some(Bounded::unknown(q));
-        }
         let y = dd_root::<F>(a, n);
         // The residual yⁿ − X, bounded by the rules of + and × (y exact).
         let Some(power) = Bounded::normalised(y, 0, 0.0).powi::<F>(n as i32) else {
@@ -436,9 +439,10 @@ impl Bounded {
         };
         let residual = power.sub::<F>(Bounded::normalised(a, 0, err_a));
         let delta = UP * scaled_bound(UP * magnitude(residual.m) + residual.err, residual.e) + TINY;
-        // With a ≥ 1 − 2⁻⁵³ and δ, err_a ≤ 2⁻³⁰, both y and X^(1/n) are
-        // at least 1 − 2⁻²⁸, and X^(1/n) ≥ y·(1 − δ/yⁿ)^(1/n) ≥ y(1 − 2⁻²⁹):
-        // ξⁿ⁻¹ ≥ yⁿ⁻¹·(1 − 2⁻²²) for n ≤ 64. (Also false for NaN.)
+        // With a ≥ 1 − 2⁻⁵³ and δ, err_a ≤ 2⁻³⁰: yⁿ ≥ X − δ ≥ 1 − 2⁻²⁸, so
+        // y ≥ 1 − 2⁻²⁸ and yⁿ ≥ 1 − 2⁻²²; X^(1/n) ≥ y·(1 − δ/yⁿ)^(1/n) ≥
+        // y·(1 − 2⁻²⁹); so ξ ≥ y·(1 − 2⁻²⁹) and, for n ≤ 64,
+        // ξⁿ⁻¹ ≥ yⁿ⁻¹·(1 − 2⁻²²). (`small` is false for NaN.)
         let limit = f64::from_bits((1023 - 30) << 52);
         let small = |x: f64| matches!(x.partial_cmp(&limit), Some(Less | Equal));
         if !(small(delta) && small(err_a)) {
@@ -448,7 +452,7 @@ impl Bounded {
         let power_low =
             ((power.m.hi.abs() - power.m.lo.abs()) * DOWN - power.err) * DOWN * pow2(power.e);
         let y_high = (y.hi.abs() + y.lo.abs()) * UP;
-        let slope_low = f64::from(n) * (power_low / y_high) * DOWN * DOWN * (1.0 - 2.0 * limit);
+        let slope_low = f64::from(n) * (power_low / y_high) * DOWN * DOWN * (1.0 - 2.0 * TO_XI);
         if slope_low.partial_cmp(&0.0) != Some(Greater) {
             return Some(Bounded::unknown(q));
         }
@@ -469,15 +473,18 @@ impl Bounded {
             _ => return Some(Bounded::unknown(0)),
         };
         let bits = FUNCTION_BITS;
-        // V and err·2^e are exact at 128 bits (a double-double's two parts
-        // are at most 107 bits apart); only V ± err rounds, outward.
-        let mut v = Float::with_val(bits, self.m.hi) + self.m.lo;
-        v <<= exponent;
-        let mut err = Float::with_val(bits, self.err);
-        err <<= exponent;
+        // hi and err are exact; adding lo (which may lie far below hi) and
+        // then ∓ err rounds, each time outward; the shifts by 2^e are exact.
+        let hi = Float::with_val(bits, self.m.hi);
+        let bound = |round: Round, sign: f64| {
+            let v = Float::with_val_round(bits, &hi + self.m.lo, round).0;
+            let mut b = Float::with_val_round(bits, &v + sign * self.err, round).0;
+            b <<= exponent;
+            b
+        };
         let x = Enclosure {
-            lo: Float::with_val_round(bits, &v - &err, Round::Down).0,
-            hi: Float::with_val_round(bits, &v + &err, Round::Up).0,
+            lo: bound(Round::Down, -1.0),
+            hi: bound(Round::Up, 1.0),
         };
         Some(Bounded::from_enclosure(&f(&x)?))
     }
@@ -521,7 +528,9 @@ impl Bounded {
                 down
             }
         };
-        let spread = Float::with_val_round(53, (half >> k) + rest.abs(), Round::Up).0;
+        let half = Float::with_val(bits, half >> k);
+        let rest = rest.abs();
+        let spread = Float::with_val_round(53, &half + &rest, Round::Up).0;
         let err = UP * spread.to_f64() + TINY;
         Bounded::normalised(DoubleDouble { hi, lo }, i64::from(k), err)
     }
