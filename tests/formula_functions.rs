@@ -328,3 +328,46 @@ fn undefined_points_say_why() {
         assert!(eval(&f, arith, 1.5).is_ok(), "{arith}");
     }
 }
+
+#[test]
+fn intermediates_beyond_binary64_do_not_make_f64_fail() {
+    // Each intermediate leaves the binary64 range (x⁶⁴ = 10¹⁹²⁰⁰, e¹⁰⁰⁰),
+    // the result does not: as written the formula fails, `f64` (exponents
+    // carried apart) and `correct` give the nearest binary64.
+    let cases: [(&str, f64, fn(&Float) -> Float); 4] = [
+        ("log(x^64)", 1e300, |x| {
+            Float::with_val(BITS, x.pow(64i32)).ln()
+        }),
+        ("(x^64)^(1/64)", 1e300, |x| {
+            Float::with_val(BITS, x.abs_ref())
+        }),
+        ("(x^64)^(1/64)", 1e-300, |x| {
+            Float::with_val(BITS, x.abs_ref())
+        }),
+        ("exp(x)/exp(x - 1)", 1000.0, |_| {
+            Float::with_val(BITS, 1).exp()
+        }),
+    ];
+    for (result, x, exact) in cases {
+        let case = Case {
+            result,
+            sign: "positive",
+            exact,
+            points: &[],
+            ill_conditioned: &[],
+        };
+        let f = formula(&case);
+        let want = exact(&Float::with_val(BITS, x)).to_f64();
+        assert!(want.is_normal());
+        assert!(
+            eval(&f, Arithmetic::F64Naive, x).is_err(),
+            "{result} as written"
+        );
+        for arith in [Arithmetic::F64, Arithmetic::Correct] {
+            let got = eval(&f, arith, x)
+                .unwrap_or_else(|e| panic!("{result}: {e}"))
+                .f64;
+            assert_eq!(got.to_bits(), want.to_bits(), "{arith}: {result} at {x}");
+        }
+    }
+}

@@ -35,7 +35,7 @@
 //! result is certified only there. Nothing of the note is known here; the
 //! note's hand-written kernels in [`crate::criterion`] are its fast path.
 //! The compiled program is the one the checker's numeric cross-check runs
-//! too ([`program`]).
+//! too (the module `program`).
 
 mod approach;
 mod batch;
