@@ -360,7 +360,9 @@ impl Bounded {
     }
 
     /// `self^n` for a small integer `n` (`None` for a negative power of
-    /// an exact zero).
+    /// an exact zero). Always inlined, as every operation here, so that the
+    /// FMA build of a loop gets the hardware FMA, not libm's software one.
+    #[inline(always)]
     pub(crate) fn powi<const F: bool>(self, n: i32) -> Option<Bounded> {
         // Binary powering: |n| ≤ 64 takes at most 12 products.
         let mut k = n.unsigned_abs();
@@ -396,6 +398,7 @@ impl Bounded {
     /// The non-negative `n`-th root, `n ≥ 2` (`None` when the value is
     /// certainly negative; undecided when the bound cannot tell its sign
     /// or is too wide for the a-posteriori bound).
+    #[inline(always)]
     pub(crate) fn root<const F: bool>(self, n: u32) -> Option<Bounded> {
         let n64 = i64::from(n);
         let (q, r) = (self.e.div_euclid(n64), self.e.rem_euclid(n64));

@@ -182,6 +182,7 @@ pub(super) const PI_DD: DoubleDouble = DoubleDouble {
 /// libm's binary64 root, then one Newton step whose residual `a − y₀ⁿ`
 /// is formed in double-double, which doubles the correct bits (about 2⁻¹⁰⁴
 /// relative for small `n`; callers that need a proof bound it afterwards).
+#[inline(always)]
 pub(super) fn dd_root<const F: bool>(a: DoubleDouble, n: u32) -> DoubleDouble {
     let y0 = match n {
         2 => a.hi.sqrt(),
