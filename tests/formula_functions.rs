@@ -15,12 +15,15 @@ use rug::Float;
 
 const BITS: u32 = 2048;
 
+/// The exact value of a result at `x`, by rug.
+type Exact = fn(&Float) -> Float;
+
 /// A result of one symbol `x` (with the given sign), its exact value by
 /// rug, and binary64 points to try it at.
 struct Case {
     result: &'static str,
     sign: &'static str,
-    exact: fn(&Float) -> Float,
+    exact: Exact,
     points: &'static [f64],
     /// Points where the formula as written is ill-conditioned (log(1 + x²)
     /// at small x cancels; cos(x/3) at large x magnifies the rounding of
@@ -334,7 +337,7 @@ fn intermediates_beyond_binary64_do_not_make_f64_fail() {
     // Each intermediate leaves the binary64 range (x⁶⁴ = 10¹⁹²⁰⁰, e¹⁰⁰⁰),
     // the result does not: as written the formula fails, `f64` (exponents
     // carried apart) and `correct` give the nearest binary64.
-    let cases: [(&str, f64, fn(&Float) -> Float); 4] = [
+    let cases: [(&str, f64, Exact); 4] = [
         ("log(x^64)", 1e300, |x| {
             Float::with_val(BITS, x.pow(64i32)).ln()
         }),
