@@ -252,6 +252,26 @@ fn f64_naive_is_the_formula_as_written_with_libms_functions() {
             }
         }
     }
+    // f32 likewise, at the points binary32 holds exactly and where the
+    // value is a normal binary32.
+    for case in CASES {
+        let f = formula(case);
+        for &x in case.points {
+            let want = (case.exact)(&Float::with_val(BITS, x)).to_f64();
+            let exact_in_f32 = f64::from(x as f32) == x && x.abs() <= 100.0;
+            if !exact_in_f32 || case.ill_conditioned.contains(&x) || want.abs() < 1e-30 {
+                continue;
+            }
+            let got = eval(&f, Arithmetic::F32, x)
+                .unwrap_or_else(|e| panic!("f32: {} at {x}: {e}", case.result))
+                .f64;
+            assert!(
+                ((got - want) / want).abs() < 1e-6,
+                "f32: {} at {x}: {got} for {want}",
+                case.result
+            );
+        }
+    }
     // Where the formula cancels, as written it loses every digit, and the
     // stable f64 none.
     let cancelling = formula(&CASES[6]);
