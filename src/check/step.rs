@@ -631,40 +631,109 @@ fn decide(
     m: &RatFun,
     m_text: &str,
 ) -> Outcome {
-    let product = match setup.cx.mul(m, &premise.d) {
-        Ok(p) => p,
-        Err(_) => return lower_failed(LowerError::TooLarge(Default::default())),
-    };
-    let mut orientation = None;
-    for k in [1i8, -1] {
-        let candidate = if k == 1 {
-            product.clone()
-        } else {
-            setup.cx.neg(&product)
-        };
-        match setup.cx.equal(&conclusion.d, &candidate) {
-            Ok(true) => {
-                orientation = Some(k);
-                break;
-            }
-            Ok(false) => {}
-            Err(_) => return lower_failed(LowerError::TooLarge(Default::default())),
+    let k = match orientation(setup, premise, conclusion, m) {
+        Ok(Some(k)) => k,
+        Ok(None) => {
+            let mut o = Outcome::unproved(
+                "the rule does not give this relation: after the rule, the two sides differ \
+                 from the step's by more than a rearrangement",
+            );
+            o.identity_fails = true;
+            return o;
         }
-    }
-    let Some(k) = orientation else {
-        let mut o = Outcome::unproved(
-            "the rule does not give this relation: after the rule, the two sides differ \
-             from the step's by more than a rearrangement",
-        );
-        o.identity_fails = true;
-        return o;
+        Err(o) => return o,
     };
     let km = if k == 1 { m.clone() } else { setup.cx.neg(m) };
     let sign = setup.cx.sign(&km);
     let mut outcome = Outcome::new(Verdict::Certified);
     outcome.orientation = Some(k);
     let reversed = k == -1 && premise.kind != Kind::Eq;
-    let certificate = |_: SignSet, setup: &Setup<'_>| Certificate {
+    match (premise.kind, conclusion.kind) {
+        (Kind::Eq, Kind::Eq) => {
+            let m_sign = setup.cx.sign(m);
+            outcome.implication = Some(if m_sign.may_be_zero() {
+                Implication::Implies
+            } else {
+                Implication::Equivalent
+            });
+            outcome.certificate = Some(identity_certificate(setup, m, m_text, k, reversed));
+        }
+        (Kind::Eq, _) | (_, Kind::Eq) => {
+            return Outcome::unproved(
+                "the rule cannot turn an equation into an inequality or back",
+            );
+        }
+        (p, c) => {
+            let certificate = identity_certificate(setup, m, m_text, k, reversed);
+            // An unproved outcome that still shows the identity, which holds.
+            let unproved = |reason: String| {
+                let mut o = Outcome::unproved(reason);
+                o.certificate = Some(certificate.clone());
+                o.orientation = Some(k);
+                o
+            };
+            if sign == SignSet::POS {
+                outcome.certificate = Some(certificate.clone());
+                outcome.implication = Some(if p == c {
+                    Implication::Equivalent
+                } else if p == Kind::Lt && c == Kind::Le {
+                    Implication::Implies
+                } else {
+                    return Outcome::unproved("a non-strict relation cannot give a strict one");
+                });
+            } else if sign == SignSet::ZERO {
+                return unproved(format!(
+                    "the multiplier {m_text} is zero: both sides become 0 and the relation is lost"
+                ));
+            } else if sign.within(SignSet::NONPOS) {
+                return unproved(reversal_reason(setup, m, m_text, k, sign));
+            } else {
+                return unproved(format!(
+                    "cannot certify the sign of the multiplier {m_text} (it is {sign} under the assumptions)"
+                ));
+            }
+        }
+    }
+    outcome
+}
+
+/// The sign `k = ±1` with `d_S = k·m·d_P`, `None` when neither holds; an
+/// outcome when the product grows too large to decide.
+fn orientation(
+    setup: &mut Setup<'_>,
+    premise: &Normal,
+    conclusion: &Normal,
+    m: &RatFun,
+) -> Result<Option<i8>, Outcome> {
+    let too_large = || lower_failed(LowerError::TooLarge(Default::default()));
+    let product = setup.cx.mul(m, &premise.d).map_err(|_| too_large())?;
+    for k in [1i8, -1] {
+        let candidate = if k == 1 {
+            product.clone()
+        } else {
+            setup.cx.neg(&product)
+        };
+        if setup
+            .cx
+            .equal(&conclusion.d, &candidate)
+            .map_err(|_| too_large())?
+        {
+            return Ok(Some(k));
+        }
+    }
+    Ok(None)
+}
+
+/// The certificate of `d_S = k·m·d_P`: the identity and the multiplier's
+/// sign.
+fn identity_certificate(
+    setup: &Setup<'_>,
+    m: &RatFun,
+    m_text: &str,
+    k: i8,
+    reversed: bool,
+) -> Certificate {
+    Certificate {
         identity: format!(
             "(step) = {}{} · (premise), both as lhs − rhs ⋈ 0{}",
             if k == 1 { "" } else { "−" },
@@ -688,96 +757,54 @@ fn decide(
             ),
             because: setup.because(m),
         },
-    };
-    match (premise.kind, conclusion.kind) {
-        (Kind::Eq, Kind::Eq) => {
-            let m_sign = setup.cx.sign(m);
-            outcome.implication = Some(if m_sign.may_be_zero() {
-                Implication::Implies
-            } else {
-                Implication::Equivalent
-            });
-            outcome.certificate = Some(certificate(m_sign, setup));
-        }
-        (Kind::Eq, _) | (_, Kind::Eq) => {
-            return Outcome::unproved(
-                "the rule cannot turn an equation into an inequality or back",
-            );
-        }
-        (p, c) => {
-            outcome.certificate = Some(certificate(sign, setup));
-            if sign == SignSet::POS {
-                outcome.implication = Some(if p == c {
-                    Implication::Equivalent
-                } else if p == Kind::Lt && c == Kind::Le {
-                    Implication::Implies
-                } else {
-                    return Outcome::unproved("a non-strict relation cannot give a strict one");
-                });
-            } else if sign == SignSet::ZERO {
-                let mut o = Outcome::unproved(format!(
-                    "the multiplier {m_text} is zero: both sides become 0 and the relation is lost"
-                ));
-                o.certificate = outcome.certificate;
-                o.orientation = Some(k);
-                return o;
-            } else if sign.within(SignSet::NONPOS) {
-                let m_sign = setup.cx.sign(m);
-                let reason = if k == -1 && m_sign.within(SignSet::NONNEG) {
-                    // The step reversed the relation itself: the multiplier
-                    // is not what is wrong.
-                    if m_text == "1" {
-                        "the step reverses the relation of the premise (as lhs − rhs, the step \
-                         is −1 times the premise), but this rule never reverses a relation: \
-                         the step must keep the premise's relation"
-                            .to_string()
-                    } else {
-                        let because = setup.because(m);
-                        let simple = m_text.chars().all(|c| c.is_alphanumeric() || c == '_');
-                        format!(
-                            "the step reverses the relation of the premise (as lhs − rhs, the \
-                             step is −{} times the premise), but the multiplier {m_text} is \
-                             {}{}, which keeps the direction: the step must keep the premise's \
-                             relation",
-                            if simple {
-                                m_text.to_string()
-                            } else {
-                                format!("({m_text})")
-                            },
-                            m_sign,
-                            if because.is_empty() {
-                                String::new()
-                            } else {
-                                format!(" because {}", because.join(", "))
-                            }
-                        )
-                    }
-                } else {
-                    format!(
-                        "the multiplier {} is {} here: the relation must be reversed",
-                        if k == 1 {
-                            m_text.to_string()
-                        } else {
-                            format!("−({m_text})")
-                        },
-                        sign
-                    )
-                };
-                let mut o = Outcome::unproved(reason);
-                o.certificate = outcome.certificate;
-                o.orientation = Some(k);
-                return o;
-            } else {
-                let mut o = Outcome::unproved(format!(
-                    "cannot certify the sign of the multiplier {m_text} (it is {sign} under the assumptions)"
-                ));
-                o.certificate = outcome.certificate;
-                o.orientation = Some(k);
-                return o;
-            }
-        }
     }
-    outcome
+}
+
+/// Why an inequality fails when `k·m` is nonpositive (its sign `sign`):
+/// either the step reversed the relation itself, which no such rule does,
+/// or the multiplier demands a reversal the step lacks.
+fn reversal_reason(setup: &Setup<'_>, m: &RatFun, m_text: &str, k: i8, sign: SignSet) -> String {
+    let m_sign = setup.cx.sign(m);
+    if k == -1 && m_sign.within(SignSet::NONNEG) {
+        // The step reversed the relation itself: the multiplier is not what
+        // is wrong.
+        if m_text == "1" {
+            "the step reverses the relation of the premise (as lhs − rhs, the step \
+             is −1 times the premise), but this rule never reverses a relation: \
+             the step must keep the premise's relation"
+                .to_string()
+        } else {
+            let because = setup.because(m);
+            let simple = m_text.chars().all(|c| c.is_alphanumeric() || c == '_');
+            format!(
+                "the step reverses the relation of the premise (as lhs − rhs, the \
+                 step is −{} times the premise), but the multiplier {m_text} is \
+                 {}{}, which keeps the direction: the step must keep the premise's \
+                 relation",
+                if simple {
+                    m_text.to_string()
+                } else {
+                    format!("({m_text})")
+                },
+                m_sign,
+                if because.is_empty() {
+                    String::new()
+                } else {
+                    format!(" because {}", because.join(", "))
+                }
+            )
+        }
+    } else {
+        format!(
+            "the multiplier {} is {} here: the relation must be reversed",
+            if k == 1 {
+                m_text.to_string()
+            } else {
+                format!("−({m_text})")
+            },
+            sign
+        )
+    }
 }
 
 /// `take square roots`: the step reads `x < √y` (or `≤`), the premise must be
