@@ -13,7 +13,7 @@
 //! that is undefined everywhere. If neither, the report says that the inputs
 //! were not shown consistent; it is never silent.
 
-use super::counterexample::{find_point, point_values};
+use super::counterexample::{find_point, point_values, Searched};
 use super::linear::{infeasible, Fact};
 use super::report::{Finding, FindingKind, InputsReport, InputsStatus};
 use super::setup::Kind;
@@ -216,9 +216,43 @@ fn inputs<'d>(setup: &Setup<'d>) -> Vec<Input<'d>> {
     inputs
 }
 
+/// The inputs' report, and a finding when they are not shown consistent.
+type Checked = (InputsReport, Option<Finding>);
+
+/// A verdict on the inputs reached before a witness is searched for.
+enum Settled {
+    /// An exact argument shows they cannot hold together.
+    Inconsistent(String),
+    /// They cannot be evaluated well enough to search.
+    NotShown(String),
+}
+
+impl Settled {
+    fn report(self, names: Vec<String>) -> Checked {
+        match self {
+            Settled::Inconsistent(reason) => inconsistent(names, reason),
+            Settled::NotShown(reason) => not_shown(names, reason),
+        }
+    }
+}
+
+/// What a witness point must satisfy: the unquantified given steps, with
+/// the side conditions of every input.
+struct Constraints {
+    normals: Vec<Normal>,
+    /// The name of each relation in `normals`.
+    given_names: Vec<String>,
+    conditions: Vec<Condition>,
+    /// The symbols the inputs mention, for the witness.
+    symbols: Vec<String>,
+}
+
+/// A quantified input: its variable, its range and its relation.
+type QuantifiedInput = (Var, RatFun, RatFun, Normal);
+
 /// Check the inputs; the report, and a finding when they are not shown
 /// consistent.
-pub(super) fn check_inputs(setup: &mut Setup<'_>) -> (InputsReport, Option<Finding>) {
+pub(super) fn check_inputs(setup: &mut Setup<'_>) -> Checked {
     let inputs = inputs(setup);
     let names: Vec<String> = inputs.iter().map(|i| i.name.clone()).collect();
     if inputs.is_empty() {
@@ -235,81 +269,14 @@ pub(super) fn check_inputs(setup: &mut Setup<'_>) -> (InputsReport, Option<Findi
     // This check has a step's worth of exact work of its own, whatever the
     // verdicts before it spent.
     setup.cx.set_work_limit(STEP_WORK);
-    let mut normals: Vec<Normal> = Vec::new();
-    let mut given_names: Vec<String> = Vec::new();
-    let mut conditions: Vec<Condition> = Vec::new();
-    let mut symbols = Vec::new();
-    // A relation given twice constrains the point once.
-    let mut seen: Vec<String> = Vec::new();
-    let mut linear: Vec<(String, Fact)> = Vec::new();
-    for input in &inputs {
-        let text = input.relation.to_string();
-        if seen.contains(&text) {
-            continue;
-        }
-        seen.push(text);
-        input.relation.collect_symbols(&mut symbols);
-        let Ok((normal, cs)) = setup.normal_cached(input.relation) else {
-            return not_shown(
-                names,
-                format!("{} is too large to evaluate exactly", input.name),
-            );
-        };
-        if let Some(reason) = contradiction(setup, input, &normal, &cs) {
-            return inconsistent(names, reason);
-        }
-        if input.quantifier.is_none() {
-            if let Some(fact) = linear_fact(setup, &normal) {
-                linear.push((input.name.clone(), fact));
-            }
-        }
-        // The `assume` facts in the context are checked by the point search
-        // itself; the rest are relations the point must satisfy.
-        // A quantified step must hold for every value of its variable: a
-        // point shows nothing about it, so the search leaves it out (and
-        // the verdict below says so).
-        if input.assumption.is_none() && input.quantifier.is_none() {
-            normals.push(normal);
-            given_names.push(input.name.clone());
-        }
-        conditions.extend(cs);
-    }
-    if let Some(reason) = linear_contradiction(setup, &linear) {
-        return inconsistent(names, reason);
-    }
-    // A quantified input is decided over its whole range at a point the
-    // search found for the others; several points are tried.
-    let mut quantified = Vec::new();
-    for input in inputs.iter().filter(|i| i.quantifier.is_some()) {
-        let q = input.quantifier.expect("filtered");
-        let var = setup.vars.get(&q.variable.value).copied();
-        let mut l = setup.lowerer();
-        let (Some(var), Ok(lo), Ok(hi)) = (var, l.lower(&q.lo), l.lower(&q.hi)) else {
-            return not_shown(
-                names,
-                format!("the range of step {} cannot be evaluated", input.name),
-            );
-        };
-        let Ok((normal, _)) = setup.normal_cached(input.relation) else {
-            return not_shown(
-                names,
-                format!("{} is too large to evaluate exactly", input.name),
-            );
-        };
-        quantified.push((var, lo, hi, normal));
-    }
-    let mut found = find_point(setup, &normals, &conditions, SEED, |_| true);
-    let mut attempt = 0;
-    while let Some(point) = &found.point {
-        let all = quantified
-            .iter()
-            .all(|(var, lo, hi, n)| holds_over_range(setup, point, *var, (lo, hi), n));
-        if all || attempt == QUANTIFIED_ATTEMPTS {
-            break;
-        }
-        attempt += 1;
-        found = find_point(setup, &normals, &conditions, SEED + attempt, |_| true);
-    }
+    let settled = constraints(setup, &inputs).and_then(|constraints| {
+        quantified_inputs(setup, &inputs).map(|quantified| (constraints, quantified))
+    });
+    let (mut constraints, quantified) = match settled {
+        Ok(v) => v,
+        Err(settled) => return settled.report(names),
+    };
+    let (found, attempt) = search_witness(setup, &constraints, &quantified);
     if found.point.is_none() && setup.cx.work_exhausted() {
         return not_shown(
             names,
@@ -342,12 +309,12 @@ pub(super) fn check_inputs(setup: &mut Setup<'_>) -> (InputsReport, Option<Findi
         }
         Some(point) => {
             // A bound variable has no value of its own.
-            symbols.retain(|name| {
+            constraints.symbols.retain(|name| {
                 !inputs
                     .iter()
                     .any(|i| i.quantifier.is_some_and(|q| q.variable.value == *name))
             });
-            let witness = point_values(setup, &point, &symbols);
+            let witness = point_values(setup, &point, &constraints.symbols);
             let report = InputsReport {
                 status: InputsStatus::Consistent,
                 inputs: names,
@@ -367,33 +334,135 @@ pub(super) fn check_inputs(setup: &mut Setup<'_>) -> (InputsReport, Option<Findi
             };
             (report, None)
         }
-        None => {
-            // Which equations no symbol could be solved for: points meet
-            // those only by chance, and they are where to look.
-            let unsolved: Vec<&str> = found
-                .unsolved
-                .iter()
-                .filter_map(|&i| given_names.get(i).map(String::as_str))
-                .collect();
-            let unsolved = match &unsolved[..] {
-                [] => String::new(),
-                [one] => format!("; step {one} could not be solved for any of its symbols"),
-                many => format!(
-                    "; steps {} could not be solved for any of their symbols",
-                    many.join(", ")
-                ),
-            };
-            not_shown(
-                names,
-                format!(
-                    "no point of the declared domains was found at which every given step and \
-                     assume fact holds ({} points drawn{unsolved}), and no contradiction among \
-                     them was proved: the derived steps may be vacuous",
-                    found.drawn
-                ),
-            )
-        }
+        None => not_shown(names, no_witness_reason(&found, &constraints.given_names)),
     }
+}
+
+/// Lower every input once, settling the inputs inconsistent when one of
+/// them, or their linear facts together, cannot hold.
+fn constraints(setup: &mut Setup<'_>, inputs: &[Input<'_>]) -> Result<Constraints, Settled> {
+    let mut out = Constraints {
+        normals: Vec::new(),
+        given_names: Vec::new(),
+        conditions: Vec::new(),
+        symbols: Vec::new(),
+    };
+    // A relation given twice constrains the point once.
+    let mut seen: Vec<String> = Vec::new();
+    let mut linear: Vec<(String, Fact)> = Vec::new();
+    for input in inputs {
+        let text = input.relation.to_string();
+        if seen.contains(&text) {
+            continue;
+        }
+        seen.push(text);
+        input.relation.collect_symbols(&mut out.symbols);
+        let Ok((normal, cs)) = setup.normal_cached(input.relation) else {
+            return Err(Settled::NotShown(format!(
+                "{} is too large to evaluate exactly",
+                input.name
+            )));
+        };
+        if let Some(reason) = contradiction(setup, input, &normal, &cs) {
+            return Err(Settled::Inconsistent(reason));
+        }
+        if input.quantifier.is_none() {
+            if let Some(fact) = linear_fact(setup, &normal) {
+                linear.push((input.name.clone(), fact));
+            }
+        }
+        // The `assume` facts in the context are checked by the point search
+        // itself; the rest are relations the point must satisfy.
+        // A quantified step must hold for every value of its variable: a
+        // point shows nothing about it, so the search leaves it out (and
+        // the verdict below says so).
+        if input.assumption.is_none() && input.quantifier.is_none() {
+            out.normals.push(normal);
+            out.given_names.push(input.name.clone());
+        }
+        out.conditions.extend(cs);
+    }
+    if let Some(reason) = linear_contradiction(setup, &linear) {
+        return Err(Settled::Inconsistent(reason));
+    }
+    Ok(out)
+}
+
+/// The quantified inputs with their ranges lowered: each is decided over
+/// its whole range at a point the search found for the others.
+fn quantified_inputs(
+    setup: &mut Setup<'_>,
+    inputs: &[Input<'_>],
+) -> Result<Vec<QuantifiedInput>, Settled> {
+    let mut quantified = Vec::new();
+    for input in inputs.iter().filter(|i| i.quantifier.is_some()) {
+        let q = input.quantifier.expect("filtered");
+        let var = setup.vars.get(&q.variable.value).copied();
+        let mut l = setup.lowerer();
+        let (Some(var), Ok(lo), Ok(hi)) = (var, l.lower(&q.lo), l.lower(&q.hi)) else {
+            return Err(Settled::NotShown(format!(
+                "the range of step {} cannot be evaluated",
+                input.name
+            )));
+        };
+        let Ok((normal, _)) = setup.normal_cached(input.relation) else {
+            return Err(Settled::NotShown(format!(
+                "{} is too large to evaluate exactly",
+                input.name
+            )));
+        };
+        quantified.push((var, lo, hi, normal));
+    }
+    Ok(quantified)
+}
+
+/// Search for a witness of the constraints; while the quantified inputs
+/// fail over their ranges at the point found, several more points are
+/// tried. The search and the attempts it took.
+fn search_witness(
+    setup: &Setup<'_>,
+    constraints: &Constraints,
+    quantified: &[QuantifiedInput],
+) -> (Searched, u64) {
+    let (normals, conditions) = (&constraints.normals, &constraints.conditions);
+    let mut found = find_point(setup, normals, conditions, SEED, |_| true);
+    let mut attempt = 0;
+    while let Some(point) = &found.point {
+        let all = quantified
+            .iter()
+            .all(|(var, lo, hi, n)| holds_over_range(setup, point, *var, (lo, hi), n));
+        if all || attempt == QUANTIFIED_ATTEMPTS {
+            break;
+        }
+        attempt += 1;
+        found = find_point(setup, normals, conditions, SEED + attempt, |_| true);
+    }
+    (found, attempt)
+}
+
+/// Why no witness was found, naming the equations no symbol could be
+/// solved for: points meet those only by chance, and they are where to
+/// look.
+fn no_witness_reason(found: &Searched, given_names: &[String]) -> String {
+    let unsolved: Vec<&str> = found
+        .unsolved
+        .iter()
+        .filter_map(|&i| given_names.get(i).map(String::as_str))
+        .collect();
+    let unsolved = match &unsolved[..] {
+        [] => String::new(),
+        [one] => format!("; step {one} could not be solved for any of its symbols"),
+        many => format!(
+            "; steps {} could not be solved for any of their symbols",
+            many.join(", ")
+        ),
+    };
+    format!(
+        "no point of the declared domains was found at which every given step and \
+         assume fact holds ({} points drawn{unsolved}), and no contradiction among \
+         them was proved: the derived steps may be vacuous",
+        found.drawn
+    )
 }
 
 /// Why `input` can hold nowhere, if that is certified: its two sides
@@ -444,7 +513,7 @@ fn contradiction(
     ))
 }
 
-fn inconsistent(inputs: Vec<String>, reason: String) -> (InputsReport, Option<Finding>) {
+fn inconsistent(inputs: Vec<String>, reason: String) -> Checked {
     let finding = Finding {
         kind: FindingKind::Inputs,
         subject: "the inputs are inconsistent".into(),
@@ -462,7 +531,7 @@ fn inconsistent(inputs: Vec<String>, reason: String) -> (InputsReport, Option<Fi
     (report, Some(finding))
 }
 
-fn not_shown(inputs: Vec<String>, reason: String) -> (InputsReport, Option<Finding>) {
+fn not_shown(inputs: Vec<String>, reason: String) -> Checked {
     let finding = Finding {
         kind: FindingKind::Inputs,
         subject: "the inputs were not shown consistent".into(),

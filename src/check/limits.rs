@@ -17,9 +17,10 @@ use super::report::{ConvergenceRow, LimitReport, SeriesTerm};
 use super::setup::Setup;
 use super::Options;
 use crate::algebra::context::RatFun;
+use crate::algebra::poly::Var;
 use crate::algebra::series::{Expander, Point, Series, SeriesError};
 use crate::algebra::text::ratfun_text;
-use crate::syntax::ast::{Constant, LimitDecl, LimitPoint, Side};
+use crate::syntax::ast::{Constant, Expr, LimitDecl, LimitPoint, Side};
 use rug::float::Constant as MpfrConstant;
 use rug::ops::Pow;
 use rug::Float;
@@ -137,35 +138,14 @@ fn check_limit_within(setup: &mut Setup<'_>, l: &LimitDecl, options: &Options) -
     let Some(&var) = setup.vars.get(&x) else {
         return failure(l, approach, format!("unknown symbol {x}"));
     };
-    let lowered = (|| {
-        let mut lw = setup.lowerer();
-        Ok::<_, crate::algebra::lower::LowerError>((lw.lower(side)?, lw.lower(&l.expected)?))
-    })();
-    let Ok((f, e)) = lowered else {
-        return failure(l, approach, "the expressions could not be lowered".into());
-    };
     let order = l.order.as_ref().map_or(3, |o| o.value.clamp(1, 12)) as i32;
     let required = required_error(l);
     // Enough relative terms to see the required error order, whatever the
     // valuation of the expected expression.
     let terms = (order + 3).max(required.map_or(0, |r| r + 3));
-    let expanded = (|| {
-        let mut ex = Expander::new(&mut setup.cx, var, point, terms);
-        let sf = ex.ratfun(&f)?;
-        let se = ex.ratfun(&e)?;
-        let diff = ex.sub(&sf, &se)?;
-        Ok::<(Series, Series, Series), SeriesError>((sf, se, diff))
-    })();
-    let (sf, se, diff) = match expanded {
+    let (sf, se, diff) = match expansions(setup, side, &l.expected, (var, point), terms) {
         Ok(v) => v,
-        Err(err) => {
-            let why = match err {
-                SeriesError::TooLarge => "the expansion grows too large".to_string(),
-                SeriesError::HalfPower => "a half-integer power appears (not supported)".into(),
-                SeriesError::Uncertified(s) => s,
-            };
-            return failure(l, approach, why);
-        }
+        Err(why) => return failure(l, approach, why),
     };
     let Some(v_expected) = se.valuation() else {
         return failure(l, approach, "the expected expression vanishes".into());
@@ -212,29 +192,10 @@ fn check_limit_within(setup: &mut Setup<'_>, l: &LimitDecl, options: &Options) -
         })
         .collect();
     let convergence = convergence(setup, l, side, &x, point, relative, options);
-    let reason = match (leading, certified) {
-        (false, _) if relative => Some(format!(
-            "the side and the expected expression differ at leading order: their ratio does \
-             not tend to 1 as {approach}"
-        )),
-        (false, _) => Some(format!(
-            "the side minus the expected expression does not tend to 0 faster than the \
-             expected expression's leading term as {approach}: their difference is of order {}",
-            if v_diff == 0 {
-                "1".to_string()
-            } else {
-                power_text(&x, point, v_diff)
-            }
-        )),
-        (true, false) => Some(format!(
-            "the leading behaviour agrees, but the error is only O({}) where `error {}` asks \
-             for O({}): a correction term of the expected expression is wrong",
-            power_text(&x, point, error_order),
-            required.unwrap_or_default(),
-            power_text(&x, point, required.unwrap_or_default()),
-        )),
-        (true, true) => None,
-    };
+    let reason = (!certified).then(|| {
+        let orders = (v_diff, error_order, required);
+        uncertified_reason(&x, point, &approach, relative, leading, orders)
+    });
     LimitReport {
         name: l.name.value.clone(),
         of: format!("{} of {}", side_word(l.side.value), l.step.value),
@@ -261,12 +222,80 @@ fn check_limit_within(setup: &mut Setup<'_>, l: &LimitDecl, options: &Options) -
     }
 }
 
+/// The series of the side `f`, of the expected expression `e` and of their
+/// difference in the variable `var` at `point`; why not, in words.
+fn expansions(
+    setup: &mut Setup<'_>,
+    f: &Expr,
+    e: &Expr,
+    (var, point): (Var, Point),
+    terms: i32,
+) -> Result<(Series, Series, Series), String> {
+    let lowered = (|| {
+        let mut lw = setup.lowerer();
+        Ok::<_, crate::algebra::lower::LowerError>((lw.lower(f)?, lw.lower(e)?))
+    })();
+    let Ok((f, e)) = lowered else {
+        return Err("the expressions could not be lowered".into());
+    };
+    let expanded = (|| {
+        let mut ex = Expander::new(&mut setup.cx, var, point, terms);
+        let sf = ex.ratfun(&f)?;
+        let se = ex.ratfun(&e)?;
+        let diff = ex.sub(&sf, &se)?;
+        Ok::<(Series, Series, Series), SeriesError>((sf, se, diff))
+    })();
+    expanded.map_err(|err| match err {
+        SeriesError::TooLarge => "the expansion grows too large".to_string(),
+        SeriesError::HalfPower => "a half-integer power appears (not supported)".into(),
+        SeriesError::Uncertified(s) => s,
+    })
+}
+
+/// Why a limit is not certified: the leading behaviour differs (in the
+/// measure `relative` says), or the error is of a lower order than
+/// `error N` asks. `orders`: the valuation of side − expected, the error
+/// order found and the one required.
+fn uncertified_reason(
+    x: &str,
+    point: Point,
+    approach: &str,
+    relative: bool,
+    leading: bool,
+    (v_diff, error_order, required): (i32, i32, Option<i32>),
+) -> String {
+    if !leading && relative {
+        format!(
+            "the side and the expected expression differ at leading order: their ratio does \
+             not tend to 1 as {approach}"
+        )
+    } else if !leading {
+        format!(
+            "the side minus the expected expression does not tend to 0 faster than the \
+             expected expression's leading term as {approach}: their difference is of order {}",
+            if v_diff == 0 {
+                "1".to_string()
+            } else {
+                power_text(x, point, v_diff)
+            }
+        )
+    } else {
+        format!(
+            "the leading behaviour agrees, but the error is only O({}) where `error {}` asks \
+             for O({}): a correction term of the expected expression is wrong",
+            power_text(x, point, error_order),
+            required.unwrap_or_default(),
+            power_text(x, point, required.unwrap_or_default()),
+        )
+    }
+}
+
 /// MPFR numbers of the approach: every other symbol at 1 (constants at
 /// their value), the variable at 10^∓k.
 fn convergence(
     setup: &Setup<'_>,
     l: &LimitDecl,
-    side: &crate::syntax::ast::Expr,
+    side: &Expr,
     x: &str,
     point: Point,
     relative: bool,
