@@ -29,10 +29,12 @@
 use super::instance::rename_expr;
 use crate::algebra::context::{RatFun, VarKind};
 use crate::algebra::interval::{Interval, PointEvaluator};
-use crate::algebra::lower::LowerError;
+use crate::algebra::lower::{Condition, LowerError};
 use crate::algebra::sign::SignSet;
 use crate::check::claims::{self, Claim, Claims};
-use crate::check::report::{Certificate, Counterexample, Implication, SignFact, Verdict};
+use crate::check::report::{
+    Certificate, ConditionReport, Counterexample, Implication, SignFact, Verdict,
+};
 use crate::check::setup::Setup;
 use crate::check::step::{condition_reports, lower_failed, Outcome};
 use crate::syntax::ast::{Expr, ExprKind, Func, RelOp, Rule, RuleKind, Step};
@@ -97,7 +99,7 @@ fn enclose(
     setup: &mut Setup<'_>,
     e: &Expr,
     values: &HashMap<String, Rational>,
-    conditions: &mut Vec<crate::algebra::lower::Condition>,
+    conditions: &mut Vec<Condition>,
 ) -> Result<Option<Interval>, LowerError> {
     let mut l = setup.lowerer();
     for (name, q) in values {
@@ -126,6 +128,218 @@ fn enclose(
     Ok(PointEvaluator::strict(&setup.cx, &point).ratfun(&r))
 }
 
+/// The step's sides `(X, c)`: the one with symbols, the number it is
+/// compared with; an unproved outcome when the relation or its tolerance
+/// does not fit `evaluate`.
+fn evaluated_sides<'s>(
+    step: &'s Step,
+    tolerance: Option<&Spanned<Rational>>,
+) -> Result<(&'s Expr, &'s Expr), Outcome> {
+    let r = &step.relation;
+    match (r.op.value, tolerance) {
+        (RelOp::Approx, None) => {
+            return Err(Outcome::unproved(
+                "a `≈` step declares its relative tolerance: write `by evaluate within 1e-3`",
+            ))
+        }
+        (RelOp::Eq, Some(_)) => {
+            return Err(Outcome::unproved(
+                "a step evaluated within a tolerance states `≈` (or `~=`), not `=`",
+            ))
+        }
+        (RelOp::Eq | RelOp::Approx, _) => {}
+        _ => {
+            return Err(Outcome::unproved(
+                "`evaluate` gives an equation `X = c` or an approximation `X ≈ c`",
+            ))
+        }
+    }
+    match (has_symbols(&r.lhs), has_symbols(&r.rhs)) {
+        (true, false) => Ok((&r.lhs, &r.rhs)),
+        (false, true) => Ok((&r.rhs, &r.lhs)),
+        _ => Err(Outcome::unproved(
+            "`evaluate` needs one side with symbols and the other a number, as in \
+             `M ~= 5.97e24 kg`",
+        )),
+    }
+}
+
+/// What the premises of an `evaluate` step give: exact values and at most
+/// one formula.
+struct Givens<'s> {
+    /// Each symbol's exact value.
+    values: HashMap<String, Rational>,
+    /// Each symbol's value as written, for the numeric cross-check.
+    value_exprs: HashMap<&'s str, &'s Expr>,
+    /// The formula premise, if any.
+    formula: Option<&'s Step>,
+}
+
+/// Sort the premises into values and a formula, lowering each value
+/// exactly; an unproved outcome for any premise that is neither.
+fn read_givens<'s>(
+    setup: &mut Setup<'_>,
+    premises: &[&'s Step],
+    conditions: &mut Vec<Condition>,
+) -> Result<Givens<'s>, Outcome> {
+    let mut values: HashMap<String, Rational> = HashMap::new();
+    let mut value_exprs: HashMap<&str, &Expr> = HashMap::new();
+    let mut formulas = Vec::new();
+    for p in premises {
+        if let Some((name, value)) = value_premise(p) {
+            let v = super::lower(setup, value, conditions).map_err(lower_failed)?;
+            let Some(q) = v.as_constant() else {
+                return Err(Outcome::unproved(format!(
+                    "({}) gives `{name}` the value {value}, which is not a rational number: \
+                     write the value as a decimal",
+                    p.id.value
+                )));
+            };
+            if values.insert(name.to_string(), q).is_some() {
+                return Err(Outcome::unproved(format!(
+                    "two premises give `{name}` a value"
+                )));
+            }
+            value_exprs.insert(name, value);
+        } else if p.relation.op.value == RelOp::Eq {
+            formulas.push(*p);
+        } else {
+            return Err(Outcome::unproved(format!(
+                "({}) is neither a value `x = NUMBER` nor an equation for the step's side",
+                p.id.value
+            )));
+        }
+    }
+    if formulas.len() > 1 {
+        return Err(Outcome::unproved(
+            "`evaluate` takes values and at most one formula: derive the formula for the \
+             step's side first",
+        ));
+    }
+    Ok(Givens {
+        values,
+        value_exprs,
+        formula: formulas.first().copied(),
+    })
+}
+
+/// What was evaluated: the expression, the formula premise that led to it
+/// (when it is not the step's side itself), and its enclosure.
+struct Evaluated<'s> {
+    expr: &'s Expr,
+    via: Option<&'s str>,
+    enclosure: Interval,
+}
+
+/// Enclose the step's side `x` at the values, or, when some of its symbols
+/// have none, the formula premise's other side.
+fn evaluate_side<'s>(
+    setup: &mut Setup<'_>,
+    x: &'s Expr,
+    givens: &Givens<'s>,
+    conditions: &mut Vec<Condition>,
+) -> Result<Evaluated<'s>, Outcome> {
+    let values = &givens.values;
+    let direct = enclose(setup, x, values, conditions).map_err(lower_failed)?;
+    match (direct, givens.formula) {
+        (Some(enclosure), _) => Ok(Evaluated {
+            expr: x,
+            via: None,
+            enclosure,
+        }),
+        (None, Some(f)) => {
+            let xv = super::lower(setup, x, conditions).map_err(lower_failed)?;
+            let side = |setup: &mut Setup<'_>, e: &Expr, cs: &mut Vec<_>| {
+                super::lower(setup, e, cs)
+                    .ok()
+                    .is_some_and(|v| setup.cx.equal(&v, &xv) == Ok(true))
+            };
+            let other = if side(setup, &f.relation.lhs, conditions) {
+                &f.relation.rhs
+            } else if side(setup, &f.relation.rhs, conditions) {
+                &f.relation.lhs
+            } else {
+                return Err(Outcome::unproved(format!(
+                    "neither side of ({}) is the step's `{x}`: write the formula as `{x} = …`",
+                    f.id.value
+                )));
+            };
+            match enclose(setup, other, values, conditions) {
+                Ok(Some(enclosure)) => Ok(Evaluated {
+                    expr: other,
+                    via: Some(f.id.value.as_str()),
+                    enclosure,
+                }),
+                Ok(None) => Err(Outcome::unproved(format!(
+                    "`{other}` has a symbol no premise gives a value, or is undefined at \
+                     the values: each of its symbols needs a premise `x = NUMBER`"
+                ))),
+                Err(e) => Err(lower_failed(e)),
+            }
+        }
+        (None, None) => Err(Outcome::unproved(format!(
+            "`{x}` has a symbol no premise gives a value, and no formula premise gives \
+             it: each symbol needs a premise `x = NUMBER`"
+        ))),
+    }
+}
+
+/// The range `[c − TOL·|c|, c + TOL·|c|]` an evaluation must lie in, with
+/// its slack `TOL·|c|` and the words that show it.
+struct Target {
+    c: Rational,
+    tol: Rational,
+    slack: Rational,
+    lo: Rational,
+    hi: Rational,
+    words: String,
+    /// Whether the step states `≈` within a tolerance (not `=`).
+    approximate: bool,
+}
+
+impl Target {
+    fn new(c: Rational, tolerance: Option<&Spanned<Rational>>) -> Self {
+        let tol = tolerance.map_or_else(Rational::new, |t| t.value.clone());
+        let slack = &tol * Rational::from(c.abs_ref());
+        let (lo, hi) = (Rational::from(&c - &slack), Rational::from(&c + &slack));
+        let words = if tolerance.is_some() {
+            format!(
+                "{} ± {} (relative {})",
+                number_text(&c),
+                number_text(&slack),
+                number_text(&tol)
+            )
+        } else {
+            number_text(&c)
+        };
+        Target {
+            c,
+            tol,
+            slack,
+            lo,
+            hi,
+            words,
+            approximate: tolerance.is_some(),
+        }
+    }
+}
+
+/// The exact value of the number `c` the evaluation is compared with.
+fn compared_value(
+    setup: &mut Setup<'_>,
+    c: &Expr,
+    conditions: &mut Vec<Condition>,
+) -> Result<Rational, Outcome> {
+    match super::lower(setup, c, conditions).map(|v| v.as_constant()) {
+        Ok(Some(q)) => Ok(q),
+        Ok(None) => Err(Outcome::unproved(format!(
+            "`{c}` is not a rational number: the value an evaluation is compared with is \
+             written as a number"
+        ))),
+        Err(e) => Err(lower_failed(e)),
+    }
+}
+
 /// Check an `evaluate` step.
 pub fn check(
     setup: &mut Setup<'_>,
@@ -133,140 +347,25 @@ pub fn check(
     premises: &[&Step],
     tolerance: Option<&Spanned<Rational>>,
 ) -> Outcome {
-    let r = &step.relation;
-    match (r.op.value, tolerance) {
-        (RelOp::Approx, None) => {
-            return Outcome::unproved(
-                "a `≈` step declares its relative tolerance: write `by evaluate within 1e-3`",
-            )
-        }
-        (RelOp::Eq, Some(_)) => {
-            return Outcome::unproved(
-                "a step evaluated within a tolerance states `≈` (or `~=`), not `=`",
-            )
-        }
-        (RelOp::Eq | RelOp::Approx, _) => {}
-        _ => {
-            return Outcome::unproved(
-                "`evaluate` gives an equation `X = c` or an approximation `X ≈ c`",
-            )
-        }
-    }
-    let (x, c) = match (has_symbols(&r.lhs), has_symbols(&r.rhs)) {
-        (true, false) => (&r.lhs, &r.rhs),
-        (false, true) => (&r.rhs, &r.lhs),
-        _ => {
-            return Outcome::unproved(
-                "`evaluate` needs one side with symbols and the other a number, as in \
-                 `M ~= 5.97e24 kg`",
-            )
-        }
+    let (x, c) = match evaluated_sides(step, tolerance) {
+        Ok(sides) => sides,
+        Err(o) => return o,
     };
-    let mut values: HashMap<String, Rational> = HashMap::new();
-    let mut value_exprs: HashMap<&str, &Expr> = HashMap::new();
-    let mut formulas = Vec::new();
     let mut conditions = Vec::new();
-    for p in premises {
-        if let Some((name, value)) = value_premise(p) {
-            let v = match super::lower(setup, value, &mut conditions) {
-                Ok(v) => v,
-                Err(e) => return lower_failed(e),
-            };
-            let Some(q) = v.as_constant() else {
-                return Outcome::unproved(format!(
-                    "({}) gives `{name}` the value {value}, which is not a rational number: \
-                     write the value as a decimal",
-                    p.id.value
-                ));
-            };
-            if values.insert(name.to_string(), q).is_some() {
-                return Outcome::unproved(format!("two premises give `{name}` a value"));
-            }
-            value_exprs.insert(name, value);
-        } else if p.relation.op.value == RelOp::Eq {
-            formulas.push(*p);
-        } else {
-            return Outcome::unproved(format!(
-                "({}) is neither a value `x = NUMBER` nor an equation for the step's side",
-                p.id.value
-            ));
-        }
-    }
-    if formulas.len() > 1 {
-        return Outcome::unproved(
-            "`evaluate` takes values and at most one formula: derive the formula for the \
-             step's side first",
-        );
-    }
-    // What to evaluate: the side itself, or the formula's other side.
-    let mut evaluated = x;
-    let mut via = None;
-    let direct = match enclose(setup, x, &values, &mut conditions) {
-        Ok(v) => v,
-        Err(e) => return lower_failed(e),
+    let givens = match read_givens(setup, premises, &mut conditions) {
+        Ok(g) => g,
+        Err(o) => return o,
     };
-    let enclosure = match (direct, formulas.first()) {
-        (Some(iv), _) => iv,
-        (None, Some(f)) => {
-            let xv = match super::lower(setup, x, &mut conditions) {
-                Ok(v) => v,
-                Err(e) => return lower_failed(e),
-            };
-            let side = |setup: &mut Setup<'_>, e: &Expr, cs: &mut Vec<_>| {
-                super::lower(setup, e, cs)
-                    .ok()
-                    .is_some_and(|v| setup.cx.equal(&v, &xv) == Ok(true))
-            };
-            let other = if side(setup, &f.relation.lhs, &mut conditions) {
-                &f.relation.rhs
-            } else if side(setup, &f.relation.rhs, &mut conditions) {
-                &f.relation.lhs
-            } else {
-                return Outcome::unproved(format!(
-                    "neither side of ({}) is the step's `{x}`: write the formula as `{x} = …`",
-                    f.id.value
-                ));
-            };
-            match enclose(setup, other, &values, &mut conditions) {
-                Ok(Some(iv)) => {
-                    evaluated = other;
-                    via = Some(f.id.value.as_str());
-                    iv
-                }
-                Ok(None) => {
-                    return Outcome::unproved(format!(
-                        "`{other}` has a symbol no premise gives a value, or is undefined at \
-                         the values: each of its symbols needs a premise `x = NUMBER`"
-                    ))
-                }
-                Err(e) => return lower_failed(e),
-            }
-        }
-        (None, None) => {
-            return Outcome::unproved(format!(
-                "`{x}` has a symbol no premise gives a value, and no formula premise gives \
-                 it: each symbol needs a premise `x = NUMBER`"
-            ))
-        }
+    let evaluated = match evaluate_side(setup, x, &givens, &mut conditions) {
+        Ok(e) => e,
+        Err(o) => return o,
     };
-    let c_value = match super::lower(setup, c, &mut conditions).map(|v| v.as_constant()) {
-        Ok(Some(q)) => q,
-        Ok(None) => {
-            return Outcome::unproved(format!(
-                "`{c}` is not a rational number: the value an evaluation is compared with is \
-                 written as a number"
-            ))
-        }
-        Err(e) => return lower_failed(e),
+    let target = match compared_value(setup, c, &mut conditions) {
+        Ok(q) => Target::new(q, tolerance),
+        Err(o) => return o,
     };
-    let tol = tolerance.map_or_else(Rational::new, |t| t.value.clone());
-    let slack = &tol * Rational::from(c_value.abs_ref());
-    let (lo, hi) = (
-        Rational::from(&c_value - &slack),
-        Rational::from(&c_value + &slack),
-    );
-    let inside = enclosure.lo >= lo && enclosure.hi <= hi;
-    let outside = enclosure.hi < lo || enclosure.lo > hi;
+    let enclosure = &evaluated.enclosure;
+    let inside = enclosure.lo >= target.lo && enclosure.hi <= target.hi;
     let shown = if enclosure.is_point() {
         number_text(&enclosure.lo)
     } else {
@@ -276,54 +375,76 @@ pub fn check(
             number_text(&enclosure.hi)
         )
     };
-    let range = if tolerance.is_some() {
-        format!(
-            "{} ± {} (relative {})",
-            number_text(&c_value),
-            number_text(&slack),
-            number_text(&tol)
-        )
-    } else {
-        number_text(&c_value)
-    };
     let conditions = condition_reports(setup, &conditions);
     if !inside {
-        let mut o = Outcome::unproved(format!(
-            "at the premises' values `{evaluated}` lies in {shown}, which is {} {range}",
-            if outside { "outside" } else { "not within" }
-        ));
-        o.conditions = conditions;
-        o.claims = Some(Claims::default());
-        if outside {
-            o.verdict = Verdict::Refuted;
-            let mut shown_values: Vec<(String, String)> = values
-                .iter()
-                .map(|(n, q)| (n.clone(), q.to_string()))
-                .collect();
-            shown_values.sort();
-            o.counterexample = Some(Counterexample {
-                values: shown_values,
-                lhs: format!("{:.9e}", enclosure.midpoint_f64()),
-                rhs: number_text(&c_value),
-                explanation: format!(
-                    "every premise holds at these values and `{evaluated}` is enclosed in \
-                     {shown} (exact rational intervals), outside {range}: the step fails"
-                ),
-            });
-        }
-        return o;
+        return missed(&evaluated, &target, &givens.values, &shown, conditions);
     }
+    certified(x, &evaluated, target, &givens, &shown, conditions)
+}
+
+/// The outcome of an evaluation that is not within the target: refuted,
+/// with the premises' values as the counterexample, when it lies wholly
+/// outside; unproved when the enclosure only overlaps it.
+fn missed(
+    evaluated: &Evaluated<'_>,
+    target: &Target,
+    values: &HashMap<String, Rational>,
+    shown: &str,
+    conditions: Vec<ConditionReport>,
+) -> Outcome {
+    let (enclosure, range) = (&evaluated.enclosure, &target.words);
+    let outside = enclosure.hi < target.lo || enclosure.lo > target.hi;
+    let mut o = Outcome::unproved(format!(
+        "at the premises' values `{}` lies in {shown}, which is {} {range}",
+        evaluated.expr,
+        if outside { "outside" } else { "not within" }
+    ));
+    o.conditions = conditions;
+    o.claims = Some(Claims::default());
+    if outside {
+        o.verdict = Verdict::Refuted;
+        let mut shown_values: Vec<(String, String)> = values
+            .iter()
+            .map(|(n, q)| (n.clone(), q.to_string()))
+            .collect();
+        shown_values.sort();
+        o.counterexample = Some(Counterexample {
+            values: shown_values,
+            lhs: format!("{:.9e}", enclosure.midpoint_f64()),
+            rhs: number_text(&target.c),
+            explanation: format!(
+                "every premise holds at these values and `{}` is enclosed in \
+                 {shown} (exact rational intervals), outside {range}: the step fails",
+                evaluated.expr
+            ),
+        });
+    }
+    o
+}
+
+/// The certified outcome of an evaluation within the target, with the
+/// claim `TOL·|c| − |E − c| ≥ 0` the numeric layer re-evaluates at the
+/// values.
+fn certified(
+    x: &Expr,
+    evaluated: &Evaluated<'_>,
+    target: Target,
+    givens: &Givens<'_>,
+    shown: &str,
+    conditions: Vec<ConditionReport>,
+) -> Outcome {
+    let (expr, range) = (evaluated.expr, &target.words);
     let mut o = Outcome::new(Verdict::Certified);
     o.implication = Some(Implication::Implies);
     o.orientation = Some(1);
     o.conditions = conditions;
     o.certificate = Some(Certificate {
         identity: format!(
-            "{}`{evaluated}` at the premises' exact values is enclosed in {shown} (exact \
+            "{}`{expr}` at the premises' exact values is enclosed in {shown} (exact \
              rational intervals), within {range}",
-            via.map_or_else(String::new, |f| format!(
-                "({f}) gives `{x}` = `{evaluated}`; "
-            ))
+            evaluated
+                .via
+                .map_or_else(String::new, |f| format!("({f}) gives `{x}` = `{expr}`; "))
         ),
         multiplier: SignFact {
             expression: "TOL·|c| − |X − c|".into(),
@@ -331,22 +452,21 @@ pub fn check(
             because: Vec::new(),
         },
     });
-    if tolerance.is_some() {
+    if target.approximate {
         o.notes.push(format!(
             "≈ to a relative {}: the value is {shown}",
-            number_text(&tol)
+            number_text(&target.tol)
         ));
     }
-    // The numeric layer re-evaluates |E − c| ≤ TOL·|c| at the values.
     let span = Span::default();
-    let substituted = rename_expr(evaluated, &value_exprs);
+    let substituted = rename_expr(expr, &givens.value_exprs);
     let abs = |e: Expr| Expr {
         kind: ExprKind::Call(Spanned::new(Func::Abs, span), Box::new(e)),
         span,
     };
     let margin = claims::sub(
-        &claims::number(slack, span),
-        &abs(claims::sub(&substituted, &claims::number(c_value, span))),
+        &claims::number(target.slack, span),
+        &abs(claims::sub(&substituted, &claims::number(target.c, span))),
     );
     o.claims = Some(Claims {
         facts: vec![Claim::Sign {

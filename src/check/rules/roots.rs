@@ -138,6 +138,9 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outcome
     )
 }
 
+/// Certify the step under one reading: the root `R` must be certified
+/// `≥ 0` and the premise a certified multiple of `x² − R²`; the rest
+/// depends on whether the step is an equation.
 fn certify(
     setup: &mut Setup<'_>,
     (step, premise_step): (&Step, &Step),
@@ -153,6 +156,49 @@ fn certify(
              x² < R² gives |x| < R only for R ≥ 0"
         ));
     }
+    let multiplier = squares_multiplier(setup, reading, premise, (x, root))?;
+    let facts = vec![
+        Claim::Sign {
+            expr: rt.clone(),
+            signs: SignSet::NONNEG,
+        },
+        Claim::RatioSign {
+            num: claims::difference(&premise_step.relation),
+            den: claims::sub(&claims::pow(xt, 2), &claims::pow(rt, 2)),
+            signs: multiplier.1,
+        },
+    ];
+    if conclusion.kind == Kind::Eq {
+        certify_equation(
+            setup,
+            reading,
+            (premise, conclusion),
+            (x, root),
+            multiplier,
+            facts,
+        )
+    } else {
+        certify_inequality(
+            setup,
+            step,
+            reading,
+            (premise, conclusion),
+            (x, root),
+            multiplier,
+            facts,
+        )
+    }
+}
+
+/// The factor `c` (and its sign) with premise `= c · (x² − R²)`: certified
+/// positive, or nonzero for an equation.
+fn squares_multiplier(
+    setup: &mut Setup<'_>,
+    reading: &Reading<'_>,
+    premise: &Normal,
+    (x, root): (&RatFun, &RatFun),
+) -> Result<(RatFun, SignSet), String> {
+    let (xt, rt) = (reading.x, reading.root);
     let squares = setup
         .cx
         .mul(x, x)
@@ -168,7 +214,7 @@ fn certify(
     } else {
         SignSet::POS
     };
-    let (c, c_sign) = quotient(setup, &premise.d, &squares)
+    quotient(setup, &premise.d, &squares)
         .filter(|(_, s)| s.within(needed) && *s != SignSet::EMPTY)
         .ok_or_else(|| {
             format!(
@@ -180,81 +226,16 @@ fn certify(
                     xt.to_string()
                 }
             )
-        })?;
-    let mut facts = vec![
-        Claim::Sign {
-            expr: rt.clone(),
-            signs: SignSet::NONNEG,
-        },
-        Claim::RatioSign {
-            num: claims::difference(&premise_step.relation),
-            den: claims::sub(&claims::pow(xt, 2), &claims::pow(rt, 2)),
-            signs: c_sign,
-        },
-    ];
-    let mut o = Outcome::new(Verdict::Certified);
-    o.orientation = Some(1);
-    if conclusion.kind == Kind::Eq {
-        if premise.kind != Kind::Eq {
-            return Err("an inequality's square roots are an inequality".into());
-        }
-        // The step must be `|x| = R`, or `x = R` with x ≥ 0: either is
-        // d_S = ±(x − R) or ±(|x| − R), whose square-root form the premise
-        // fixes; compare exactly.
-        let x_side = if reading.has_abs {
-            setup
-                .cx
-                .abs(x)
-                .map_err(|_| "the expressions grow too large".to_string())?
-        } else {
-            let sx = setup.cx.sign(x);
-            if !sx.within(SignSet::NONNEG) {
-                return Err(format!(
-                    "{xt} may be negative ({sx}), so x² = R² gives |x| = R, not x = R: write \
-                     abs({xt})"
-                ));
-            }
-            facts.push(Claim::Sign {
-                expr: xt.clone(),
-                signs: SignSet::NONNEG,
-            });
-            x.clone()
-        };
-        let target = setup
-            .cx
-            .sub(&x_side, root)
-            .map_err(|_| "the expressions grow too large".to_string())?;
-        if quotient(setup, &conclusion.d, &target).is_none_or(|(_, s)| !s.within(SignSet::NONZERO))
-        {
-            return Err(format!(
-                "the step is not `{}{xt}{} = {rt}` up to a nonzero factor",
-                if reading.has_abs { "abs(" } else { "" },
-                if reading.has_abs { ")" } else { "" }
-            ));
-        }
-        o.implication = Some(Implication::Equivalent);
-        o.certificate = Some(certificate(
-            setup,
-            format!(
-                "(premise) = c · (({xt})^2 − ({rt})^2) = 0 and {rt} ≥ 0, so |{xt}| = {rt}{}",
-                if reading.has_abs {
-                    String::new()
-                } else {
-                    format!(" = {xt} since {xt} ≥ 0")
-                }
-            ),
-            &c,
-            c_sign,
-        ));
-        o.claims = Some(Claims::certified(facts));
-        return Ok(o);
-    }
-    let follows = kind_follows(premise.kind, conclusion.kind)
-        || (premise.kind == Kind::Eq && conclusion.kind == Kind::Le);
-    if !follows {
-        return Err("a non-strict premise cannot give a strict root bound".into());
-    }
-    // The step: d_S = m · (|x| − R) or m · (x − R), m > 0.
+        })
+}
+
+/// `x − R` or `|x| − R` as the reading has it: the form the step's
+/// difference must be a multiple of.
+fn root_difference(
+    setup: &mut Setup<'_>,
+    reading: &Reading<'_>,
+    (x, root): (&RatFun, &RatFun),
+) -> Result<RatFun, String> {
     let x_side = if reading.has_abs {
         setup
             .cx
@@ -263,10 +244,87 @@ fn certify(
     } else {
         x.clone()
     };
-    let target = setup
+    setup
         .cx
         .sub(&x_side, root)
-        .map_err(|_| "the expressions grow too large".to_string())?;
+        .map_err(|_| "the expressions grow too large".to_string())
+}
+
+/// An equation's square roots: the step must be `|x| = R`, or `x = R` with
+/// x ≥ 0 certified.
+fn certify_equation(
+    setup: &mut Setup<'_>,
+    reading: &Reading<'_>,
+    (premise, conclusion): (&Normal, &Normal),
+    (x, root): (&RatFun, &RatFun),
+    (c, c_sign): (RatFun, SignSet),
+    mut facts: Vec<Claim>,
+) -> Result<Outcome, String> {
+    let (xt, rt) = (reading.x, reading.root);
+    if premise.kind != Kind::Eq {
+        return Err("an inequality's square roots are an inequality".into());
+    }
+    // Either shape is d_S = ±(x − R) or ±(|x| − R), whose square-root form
+    // the premise fixes; compare exactly.
+    if !reading.has_abs {
+        let sx = setup.cx.sign(x);
+        if !sx.within(SignSet::NONNEG) {
+            return Err(format!(
+                "{xt} may be negative ({sx}), so x² = R² gives |x| = R, not x = R: write \
+                 abs({xt})"
+            ));
+        }
+        facts.push(Claim::Sign {
+            expr: xt.clone(),
+            signs: SignSet::NONNEG,
+        });
+    }
+    let target = root_difference(setup, reading, (x, root))?;
+    if quotient(setup, &conclusion.d, &target).is_none_or(|(_, s)| !s.within(SignSet::NONZERO)) {
+        return Err(format!(
+            "the step is not `{}{xt}{} = {rt}` up to a nonzero factor",
+            if reading.has_abs { "abs(" } else { "" },
+            if reading.has_abs { ")" } else { "" }
+        ));
+    }
+    let mut o = Outcome::new(Verdict::Certified);
+    o.orientation = Some(1);
+    o.implication = Some(Implication::Equivalent);
+    o.certificate = Some(certificate(
+        setup,
+        format!(
+            "(premise) = c · (({xt})^2 − ({rt})^2) = 0 and {rt} ≥ 0, so |{xt}| = {rt}{}",
+            if reading.has_abs {
+                String::new()
+            } else {
+                format!(" = {xt} since {xt} ≥ 0")
+            }
+        ),
+        &c,
+        c_sign,
+    ));
+    o.claims = Some(Claims::certified(facts));
+    Ok(o)
+}
+
+/// An inequality's square roots: the step is d_S = m · (|x| − R) or
+/// m · (x − R) with m > 0; without `abs` it drops the lower side.
+fn certify_inequality(
+    setup: &mut Setup<'_>,
+    step: &Step,
+    reading: &Reading<'_>,
+    (premise, conclusion): (&Normal, &Normal),
+    (x, root): (&RatFun, &RatFun),
+    (c, c_sign): (RatFun, SignSet),
+    mut facts: Vec<Claim>,
+) -> Result<Outcome, String> {
+    let (xt, rt) = (reading.x, reading.root);
+    let follows = kind_follows(premise.kind, conclusion.kind)
+        || (premise.kind == Kind::Eq && conclusion.kind == Kind::Le);
+    if !follows {
+        return Err("a non-strict premise cannot give a strict root bound".into());
+    }
+    let target = root_difference(setup, reading, (x, root))?;
     let op = kind_symbol(conclusion.kind);
     let shape = if reading.has_abs {
         format!("abs({xt}) {op} {rt}")
@@ -277,6 +335,8 @@ fn certify(
         return Err(format!("the step is not `{shape}` up to a positive factor"));
     }
     let full = reading.has_abs && premise.kind == conclusion.kind;
+    let mut o = Outcome::new(Verdict::Certified);
+    o.orientation = Some(1);
     o.implication = Some(if full {
         Implication::Equivalent
     } else {
@@ -293,21 +353,7 @@ fn certify(
         c_sign,
     ));
     if !reading.has_abs {
-        let dropped = setup.cx.add(x, root).ok();
-        let certified = dropped.is_some_and(|d| setup.cx.sign(&d) == SignSet::POS);
-        o.dropped_side_certified = Some(certified);
-        o.notes.push(if certified {
-            format!(
-                "keeps only {xt} {op} {rt} of |{xt}| {op} {rt}; the dropped side −({rt}) < {xt} \
-                 holds anyway, since {xt} + {rt} > 0 is certified: nothing is lost under the \
-                 assumptions"
-            )
-        } else {
-            format!(
-                "keeps only {xt} {op} {rt} of |{xt}| {op} {rt}; the dropped side −({rt}) {op} \
-                 {xt} is not certified: the step is one-way"
-            )
-        });
+        note_dropped_side(setup, &mut o, (xt, rt), (x, root), op);
     } else if !full {
         o.notes.push(format!(
             "gives {shape} from a premise that says more ({} instead of {op})",
@@ -334,4 +380,30 @@ fn certify(
     });
     o.claims = Some(Claims::certified(facts));
     Ok(o)
+}
+
+/// Record whether the side `−R < x` that `x < R` drops from `|x| < R`
+/// holds anyway (`x + R > 0` certified), and say so in a note.
+fn note_dropped_side(
+    setup: &mut Setup<'_>,
+    o: &mut Outcome,
+    (xt, rt): (&Expr, &Expr),
+    (x, root): (&RatFun, &RatFun),
+    op: &str,
+) {
+    let dropped = setup.cx.add(x, root).ok();
+    let certified = dropped.is_some_and(|d| setup.cx.sign(&d) == SignSet::POS);
+    o.dropped_side_certified = Some(certified);
+    o.notes.push(if certified {
+        format!(
+            "keeps only {xt} {op} {rt} of |{xt}| {op} {rt}; the dropped side −({rt}) < {xt} \
+             holds anyway, since {xt} + {rt} > 0 is certified: nothing is lost under the \
+             assumptions"
+        )
+    } else {
+        format!(
+            "keeps only {xt} {op} {rt} of |{xt}| {op} {rt}; the dropped side −({rt}) {op} \
+             {xt} is not certified: the step is one-way"
+        )
+    });
 }
