@@ -13,6 +13,8 @@ use super::{
     certificate, failed_to_lower, kind_follows, kind_symbol, lower, normal, not_certified,
     quotient, sides, text,
 };
+use crate::algebra::context::RatFun;
+use crate::algebra::sign::SignSet;
 use crate::check::claims::{self, Claim, Claims};
 use crate::check::report::{Implication, Verdict};
 use crate::check::setup::{Kind, Setup};
@@ -57,32 +59,9 @@ pub fn split(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outcome
             reason,
         )
     };
-    let x = match (abs_argument(p.lo), abs_argument(p.hi), p.kind) {
-        (Some(x), _, Kind::Lt | Kind::Le) => x,
-        (_, Some(_), Kind::Lt | Kind::Le) => {
-            let reason = format!(
-                "the premise ({}) bounds |x| from below: |x| > y means x > y or x < −y, two \
-                 cases that no single step states; `split abs` needs `abs(x) < y` or `abs(x) <= y`",
-                premise_step.id.value
-            );
-            return refuse(setup, &conditions, reason);
-        }
-        (Some(_), _, _) | (_, Some(_), _) => {
-            let reason = format!(
-                "the premise ({}) is `{}`: |x| = y means x = y or x = −y, two cases; \
-                 `split abs` needs `abs(x) < y` or `abs(x) <= y`",
-                premise_step.id.value, premise_step.relation
-            );
-            return refuse(setup, &conditions, reason);
-        }
-        _ => {
-            let reason = format!(
-                "`split abs` needs a premise of the form `abs(x) < y` or `abs(x) <= y` (or \
-                 `y > abs(x)`); ({}) is `{}`",
-                premise_step.id.value, premise_step.relation
-            );
-            return refuse(setup, &conditions, reason);
-        }
+    let x = match bounded_argument(premise_step) {
+        Ok(x) => x,
+        Err(reason) => return refuse(setup, &conditions, reason),
     };
     let y = p.hi;
     let (xv, yv) = match (
@@ -131,36 +110,70 @@ pub fn split(setup: &mut Setup<'_>, step: &Step, premise_step: &Step) -> Outcome
         );
         return refuse(setup, &conditions, reason);
     }
+    let mut o = certified(setup, step, (x, y), p.kind, side, (&m, sign));
+    o.conditions = condition_reports(setup, &conditions);
+    o
+}
+
+/// The `x` of a premise `abs(x) < y` or `abs(x) <= y` (either way round);
+/// why the premise is refused, otherwise.
+fn bounded_argument(premise_step: &Step) -> Result<&Expr, String> {
+    let p = sides(&premise_step.relation);
+    match (abs_argument(p.lo), abs_argument(p.hi), p.kind) {
+        (Some(x), _, Kind::Lt | Kind::Le) => Ok(x),
+        (_, Some(_), Kind::Lt | Kind::Le) => Err(format!(
+            "the premise ({}) bounds |x| from below: |x| > y means x > y or x < −y, two \
+             cases that no single step states; `split abs` needs `abs(x) < y` or `abs(x) <= y`",
+            premise_step.id.value
+        )),
+        (Some(_), _, _) | (_, Some(_), _) => Err(format!(
+            "the premise ({}) is `{}`: |x| = y means x = y or x = −y, two cases; \
+             `split abs` needs `abs(x) < y` or `abs(x) <= y`",
+            premise_step.id.value, premise_step.relation
+        )),
+        _ => Err(format!(
+            "`split abs` needs a premise of the form `abs(x) < y` or `abs(x) <= y` (or \
+             `y > abs(x)`); ({}) is `{}`",
+            premise_step.id.value, premise_step.relation
+        )),
+    }
+}
+
+/// The certified outcome of a step that is the `side` ("upper" or
+/// "lower") of `−y ⋈ x ⋈ y`, `m` times it with `m` of sign `sign`.
+fn certified(
+    setup: &Setup<'_>,
+    step: &Step,
+    (x, y): (&Expr, &Expr),
+    kind: Kind,
+    side: &str,
+    (m, sign): (&RatFun, SignSet),
+) -> Outcome {
+    let op = kind_symbol(kind);
     let (side_text, side_expr) = if side == "upper" {
-        (
-            format!("{x} {} {y}", kind_symbol(p.kind)),
-            claims::sub(x, y),
-        )
+        (format!("{x} {op} {y}"), claims::sub(x, y))
     } else {
         (
-            format!("{} {} {x}", negated(y), kind_symbol(p.kind)),
+            format!("{} {op} {x}", negated(y)),
             claims::sub(&claims::neg(y), x),
         )
     };
     let mut o = Outcome::new(Verdict::Certified);
     o.implication = Some(Implication::Implies);
     o.orientation = Some(1);
-    o.conditions = condition_reports(setup, &conditions);
     o.certificate = Some(certificate(
         setup,
         format!(
             "|x| {op} y ⇔ −y {op} x {op} y with x = {x}, y = {y}; (step) = m · ({side} side: \
              {side_text}), m = {}",
-            text(setup, &m),
-            op = kind_symbol(p.kind)
+            text(setup, m),
         ),
-        &m,
+        m,
         sign,
     ));
     o.notes.push(format!(
-        "keeps the {side} side {side_text} of |{x}| {} {y}; the two sides together are \
-         equivalent to it",
-        kind_symbol(p.kind)
+        "keeps the {side} side {side_text} of |{x}| {op} {y}; the two sides together are \
+         equivalent to it"
     ));
     o.claims = Some(Claims::certified(vec![Claim::RatioSign {
         num: claims::difference(&step.relation),

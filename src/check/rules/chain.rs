@@ -45,6 +45,30 @@ fn readings<'a>(l: &Link<'a>) -> Vec<Link<'a>> {
     out
 }
 
+/// Two links chained through their common middle term, with the
+/// relation `a ⋈ c` they give.
+struct Chain<'a> {
+    first: Link<'a>,
+    second: Link<'a>,
+    /// The chain's relation.
+    kind: Kind,
+    /// `a ⋈ c` as text.
+    shape: String,
+}
+
+impl<'a> Chain<'a> {
+    fn new(first: Link<'a>, second: Link<'a>) -> Self {
+        let kind = chained(first.kind, second.kind);
+        let shape = format!("{} {} {}", first.lo.0, kind_symbol(kind), second.hi.0);
+        Chain {
+            first,
+            second,
+            kind,
+            shape,
+        }
+    }
+}
+
 /// The relation of a chain of two links.
 fn chained(first: Kind, second: Kind) -> Kind {
     match (first, second) {
@@ -79,38 +103,27 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise_steps: &[&Step]) -> Out
         Ok(v) => v,
         Err(e) => return failed_to_lower(e),
     };
-    let mut chain = None;
-    'search: for (i, j) in [(0, 1), (1, 0)] {
-        for first in readings(&links[i]) {
-            for second in readings(&links[j]) {
-                if setup.cx.equal(&first.hi.1, &second.lo.1) == Ok(true) {
-                    chain = Some((first, second));
-                    break 'search;
-                }
-            }
+    let chain = match find_chain(setup, &links) {
+        Ok(chain) => chain,
+        Err(reason) => {
+            return not_certified(
+                setup,
+                step,
+                &normals,
+                Some(&conclusion),
+                &conditions,
+                reason,
+            )
         }
-    }
-    let Some((first, second)) = chain else {
-        let differences: Vec<String> = [(0, 1), (1, 0)]
-            .into_iter()
-            .filter_map(|(i, j)| {
-                let (a, b) = (&links[i], &links[j]);
-                let d = setup.cx.sub(&a.hi.1, &b.lo.1).ok()?;
-                Some(format!(
-                    "({}) ends at `{}` and ({}) starts at `{}`, which differ by {}",
-                    a.id,
-                    a.hi.0,
-                    b.id,
-                    b.lo.0,
-                    text(setup, &d)
-                ))
-            })
-            .collect();
-        let reason = format!(
-            "the premises share no middle term: transitivity needs the larger side of one to \
-             be exactly the smaller side of the other (after normalisation); {}",
-            differences.join("; ")
-        );
+    };
+    let (a, c) = (&chain.first.lo, &chain.second.hi);
+    let target = match setup.cx.sub(&a.1, &c.1) {
+        Ok(t) => t,
+        Err(_) => return failed_to_lower(LowerError::TooLarge(step.span)),
+    };
+    let multiple = quotient(setup, &conclusion.d, &target);
+    let failure = chain_failure(&chain, &multiple, conclusion.kind);
+    if let Some(reason) = failure {
         return not_certified(
             setup,
             step,
@@ -119,16 +132,65 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise_steps: &[&Step]) -> Out
             &conditions,
             reason,
         );
+    }
+    let Some((m, sign)) = multiple else {
+        unreachable!("checked above")
     };
-    let kind = chained(first.kind, second.kind);
+    let mut o = certified(setup, step, &chain, (&m, sign));
+    o.conditions = condition_reports(setup, &conditions);
+    o
+}
+
+/// Two links (the premises in some order and reading) where the larger
+/// side of the first is exactly the smaller side of the second; why there
+/// are none, naming how the ends differ.
+fn find_chain<'a>(setup: &mut Setup<'_>, links: &[Link<'a>]) -> Result<Chain<'a>, String> {
+    for (i, j) in [(0, 1), (1, 0)] {
+        for first in readings(&links[i]) {
+            for second in readings(&links[j]) {
+                if setup.cx.equal(&first.hi.1, &second.lo.1) == Ok(true) {
+                    return Ok(Chain::new(first, second));
+                }
+            }
+        }
+    }
+    let differences: Vec<String> = [(0, 1), (1, 0)]
+        .into_iter()
+        .filter_map(|(i, j)| {
+            let (a, b) = (&links[i], &links[j]);
+            let d = setup.cx.sub(&a.hi.1, &b.lo.1).ok()?;
+            Some(format!(
+                "({}) ends at `{}` and ({}) starts at `{}`, which differ by {}",
+                a.id,
+                a.hi.0,
+                b.id,
+                b.lo.0,
+                text(setup, &d)
+            ))
+        })
+        .collect();
+    Err(format!(
+        "the premises share no middle term: transitivity needs the larger side of one to \
+         be exactly the smaller side of the other (after normalisation); {}",
+        differences.join("; ")
+    ))
+}
+
+/// Why the step is not what the chain gives: not a certified multiple of
+/// `a − c`, or a relation stronger than the chain's (`None`: it is).
+fn chain_failure(
+    chain: &Chain<'_>,
+    multiple: &Option<(RatFun, SignSet)>,
+    step_kind: Kind,
+) -> Option<String> {
+    let Chain {
+        first,
+        second,
+        kind,
+        shape,
+    } = chain;
     let (a, c) = (&first.lo, &second.hi);
-    let shape = format!("{} {} {}", a.0, kind_symbol(kind), c.0);
-    let target = match setup.cx.sub(&a.1, &c.1) {
-        Ok(t) => t,
-        Err(_) => return failed_to_lower(LowerError::TooLarge(step.span)),
-    };
-    let multiple = quotient(setup, &conclusion.d, &target);
-    let failure = match (&multiple, kind, conclusion.kind) {
+    match (multiple, *kind, step_kind) {
         (None, _, _) => Some(format!(
             "the step is not `{shape}` (up to a certified factor), which the chain {} {} {} {} \
              {} gives",
@@ -151,24 +213,26 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise_steps: &[&Step]) -> Out
             "the step is `{shape}` times a factor {sign} under the assumptions, not a \
              certified positive one"
         )),
-    };
-    if let Some(reason) = failure {
-        return not_certified(
-            setup,
-            step,
-            &normals,
-            Some(&conclusion),
-            &conditions,
-            reason,
-        );
     }
-    let Some((m, sign)) = multiple else {
-        unreachable!("checked above")
-    };
+}
+
+/// The certified outcome of a step `m` times `a − c` of the chain.
+fn certified(
+    setup: &Setup<'_>,
+    step: &Step,
+    chain: &Chain<'_>,
+    (m, sign): (&RatFun, SignSet),
+) -> Outcome {
+    let Chain {
+        first,
+        second,
+        shape,
+        ..
+    } = chain;
+    let (a, c) = (&first.lo, &second.hi);
     let mut o = Outcome::new(Verdict::Certified);
     o.implication = Some(Implication::Implies);
     o.orientation = Some(1);
-    o.conditions = condition_reports(setup, &conditions);
     o.certificate = Some(certificate(
         setup,
         format!(
@@ -185,7 +249,7 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise_steps: &[&Step]) -> Out
             a.0,
             c.0
         ),
-        &m,
+        m,
         sign,
     ));
     o.notes.push(format!(

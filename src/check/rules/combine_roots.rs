@@ -22,6 +22,7 @@
 //! own points, and the signs of the radicands.
 
 use super::{certificate, failed_to_lower, kind_follows, lower, not_certified, quotient};
+use crate::algebra::context::RatFun;
 use crate::algebra::lower::LowerError;
 use crate::algebra::sign::SignSet;
 use crate::check::claims::{self, Claim, Claims};
@@ -213,20 +214,9 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise: Option<&Step>) -> Outc
                 .into(),
         );
     }
-    let mut facts = Vec::new();
-    for ((expr, strict), (value, _)) in rw.radicands.iter().zip(&radicands) {
-        let wanted = if *strict {
-            SignSet::POS
-        } else {
-            SignSet::NONNEG
-        };
-        let sign = setup.cx.sign(value);
-        if !sign.within(wanted) {
-            let reason = format!(
-                "cannot show that {expr} {} (it is {sign} under the assumptions): √u·√v = √(uv) \
-                 and √u/√v = √(u/v) need the radicands nonnegative (the divisor's positive)",
-                wanted.relation()
-            );
+    let mut facts = match radicand_facts(setup, &rw, &radicands) {
+        Ok(facts) => facts,
+        Err(reason) => {
             // A side condition that is not certified is no wrong step to
             // refute: the step is left unproved.
             let mut o = Outcome::unproved(reason);
@@ -234,95 +224,28 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise: Option<&Step>) -> Outc
             o.claims = Some(Claims::default());
             return o;
         }
-        facts.push(Claim::Sign {
-            expr: expr.clone(),
-            signs: wanted,
-        });
-    }
+    };
     for (a, b) in &rw.pairs {
         facts.push(Claim::Equal {
             a: a.clone(),
             b: b.clone(),
         });
     }
-    let combined_text: Vec<String> = rw.pairs.iter().map(|(a, b)| format!("{a} = {b}")).collect();
-    let (m, sign, implication, identity) = match &p {
-        None => {
-            let holds = if s.kind == Kind::Eq {
-                s.d.is_zero()
-            } else {
-                setup.cx.sign(&s.d).within(s.kind.true_signs())
-            };
-            if !holds {
-                return fail(
-                    setup,
-                    &conditions,
-                    format!(
-                        "with {} the step does not hold identically",
-                        combined_text.join(", ")
-                    ),
-                );
-            }
-            (
-                crate::algebra::context::RatFun::constant(rug::Rational::from(1)),
-                SignSet::POS,
-                Implication::Equivalent,
-                "with the roots combined, lhs − rhs reduces to 0 or has a certified sign".into(),
-            )
+    let combined_text = rw
+        .pairs
+        .iter()
+        .map(|(a, b)| format!("{a} = {b}"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let relating = match (&p, &p_rel) {
+        (Some(pn), Some(p_rel)) => {
+            from_premise(setup, (&s, &s_rel), (pn, p_rel), &combined_text, &mut facts)
         }
-        Some(pn) => {
-            let Some((m, sign)) = quotient(setup, &s.d, &pn.d) else {
-                return fail(
-                    setup,
-                    &conditions,
-                    format!(
-                        "with {} the step is not the premise rearranged (up to a certified \
-                         factor)",
-                        combined_text.join(", ")
-                    ),
-                );
-            };
-            let implication = match (pn.kind, s.kind) {
-                (Kind::Eq, Kind::Eq) if !sign.may_be_zero() => Implication::Equivalent,
-                (Kind::Eq, Kind::Eq) => Implication::Implies,
-                (pk, sk) if pk != Kind::Eq && sk != Kind::Eq && sign == SignSet::POS => {
-                    if pk == sk {
-                        Implication::Equivalent
-                    } else if kind_follows(pk, sk) {
-                        Implication::Implies
-                    } else {
-                        return fail(
-                            setup,
-                            &conditions,
-                            "a non-strict relation cannot give a strict one".into(),
-                        );
-                    }
-                }
-                _ => {
-                    return fail(
-                        setup,
-                        &conditions,
-                        format!(
-                            "with the roots combined the step is the premise times a factor \
-                             {sign}, which does not keep its relation"
-                        ),
-                    )
-                }
-            };
-            if matches!(sign, SignSet::POS | SignSet::NEG) {
-                facts.push(Claim::RatioSign {
-                    num: claims::difference(&s_rel),
-                    den: claims::difference(p_rel.as_ref().expect("a premise")),
-                    signs: sign,
-                });
-            }
-            (
-                m,
-                sign,
-                implication,
-                "(step) = m · (premise), both as lhs − rhs ⋈ 0 with the roots combined".into(),
-            )
-        }
+        _ => holds_identically(setup, &s, &combined_text),
+    };
+    let (m, sign, implication, identity) = match relating {
+        Ok(v) => v,
+        Err(reason) => return fail(setup, &conditions, reason),
     };
     let mut o = Outcome::new(Verdict::Certified);
     o.implication = Some(implication);
@@ -330,12 +253,116 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise: Option<&Step>) -> Outc
     o.conditions = condition_reports(setup, &conditions);
     o.certificate = Some(certificate(setup, identity, &m, sign));
     o.notes.push(format!(
-        "combines square roots: {} (radicands certified)",
-        combined_text.join(", ")
+        "combines square roots: {combined_text} (radicands certified)"
     ));
     o.claims = Some(Claims {
         facts,
         implication: p.is_some(),
     });
     o
+}
+
+/// The certified sign facts of the radicands each rewrite needs; why not,
+/// for the first that is not certified.
+fn radicand_facts(
+    setup: &Setup<'_>,
+    rw: &Rewrites,
+    radicands: &[(RatFun, bool)],
+) -> Result<Vec<Claim>, String> {
+    let mut facts = Vec::new();
+    for ((expr, strict), (value, _)) in rw.radicands.iter().zip(radicands) {
+        let wanted = if *strict {
+            SignSet::POS
+        } else {
+            SignSet::NONNEG
+        };
+        let sign = setup.cx.sign(value);
+        if !sign.within(wanted) {
+            return Err(format!(
+                "cannot show that {expr} {} (it is {sign} under the assumptions): √u·√v = √(uv) \
+                 and √u/√v = √(u/v) need the radicands nonnegative (the divisor's positive)",
+                wanted.relation()
+            ));
+        }
+        facts.push(Claim::Sign {
+            expr: expr.clone(),
+            signs: wanted,
+        });
+    }
+    Ok(facts)
+}
+
+/// How the rewritten step relates to what it is checked against: the
+/// multiplier, its sign, the implication and the identity in words.
+type Relating = (RatFun, SignSet, Implication, String);
+
+/// Without a premise: the rewritten step must hold identically.
+/// `combined`: the rewrites, as the reason names them.
+fn holds_identically(setup: &Setup<'_>, s: &Normal, combined: &str) -> Result<Relating, String> {
+    let holds = if s.kind == Kind::Eq {
+        s.d.is_zero()
+    } else {
+        setup.cx.sign(&s.d).within(s.kind.true_signs())
+    };
+    if !holds {
+        return Err(format!(
+            "with {combined} the step does not hold identically"
+        ));
+    }
+    Ok((
+        RatFun::constant(rug::Rational::from(1)),
+        SignSet::POS,
+        Implication::Equivalent,
+        "with the roots combined, lhs − rhs reduces to 0 or has a certified sign".into(),
+    ))
+}
+
+/// With a premise: the rewritten step must be a certified multiple of the
+/// rewritten premise that keeps its relation; the claim of that multiple's
+/// sign is added to `facts`.
+fn from_premise(
+    setup: &mut Setup<'_>,
+    (s, s_rel): (&Normal, &Relation),
+    (pn, p_rel): (&Normal, &Relation),
+    combined: &str,
+    facts: &mut Vec<Claim>,
+) -> Result<Relating, String> {
+    let Some((m, sign)) = quotient(setup, &s.d, &pn.d) else {
+        return Err(format!(
+            "with {combined} the step is not the premise rearranged (up to a certified \
+             factor)"
+        ));
+    };
+    let implication = match (pn.kind, s.kind) {
+        (Kind::Eq, Kind::Eq) if !sign.may_be_zero() => Implication::Equivalent,
+        (Kind::Eq, Kind::Eq) => Implication::Implies,
+        (pk, sk) if pk != Kind::Eq && sk != Kind::Eq && sign == SignSet::POS => {
+            if pk == sk {
+                Implication::Equivalent
+            } else if kind_follows(pk, sk) {
+                Implication::Implies
+            } else {
+                return Err("a non-strict relation cannot give a strict one".into());
+            }
+        }
+        _ => {
+            return Err(format!(
+                "with the roots combined the step is the premise times a factor \
+                 {sign}, which does not keep its relation"
+            ))
+        }
+    };
+    if matches!(sign, SignSet::POS | SignSet::NEG) {
+        facts.push(Claim::RatioSign {
+            num: claims::difference(s_rel),
+            den: claims::difference(p_rel),
+            signs: sign,
+        });
+    }
+    Ok((
+        m,
+        sign,
+        implication,
+        "(step) = m · (premise), both as lhs − rhs ⋈ 0 with the roots combined".into(),
+    ))
 }
