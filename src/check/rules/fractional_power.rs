@@ -63,8 +63,6 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise_step: &Step, p: i64, q:
     };
     let ps = sides(&premise_step.relation);
     let ss = sides(&step.relation);
-    // The map's domain: both sides ≥ 0, or > 0 for a negative exponent.
-    let needed = if p < 0 { SignSet::POS } else { SignSet::NONNEG };
     let mut side_values = Vec::new();
     for side in [ps.lo, ps.hi] {
         match lower(setup, side, &mut conditions) {
@@ -72,18 +70,8 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise_step: &Step, p: i64, q:
             Err(e) => return failed_to_lower(e),
         }
     }
-    for (side, value) in [ps.lo, ps.hi].into_iter().zip(&side_values) {
-        let sign = setup.cx.sign(value);
-        if !sign.within(needed) {
-            let reason = format!(
-                "raising to the power {p}/{q} needs both sides of ({}) {}: `{side}` is not \
-                 certified {}",
-                premise_step.id.value,
-                if p < 0 { "positive" } else { "nonnegative" },
-                if p < 0 { "> 0" } else { "≥ 0" },
-            );
-            return refuse(setup, &conditions, reason);
-        }
+    if let Some(reason) = outside_domain(setup, premise_step, &side_values, (p, q)) {
+        return refuse(setup, &conditions, reason);
     }
     // The step's sides must be the premise's raised, in one of two orders;
     // a decreasing map swaps them.
@@ -100,21 +88,7 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise_step: &Step, p: i64, q:
             Err(e) => return failed_to_lower(e),
         }
     }
-    // Equal as written, or (both sides being ≥ 0) with equal q-th powers:
-    // √(H³/k) and H^(3/2)/√k have different canonical forms, one square.
-    let same = |a: usize, b: usize| {
-        let cx = &setup.cx;
-        if cx.equal(&values[a], &values[b]).unwrap_or(false) {
-            return true;
-        }
-        let nonneg = |v: &RatFun| cx.sign(v).within(SignSet::NONNEG);
-        nonneg(&values[a])
-            && nonneg(&values[b])
-            && matches!(
-                (cx.pow(&values[a], i64::from(q)), cx.pow(&values[b], i64::from(q))),
-                (Ok(x), Ok(y)) if cx.equal(&x, &y).unwrap_or(false)
-            )
-    };
+    let same = |a: usize, b: usize| same_value(setup, &values[a], &values[b], q);
     let symmetric = matches!(ps.kind, Kind::Eq | Kind::Ne);
     let in_order = same(0, 2) && same(1, 3);
     let reversed = same(0, 3) && same(1, 2);
@@ -150,12 +124,79 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise_step: &Step, p: i64, q:
         );
         return refuse(setup, &conditions, reason);
     }
+    let mut o = certified(setup, premise_step, &side_values, (p, q));
+    o.conditions = condition_reports(setup, &conditions);
+    let (lo, hi) = if in_order {
+        (ss.lo, ss.hi)
+    } else {
+        (ss.hi, ss.lo)
+    };
+    o.claims = Some(Claims::certified(vec![
+        Claim::Equal {
+            a: want_lo.clone(),
+            b: lo.clone(),
+        },
+        Claim::Equal {
+            a: want_hi.clone(),
+            b: hi.clone(),
+        },
+    ]));
+    o
+}
+
+/// Why the premise's sides are outside the map's domain (both `≥ 0`, or
+/// `> 0` for a negative exponent), if one is not certified in it.
+fn outside_domain(
+    setup: &Setup<'_>,
+    premise_step: &Step,
+    side_values: &[RatFun],
+    (p, q): (i64, u32),
+) -> Option<String> {
+    let ps = sides(&premise_step.relation);
+    let needed = if p < 0 { SignSet::POS } else { SignSet::NONNEG };
+    let (side, _) = [ps.lo, ps.hi]
+        .into_iter()
+        .zip(side_values)
+        .find(|(_, value)| !setup.cx.sign(value).within(needed))?;
+    Some(format!(
+        "raising to the power {p}/{q} needs both sides of ({}) {}: `{side}` is not \
+         certified {}",
+        premise_step.id.value,
+        if p < 0 { "positive" } else { "nonnegative" },
+        if p < 0 { "> 0" } else { "≥ 0" },
+    ))
+}
+
+/// Whether `a` and `b` are equal as written or, both being `≥ 0`, have
+/// equal `q`-th powers: √(H³/k) and H^(3/2)/√k have different canonical
+/// forms, one square.
+fn same_value(setup: &Setup<'_>, a: &RatFun, b: &RatFun, q: u32) -> bool {
+    let cx = &setup.cx;
+    if cx.equal(a, b).unwrap_or(false) {
+        return true;
+    }
+    let nonneg = |v: &RatFun| cx.sign(v).within(SignSet::NONNEG);
+    nonneg(a)
+        && nonneg(b)
+        && matches!(
+            (cx.pow(a, i64::from(q)), cx.pow(b, i64::from(q))),
+            (Ok(x), Ok(y)) if cx.equal(&x, &y).unwrap_or(false)
+        )
+}
+
+/// The certified outcome: the map's monotony on its domain, the premise's
+/// sides certified in it (`side_values`), and a note.
+fn certified(
+    setup: &Setup<'_>,
+    premise_step: &Step,
+    side_values: &[RatFun],
+    (p, q): (i64, u32),
+) -> Outcome {
+    let ps = sides(&premise_step.relation);
     let mut o = Outcome::new(Verdict::Certified);
     o.implication = Some(Implication::Equivalent);
     o.orientation = Some(1);
-    o.conditions = condition_reports(setup, &conditions);
-    let because = setup.because(&side_values[0]);
-    let mut because_all = because;
+    let mut because_all = setup.because(&side_values[0]);
     for b in setup.because(&side_values[1]) {
         if !because_all.contains(&b) {
             because_all.push(b);
@@ -184,23 +225,5 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise_step: &Step, p: i64, q:
             ""
         }
     ));
-    o.claims = Some(Claims::certified(vec![
-        Claim::Equal {
-            a: want_lo.clone(),
-            b: if in_order {
-                ss.lo.clone()
-            } else {
-                ss.hi.clone()
-            },
-        },
-        Claim::Equal {
-            a: want_hi.clone(),
-            b: if in_order {
-                ss.hi.clone()
-            } else {
-                ss.lo.clone()
-            },
-        },
-    ]));
     o
 }

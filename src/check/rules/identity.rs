@@ -9,6 +9,7 @@
 //! reason lists what was tried.
 
 use super::text;
+use crate::algebra::context::RatFun;
 use crate::algebra::poly::Poly;
 use crate::algebra::sign::SignSet;
 use crate::algebra::squares::{sum_of_squares, SumOfSquares};
@@ -66,7 +67,7 @@ fn squares_text(setup: &Setup<'_>, s: &SumOfSquares) -> String {
     s.squares
         .iter()
         .map(|(w, l)| {
-            let l = text(setup, &crate::algebra::context::RatFun::poly(l.clone()));
+            let l = text(setup, &RatFun::poly(l.clone()));
             if *w == 1 {
                 format!("({l})^2")
             } else {
@@ -108,10 +109,7 @@ pub fn inequality(setup: &mut Setup<'_>, step: &Step, n: &Normal) -> Outcome {
         tried.push(format!(
             "the denominator {} is {} under the assumptions, so the sign of the numerator \
              does not settle it",
-            text(
-                setup,
-                &crate::algebra::context::RatFun::poly(n.d.den.clone())
-            ),
+            text(setup, &RatFun::poly(n.d.den.clone())),
             den_sign.relation()
         ));
         None
@@ -140,14 +138,7 @@ pub fn inequality(setup: &mut Setup<'_>, step: &Step, n: &Normal) -> Outcome {
                 "{}(the numerator) = {}{} is only ≥ 0, and the step needs it > 0",
                 if k == -1 { "−" } else { "" },
                 squares_text(setup, &squares),
-                if definite.is_zero() {
-                    String::new()
-                } else {
-                    format!(
-                        " + {}",
-                        text(setup, &crate::algebra::context::RatFun::poly(definite))
-                    )
-                }
+                definite_text(setup, &definite)
             ));
             continue;
         }
@@ -157,39 +148,13 @@ pub fn inequality(setup: &mut Setup<'_>, step: &Step, n: &Normal) -> Outcome {
         let mut o = Outcome::new(Verdict::Certified);
         o.implication = Some(Implication::Equivalent);
         o.orientation = Some(1);
-        o.certificate = Some(Certificate {
-            identity: format!(
-                "lhs − rhs = {}({}{}) / ({}), a sum of squares{} over a denominator {}",
-                if k == -1 { "−" } else { "" },
-                squares_text(setup, &squares),
-                if definite.is_zero() {
-                    String::new()
-                } else {
-                    format!(
-                        " + {}",
-                        text(
-                            setup,
-                            &crate::algebra::context::RatFun::poly(definite.clone())
-                        )
-                    )
-                },
-                text(
-                    setup,
-                    &crate::algebra::context::RatFun::poly(n.d.den.clone())
-                ),
-                if definite.is_zero() {
-                    ""
-                } else {
-                    " plus terms of certified sign"
-                },
-                den_sign.relation()
-            ),
-            multiplier: SignFact {
-                expression: "lhs − rhs".into(),
-                sign: shown.relation().into(),
-                because: setup.because(&n.d),
-            },
-        });
+        o.certificate = Some(squares_certificate(
+            setup,
+            n,
+            k,
+            (&squares, &definite),
+            shown,
+        ));
         o.claims = Some(claims(step, n));
         return o;
     }
@@ -197,16 +162,55 @@ pub fn inequality(setup: &mut Setup<'_>, step: &Step, n: &Normal) -> Outcome {
         tried.push(format!(
             "no sum of squares was found for ±(the numerator) {} (the whole of it, and what is \
              left after the terms of certified sign)",
-            text(
-                setup,
-                &crate::algebra::context::RatFun::poly(n.d.num.clone())
-            )
+            text(setup, &RatFun::poly(n.d.num.clone()))
         ));
     }
     Outcome::unproved(format!(
         "not certified to hold for all values: {}",
         tried.join("; ")
     ))
+}
+
+/// ` + definite` as text, or nothing when there are no terms of certified
+/// sign beside the squares.
+fn definite_text(setup: &Setup<'_>, definite: &Poly) -> String {
+    if definite.is_zero() {
+        String::new()
+    } else {
+        format!(" + {}", text(setup, &RatFun::poly(definite.clone())))
+    }
+}
+
+/// The certificate of `lhs − rhs = ±(squares + definite) / den`, of the
+/// sign `shown` as the step is written.
+fn squares_certificate(
+    setup: &Setup<'_>,
+    n: &Normal,
+    k: i32,
+    (squares, definite): (&SumOfSquares, &Poly),
+    shown: SignSet,
+) -> Certificate {
+    let den_sign = setup.cx.sign_poly(&n.d.den);
+    Certificate {
+        identity: format!(
+            "lhs − rhs = {}({}{}) / ({}), a sum of squares{} over a denominator {}",
+            if k == -1 { "−" } else { "" },
+            squares_text(setup, squares),
+            definite_text(setup, definite),
+            text(setup, &RatFun::poly(n.d.den.clone())),
+            if definite.is_zero() {
+                ""
+            } else {
+                " plus terms of certified sign"
+            },
+            den_sign.relation()
+        ),
+        multiplier: SignFact {
+            expression: "lhs − rhs".into(),
+            sign: shown.relation().into(),
+            because: setup.because(&n.d),
+        },
+    }
 }
 
 /// What the numeric cross-check tests for an inequality or `≠` identity:

@@ -29,12 +29,14 @@
 //! holds and the step does not.
 
 use super::{certificate, failed_to_lower, kind_follows, lower, not_certified, quotient, text};
+use crate::algebra::context::RatFun;
 use crate::algebra::dimension::dimension_of;
 use crate::algebra::lower::LowerError;
+use crate::algebra::poly::Var;
 use crate::algebra::sign::SignSet;
 use crate::check::claims::{self, Claim, Claims};
 use crate::check::report::{Implication, StepReport, Verdict};
-use crate::check::setup::{normal_with, Kind, Setup};
+use crate::check::setup::{normal_with, Kind, Normal, Setup};
 use crate::check::step::{condition_reports, Outcome};
 use crate::syntax::ast::{Expr, ExprKind, Relation, Renaming, Step};
 use std::collections::HashMap;
@@ -244,76 +246,26 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, law: &Step, renamings: &[Renami
         let Some(&var) = setup.vars.get(&r.symbol.value) else {
             return Outcome::unproved(format!("unknown symbol `{}`", r.symbol.value));
         };
-        let domain = setup.cx.var_sign(var);
-        let sign = setup.cx.sign(v);
-        if !sign.within(domain) {
-            let reason = format!(
-                "`{}` is {} in its domain, but `{}` is {sign} under the assumptions: the law \
-                 holds for every {} {}, and the replacement is not certified to be one",
-                r.symbol.value,
-                domain.relation(),
-                r.value,
-                r.symbol.value,
-                domain.relation()
-            );
-            return not_certified(
-                setup,
-                step,
-                searched,
-                Some(&conclusion),
-                &conditions,
-                reason,
-            );
-        }
-        if domain != SignSet::ALL {
-            let symbol = matches!(r.value.kind, ExprKind::Symbol(_));
-            let because = setup.because(v);
-            domain_words.push(format!(
-                "{} {}{}",
-                r.value,
-                domain.relation(),
-                if because.is_empty() || symbol {
-                    String::new()
-                } else {
-                    format!(" because {}", because.join(", "))
-                }
-            ));
-            facts.push(Claim::Sign {
-                expr: r.value.clone(),
-                signs: domain,
-            });
+        match replacement_domain(setup, r, var, v) {
+            Ok(Some((words, fact))) => {
+                domain_words.push(words);
+                facts.push(fact);
+            }
+            Ok(None) => {}
+            Err(reason) => {
+                return not_certified(
+                    setup,
+                    step,
+                    searched,
+                    Some(&conclusion),
+                    &conditions,
+                    reason,
+                )
+            }
         }
     }
     let multiple = quotient(setup, &conclusion.d, &instance.d);
-    let failure = match &multiple {
-        _ if instance.d.is_zero() => Some(format!(
-            "with {} the law ({}) reduces to 0 ⋈ 0 and says nothing",
-            words(renamings),
-            law.id.value
-        )),
-        None => Some(format!(
-            "the step is not ({}) with {} (up to a certified factor): as lhs − rhs the \
-             instance is {}",
-            law.id.value,
-            words(renamings),
-            text(setup, &instance.d)
-        )),
-        Some(_) if conclusion.kind == Kind::Eq || instance.kind == Kind::Eq => {
-            (conclusion.kind != instance.kind).then(|| {
-                "an instance keeps the law's relation: an equation gives an equation, an \
-                 inequality an inequality"
-                    .to_string()
-            })
-        }
-        Some(_) if !kind_follows(instance.kind, conclusion.kind) => {
-            Some("a non-strict law cannot give a strict instance".into())
-        }
-        Some((_, sign)) if *sign != SignSet::POS => Some(format!(
-            "the step is the instance times a factor {sign} under the assumptions, not a \
-             certified positive one"
-        )),
-        Some(_) => None,
-    };
+    let failure = instance_failure(setup, (law, renamings), (&instance, &conclusion), &multiple);
     if let Some(reason) = failure {
         return not_certified(
             setup,
@@ -341,21 +293,7 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, law: &Step, renamings: &[Renami
         &m,
         sign,
     ));
-    let renamed: Vec<&str> = renamings.iter().map(|r| r.symbol.value.as_str()).collect();
-    o.notes.push(format!(
-        "instance of ({}) with {}: holds wherever law ({}) holds for all {} in {} domain{}{}",
-        law.id.value,
-        words(renamings),
-        law.id.value,
-        renamed.join(", "),
-        if renamed.len() == 1 { "its" } else { "their" },
-        if renamed.len() == 1 { "" } else { "s" },
-        if domain_words.is_empty() {
-            String::new()
-        } else {
-            format!(" (certified: {})", domain_words.join("; "))
-        }
-    ));
+    o.notes.push(instance_note(law, renamings, &domain_words));
     if matches!(sign, SignSet::POS | SignSet::NEG) {
         facts.push(Claim::RatioSign {
             num: claims::difference(&step.relation),
@@ -370,6 +308,110 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, law: &Step, renamings: &[Renami
         implication: false,
     });
     o
+}
+
+/// Whether the replacement `v` of `r`'s symbol `var` lies in the symbol's
+/// domain: when the domain is not everything, the words that certify it
+/// and the claim the numeric layer re-tests; why not, otherwise.
+fn replacement_domain(
+    setup: &Setup<'_>,
+    r: &Renaming,
+    var: Var,
+    v: &RatFun,
+) -> Result<Option<(String, Claim)>, String> {
+    let domain = setup.cx.var_sign(var);
+    let sign = setup.cx.sign(v);
+    if !sign.within(domain) {
+        return Err(format!(
+            "`{}` is {} in its domain, but `{}` is {sign} under the assumptions: the law \
+             holds for every {} {}, and the replacement is not certified to be one",
+            r.symbol.value,
+            domain.relation(),
+            r.value,
+            r.symbol.value,
+            domain.relation()
+        ));
+    }
+    if domain == SignSet::ALL {
+        return Ok(None);
+    }
+    let symbol = matches!(r.value.kind, ExprKind::Symbol(_));
+    let because = setup.because(v);
+    let words = format!(
+        "{} {}{}",
+        r.value,
+        domain.relation(),
+        if because.is_empty() || symbol {
+            String::new()
+        } else {
+            format!(" because {}", because.join(", "))
+        }
+    );
+    let fact = Claim::Sign {
+        expr: r.value.clone(),
+        signs: domain,
+    };
+    Ok(Some((words, fact)))
+}
+
+/// Why the step is not the instance: the instance says nothing, the step
+/// is no certified multiple of it, or its relation does not follow
+/// (`None`: it is the instance).
+fn instance_failure(
+    setup: &Setup<'_>,
+    (law, renamings): (&Step, &[Renaming]),
+    (instance, conclusion): (&Normal, &Normal),
+    multiple: &Option<(RatFun, SignSet)>,
+) -> Option<String> {
+    match multiple {
+        _ if instance.d.is_zero() => Some(format!(
+            "with {} the law ({}) reduces to 0 ⋈ 0 and says nothing",
+            words(renamings),
+            law.id.value
+        )),
+        None => Some(format!(
+            "the step is not ({}) with {} (up to a certified factor): as lhs − rhs the \
+             instance is {}",
+            law.id.value,
+            words(renamings),
+            text(setup, &instance.d)
+        )),
+        Some(_) if conclusion.kind == Kind::Eq || instance.kind == Kind::Eq => {
+            (conclusion.kind != instance.kind).then(|| {
+                "an instance keeps the law's relation: an equation gives an equation, an \
+                 inequality an inequality"
+                    .to_string()
+            })
+        }
+        Some(_) if !kind_follows(instance.kind, conclusion.kind) => {
+            Some("a non-strict law cannot give a strict instance".into())
+        }
+        Some((_, sign)) if *sign != SignSet::POS => Some(format!(
+            "the step is the instance times a factor {sign} under the assumptions, not a \
+             certified positive one"
+        )),
+        Some(_) => None,
+    }
+}
+
+/// The note of a certified instance: which law, which renamings, and the
+/// domains certified for the replacements.
+fn instance_note(law: &Step, renamings: &[Renaming], domain_words: &[String]) -> String {
+    let renamed: Vec<&str> = renamings.iter().map(|r| r.symbol.value.as_str()).collect();
+    format!(
+        "instance of ({}) with {}: holds wherever law ({}) holds for all {} in {} domain{}{}",
+        law.id.value,
+        words(renamings),
+        law.id.value,
+        renamed.join(", "),
+        if renamed.len() == 1 { "its" } else { "their" },
+        if renamed.len() == 1 { "" } else { "s" },
+        if domain_words.is_empty() {
+            String::new()
+        } else {
+            format!(" (certified: {})", domain_words.join("; "))
+        }
+    )
 }
 
 /// An instance of a premise that is not certified is not certified either:
