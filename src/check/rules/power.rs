@@ -21,7 +21,7 @@
 //! sides must be certified nonzero.
 
 use super::{
-    certificate, failed_to_lower, kind_symbol, lower, normal, not_certified, quotient, sides,
+    certificate, failed_to_lower, kind_symbol, lower, normal, not_certified, quotient, sides, Sides,
 };
 use crate::algebra::context::{Context, RatFun};
 use crate::algebra::lower::{Condition, LowerError, Requirement};
@@ -168,39 +168,7 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise_step: &Step, n: i64) ->
     let (sign_q, strictly_signed) = quotient_sign(sa, sb, p.kind == Kind::Lt, n);
     let mu = sign_r.mul(sign_q);
     let reversible = strictly_signed || injective(sa, sb, n);
-    let failure = match (p.kind, conclusion.kind) {
-        (Kind::Eq, Kind::Eq) => None,
-        (Kind::Eq, _) | (_, Kind::Eq) => Some(
-            "raising to a power keeps an equation an equation and an inequality an inequality"
-                .to_string(),
-        ),
-        (pk, ck) => {
-            let needed = if ck == Kind::Lt {
-                SignSet::POS
-            } else {
-                SignSet::NONNEG
-            };
-            if ck == Kind::Lt && pk != Kind::Lt {
-                Some("a non-strict premise cannot give a strict power".into())
-            } else if mu.within(needed) && mu != SignSet::EMPTY {
-                None
-            } else if mu.within(needed.neg()) && mu != SignSet::EMPTY {
-                Some(format!(
-                    "on the premise's values (with {} {}, {} {}), x^{n} reverses the relation: \
-                     the step must compare the powers the other way",
-                    p.lo, sa, p.hi, sb
-                ))
-            } else {
-                Some(format!(
-                    "cannot certify how x^{n} orders the sides: ({}) is {} and ({}) is {} under \
-                     the assumptions, and (a^{n} − b^{n})/(a − b) is {} where the premise holds \
-                     (squaring needs the smaller side ≥ 0, or the larger ≤ 0; a negative power \
-                     needs both sides of one sign)",
-                    p.lo, sa, p.hi, sb, sign_q
-                ))
-            }
-        }
-    };
+    let failure = order_failure(&p, (sa, sb), conclusion.kind, (mu, sign_q), n);
     if let Some(reason) = failure {
         return not_certified(
             setup,
@@ -253,21 +221,8 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise_step: &Step, n: i64) ->
         },
     ));
     if implication == Implication::Implies {
-        o.notes.push(if same_kind {
-            format!(
-                "raises both sides of ({}) to the power {n}, which cannot be undone here: \
-                 x^{n} is not one-to-one on the values the sides may take ({} {sa}, {} {sb})",
-                premise_step.id.value, p.lo, p.hi
-            )
-        } else {
-            format!(
-                "raises both sides of ({}) to the power {n} and states the result with {} \
-                 where {} holds: it says less than the premise",
-                premise_step.id.value,
-                kind_symbol(conclusion.kind),
-                kind_symbol(p.kind)
-            )
-        });
+        o.notes
+            .push(one_way_note(premise_step, &p, (sa, sb), conclusion.kind, n));
     }
     o.claims = Some(Claims::certified(vec![Claim::RatioSign {
         num: claims::difference(&step.relation),
@@ -275,4 +230,75 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premise_step: &Step, n: i64) ->
         signs: sign_r,
     }]));
     o
+}
+
+/// Why the powers do not compare as the step says (`None`: they do): the
+/// kinds of relation do not match, or the sign `mu` of the multiplier
+/// `r·q` is not the one the step's relation needs.
+fn order_failure(
+    p: &Sides<'_>,
+    (sa, sb): (SignSet, SignSet),
+    step_kind: Kind,
+    (mu, sign_q): (SignSet, SignSet),
+    n: i64,
+) -> Option<String> {
+    match (p.kind, step_kind) {
+        (Kind::Eq, Kind::Eq) => None,
+        (Kind::Eq, _) | (_, Kind::Eq) => Some(
+            "raising to a power keeps an equation an equation and an inequality an inequality"
+                .to_string(),
+        ),
+        (pk, ck) => {
+            let needed = if ck == Kind::Lt {
+                SignSet::POS
+            } else {
+                SignSet::NONNEG
+            };
+            if ck == Kind::Lt && pk != Kind::Lt {
+                Some("a non-strict premise cannot give a strict power".into())
+            } else if mu.within(needed) && mu != SignSet::EMPTY {
+                None
+            } else if mu.within(needed.neg()) && mu != SignSet::EMPTY {
+                Some(format!(
+                    "on the premise's values (with {} {}, {} {}), x^{n} reverses the relation: \
+                     the step must compare the powers the other way",
+                    p.lo, sa, p.hi, sb
+                ))
+            } else {
+                Some(format!(
+                    "cannot certify how x^{n} orders the sides: ({}) is {} and ({}) is {} under \
+                     the assumptions, and (a^{n} − b^{n})/(a − b) is {} where the premise holds \
+                     (squaring needs the smaller side ≥ 0, or the larger ≤ 0; a negative power \
+                     needs both sides of one sign)",
+                    p.lo, sa, p.hi, sb, sign_q
+                ))
+            }
+        }
+    }
+}
+
+/// Why a certified power step is one-way: `x^n` is not one-to-one on the
+/// sides' values, or the step states a weaker relation than the premise.
+fn one_way_note(
+    premise_step: &Step,
+    p: &Sides<'_>,
+    (sa, sb): (SignSet, SignSet),
+    step_kind: Kind,
+    n: i64,
+) -> String {
+    if p.kind == step_kind {
+        format!(
+            "raises both sides of ({}) to the power {n}, which cannot be undone here: \
+             x^{n} is not one-to-one on the values the sides may take ({} {sa}, {} {sb})",
+            premise_step.id.value, p.lo, p.hi
+        )
+    } else {
+        format!(
+            "raises both sides of ({}) to the power {n} and states the result with {} \
+             where {} holds: it says less than the premise",
+            premise_step.id.value,
+            kind_symbol(step_kind),
+            kind_symbol(p.kind)
+        )
+    }
 }

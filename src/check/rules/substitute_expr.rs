@@ -145,12 +145,7 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premises: &[&Step], expr: &Expr
             continue;
         };
         let (pk, sk) = (elimination.premise.kind, elimination.conclusion.kind);
-        let ok = match (pk, sk) {
-            (Kind::Eq, Kind::Eq) => true,
-            (Kind::Ne, Kind::Ne) => sign.within(SignSet::NONZERO),
-            (Kind::Eq | Kind::Ne, _) | (_, Kind::Eq | Kind::Ne) => false,
-            _ => kind_follows(pk, sk) && sign == SignSet::POS,
-        };
+        let ok = keeps_relation(pk, sk, sign);
         if !ok {
             tried.push(name.clone());
             continue;
@@ -166,46 +161,15 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premises: &[&Step], expr: &Expr
             certified: setup.cx.sign(&elimination.coefficient),
             value: elimination.coefficient.clone(),
         });
-        let equivalent = pk == sk && !sign.may_be_zero();
-        let mut o = Outcome::new(Verdict::Certified);
-        o.implication = Some(if equivalent {
-            Implication::Equivalent
-        } else {
-            Implication::Implies
-        });
-        o.orientation = Some(1);
+        let substitution = Substitution {
+            step,
+            target,
+            equation: equation_step,
+            expr,
+            replacement: r_text,
+        };
+        let mut o = certified(setup, &substitution, &elimination, (&m, sign));
         o.conditions = condition_reports(setup, &conditions);
-        o.certificate = Some(certificate(
-            setup,
-            format!(
-                "({}) says {expr} = {r_text}; with {} eliminated by it (linear, coefficient \
-                 ≠ 0), (step) = m · ({}), both as lhs − rhs ⋈ 0",
-                equation_step.id.value, elimination.name, target.id.value
-            ),
-            &m,
-            sign,
-        ));
-        o.notes.push(format!(
-            "replaces {expr} by {r_text} as ({}) says, in any of its occurrences: certified \
-             by eliminating {} from both relations",
-            equation_step.id.value, elimination.name
-        ));
-        let k = match m.as_constant() {
-            Some(c) if c == 1 => Some(1),
-            Some(c) if c == -1 => Some(-1),
-            _ => None,
-        };
-        let facts = match k {
-            Some(k) => vec![Claim::Substituted {
-                step: claims::difference(&step.relation),
-                premise: claims::difference(&target.relation),
-                definitions: vec![equation_step.relation.clone()],
-                names: vec![elimination.name.clone()],
-                k,
-            }],
-            None => Vec::new(),
-        };
-        o.claims = Some(Claims::certified(facts));
         return o;
     }
     let reason = if tried.is_empty() {
@@ -224,4 +188,86 @@ pub fn check(setup: &mut Setup<'_>, step: &Step, premises: &[&Step], expr: &Expr
         )
     };
     fail(setup, &conditions, reason)
+}
+
+/// Whether a step `q` times the premise (after the elimination, `q` of
+/// sign `sign`) keeps the premise's relation `pk` as the step's `sk`.
+fn keeps_relation(pk: Kind, sk: Kind, sign: SignSet) -> bool {
+    match (pk, sk) {
+        (Kind::Eq, Kind::Eq) => true,
+        (Kind::Ne, Kind::Ne) => sign.within(SignSet::NONZERO),
+        (Kind::Eq | Kind::Ne, _) | (_, Kind::Eq | Kind::Ne) => false,
+        _ => kind_follows(pk, sk) && sign == SignSet::POS,
+    }
+}
+
+/// What a `substitute EXPR` step does, as its certificate names it.
+struct Substitution<'a> {
+    step: &'a Step,
+    /// The relation substituted into.
+    target: &'a Step,
+    /// The equation for `expr`.
+    equation: &'a Step,
+    expr: &'a Expr,
+    /// The side of the equation that replaces `expr`.
+    replacement: &'a Expr,
+}
+
+/// The certified outcome of a substitution whose `elimination` makes the
+/// step `m` times the premise (`m` of sign `sign`); the numeric layer
+/// re-tests it as a substitution when `m = ±1`.
+fn certified(
+    setup: &Setup<'_>,
+    sub: &Substitution<'_>,
+    elimination: &Elimination,
+    (m, sign): (&RatFun, SignSet),
+) -> Outcome {
+    let Substitution {
+        step,
+        target,
+        equation,
+        expr,
+        replacement,
+    } = sub;
+    let (pk, sk) = (elimination.premise.kind, elimination.conclusion.kind);
+    let equivalent = pk == sk && !sign.may_be_zero();
+    let mut o = Outcome::new(Verdict::Certified);
+    o.implication = Some(if equivalent {
+        Implication::Equivalent
+    } else {
+        Implication::Implies
+    });
+    o.orientation = Some(1);
+    o.certificate = Some(certificate(
+        setup,
+        format!(
+            "({}) says {expr} = {replacement}; with {} eliminated by it (linear, coefficient \
+             ≠ 0), (step) = m · ({}), both as lhs − rhs ⋈ 0",
+            equation.id.value, elimination.name, target.id.value
+        ),
+        m,
+        sign,
+    ));
+    o.notes.push(format!(
+        "replaces {expr} by {replacement} as ({}) says, in any of its occurrences: certified \
+         by eliminating {} from both relations",
+        equation.id.value, elimination.name
+    ));
+    let k = match m.as_constant() {
+        Some(c) if c == 1 => Some(1),
+        Some(c) if c == -1 => Some(-1),
+        _ => None,
+    };
+    let facts = match k {
+        Some(k) => vec![Claim::Substituted {
+            step: claims::difference(&step.relation),
+            premise: claims::difference(&target.relation),
+            definitions: vec![equation.relation.clone()],
+            names: vec![elimination.name.clone()],
+            k,
+        }],
+        None => Vec::new(),
+    };
+    o.claims = Some(Claims::certified(facts));
+    o
 }

@@ -13,13 +13,14 @@
 //! step stands as ⇒, and says why it is not ⇔.
 
 use super::{certificate, failed_to_lower, kind_symbol, normal, not_certified, quotient, text};
+use crate::algebra::context::RatFun;
 use crate::algebra::lower::{Condition, LowerError, Requirement};
 use crate::algebra::sign::SignSet;
 use crate::check::claims::{self, Claim, Claims};
 use crate::check::report::{Implication, Verdict};
-use crate::check::setup::{normal_with, Kind, Setup};
+use crate::check::setup::{normal_with, Kind, Normal, Setup};
 use crate::check::step::{condition_reports, Outcome};
-use crate::syntax::ast::{Expr, ExprKind, Relation, Step};
+use crate::syntax::ast::{Expr, ExprKind, Quantifier, Relation, Step};
 
 /// `e` with the symbol `name` replaced by `value`.
 fn substituted(e: &Expr, name: &str, value: &Expr) -> Expr {
@@ -82,33 +83,8 @@ pub fn check(
         let reason = format!("the value `{value}` mentions `{name}` itself");
         return refuse(setup, &conditions, reason);
     }
-    // V in [LO, HI].
-    let lowered = {
-        let mut l = setup.lowerer();
-        let v = l
-            .lower(value)
-            .and_then(|v| Ok((v, l.lower(&q.lo)?, l.lower(&q.hi)?)));
-        conditions.extend(l.take_conditions());
-        v
-    };
-    let Ok((v, lo, hi)) = lowered else {
-        return failed_to_lower(LowerError::TooLarge(value.span));
-    };
-    for (what, d) in [
-        (claims::sub(value, &q.lo).to_string(), setup.cx.sub(&v, &lo)),
-        (claims::sub(&q.hi, value).to_string(), setup.cx.sub(&hi, &v)),
-    ] {
-        let Ok(d) = d else {
-            return failed_to_lower(LowerError::TooLarge(value.span));
-        };
-        let certified = setup.cx.sign(&d);
-        conditions.push(Condition {
-            requirement: Requirement::Nonnegative,
-            text: what,
-            span: value.span,
-            certified,
-            value: d,
-        });
+    if let Err(e) = range_conditions(setup, value, q, &mut conditions) {
+        return failed_to_lower(e);
     }
     if conditions.iter().any(|c| !c.holds()) {
         let reason = format!(
@@ -152,22 +128,7 @@ pub fn check(
         );
         return refuse(setup, &conditions, reason);
     }
-    // The worst case: d(X) − d(V) ≤ 0 for every X in the range.
-    let worst = match setup.enter(q) {
-        Some(in_force) => {
-            let body = setup.normal(&premise_step.relation);
-            let slack = body.and_then(|b| {
-                setup
-                    .cx
-                    .sub(&b.d, &inst.d)
-                    .map_err(|_| LowerError::TooLarge(step.span))
-            });
-            let sign = slack.as_ref().ok().map(|s| (s.clone(), setup.cx.sign(s)));
-            setup.leave(in_force);
-            sign
-        }
-        None => None,
-    };
+    let worst = worst_case_slack(setup, step, (premise_step, q), &inst);
     let equivalent = match (&worst, inst.kind) {
         (Some((s, _)), Kind::Eq | Kind::Ne) => s.is_zero(),
         (Some((_, sign)), _) => sign.within(SignSet::NONPOS),
@@ -190,24 +151,13 @@ pub fn check(
         &m,
         sign,
     ));
-    match (&worst, equivalent) {
-        (Some((slack, _)), true) => o.notes.push(format!(
-            "{name} = {value} is the worst case: over the whole range the premise's difference \
-             exceeds its value there by {} ≤ 0, so the step gives back ({}) (⇔)",
-            text(setup, slack),
-            premise_step.id.value
-        )),
-        (Some((slack, s)), false) => o.notes.push(format!(
-            "the instance {name} = {value} only (⇒): the premise's difference exceeds its \
-             value there by {}, which is {} over the range, not certified ≤ 0",
-            text(setup, slack),
-            s.relation()
-        )),
-        (None, _) => o.notes.push(format!(
-            "the instance {name} = {value} only (⇒): the range of ({}) could not be put in force",
-            premise_step.id.value
-        )),
-    }
+    o.notes.push(worst_case_note(
+        setup,
+        premise_step,
+        (name, value),
+        &worst,
+        equivalent,
+    ));
     // The numbers test the instance; that the premise, which holds for all
     // X, implies the step cannot be tested at a point.
     o.claims = Some(Claims {
@@ -219,4 +169,92 @@ pub fn check(
         implication: false,
     });
     o
+}
+
+/// The side conditions `V − LO ≥ 0` and `HI − V ≥ 0` that put `V` in the
+/// range, added to `conditions` with their certified signs.
+fn range_conditions(
+    setup: &mut Setup<'_>,
+    value: &Expr,
+    q: &Quantifier,
+    conditions: &mut Vec<Condition>,
+) -> Result<(), LowerError> {
+    let lowered = {
+        let mut l = setup.lowerer();
+        let v = l
+            .lower(value)
+            .and_then(|v| Ok((v, l.lower(&q.lo)?, l.lower(&q.hi)?)));
+        conditions.extend(l.take_conditions());
+        v
+    };
+    let Ok((v, lo, hi)) = lowered else {
+        return Err(LowerError::TooLarge(value.span));
+    };
+    for (what, d) in [
+        (claims::sub(value, &q.lo).to_string(), setup.cx.sub(&v, &lo)),
+        (claims::sub(&q.hi, value).to_string(), setup.cx.sub(&hi, &v)),
+    ] {
+        let Ok(d) = d else {
+            return Err(LowerError::TooLarge(value.span));
+        };
+        let certified = setup.cx.sign(&d);
+        conditions.push(Condition {
+            requirement: Requirement::Nonnegative,
+            text: what,
+            span: value.span,
+            certified,
+            value: d,
+        });
+    }
+    Ok(())
+}
+
+/// The slack `d(X) − d(V)` of the premise over its instance, with its sign
+/// certified while the range is in force; `None` when the range cannot be
+/// put in force or the slack cannot be formed.
+fn worst_case_slack(
+    setup: &mut Setup<'_>,
+    step: &Step,
+    (premise_step, q): (&Step, &Quantifier),
+    inst: &Normal,
+) -> Option<(RatFun, SignSet)> {
+    let in_force = setup.enter(q)?;
+    let body = setup.normal(&premise_step.relation);
+    let slack = body.and_then(|b| {
+        setup
+            .cx
+            .sub(&b.d, &inst.d)
+            .map_err(|_| LowerError::TooLarge(step.span))
+    });
+    let sign = slack.as_ref().ok().map(|s| (s.clone(), setup.cx.sign(s)));
+    setup.leave(in_force);
+    sign
+}
+
+/// Whether `V` is the worst case (⇔), and why not when it is not.
+fn worst_case_note(
+    setup: &Setup<'_>,
+    premise_step: &Step,
+    (name, value): (&str, &Expr),
+    worst: &Option<(RatFun, SignSet)>,
+    equivalent: bool,
+) -> String {
+    match (worst, equivalent) {
+        (Some((slack, _)), true) => format!(
+            "{name} = {value} is the worst case: over the whole range the premise's difference \
+             exceeds its value there by {} ≤ 0, so the step gives back ({}) (⇔)",
+            text(setup, slack),
+            premise_step.id.value
+        ),
+        (Some((slack, s)), false) => format!(
+            "the instance {name} = {value} only (⇒): the premise's difference exceeds its \
+             value there by {}, which is {} over the range, not certified ≤ 0",
+            text(setup, slack),
+            s.relation()
+        ),
+        (None, _) => format!(
+            "the instance {name} = {value} only (⇒): the range of ({}) could not be put in force",
+            premise_step.id.value
+        ),
+    }
 }
