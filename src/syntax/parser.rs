@@ -116,6 +116,12 @@ const SIGN_WORDS: [&str; 6] = [
     "nonzero",
     "real",
 ];
+/// Every rule, as the hint of a missing or unknown rule lists them.
+const RULE_HINT: &str = "rules are `substitute X`, `multiply by E`, `divide by E`, `add E`, \
+    `subtract E`, `rearrange`, `complete the square`, `solve for X`, `take square roots`, \
+    `identity`, `split abs`, `square both sides`, `raise to power N` (or `(p/q)`), \
+    `transitivity`, `weaken`, `worst case X = V`, `compare coefficients of X`, `combine roots`, \
+    `evaluate within TOL`; or justify with `instance of STEP with x -> e`";
 /// The rule names, for suggestions.
 pub(crate) const RULE_WORDS: [&str; 20] = [
     "substitute",
@@ -866,31 +872,13 @@ impl<'a> Parser<'a> {
 
     fn rule(&mut self) -> PResult<Rule> {
         let token = self.peek().clone();
-        let rule_hint = "rules are `substitute X`, `multiply by E`, `divide by E`, `add E`, `subtract E`, \
-                         `rearrange`, `complete the square`, `solve for X`, `take square roots`, `identity`, \
-                         `split abs`, `square both sides`, `raise to power N` (or `(p/q)`), `transitivity`, `weaken`, `worst case X = V`, `compare coefficients of X`, `combine roots`, `evaluate within TOL`; \
-                         or justify with `instance of STEP with x -> e`";
         let TokenKind::Ident(word) = &token.kind else {
-            return Err(self.expected("a rule after `by`", Some(rule_hint.into())));
+            return Err(self.expected("a rule after `by`", Some(RULE_HINT.into())));
         };
         let kind = match word.as_str() {
             "substitute" => {
                 self.advance();
-                // `substitute X, Y` names symbols; any other expression is
-                // a compound substitution.
-                let (first, _) = self.expr(0)?;
-                match first.kind {
-                    ExprKind::Symbol(name) => {
-                        let mut names = vec![Spanned::new(name, first.span)];
-                        while self.eat(&TokenKind::Comma).is_some() {
-                            names.push(
-                                self.ident("the name of a symbol to substitute after `,`", None)?,
-                            );
-                        }
-                        RuleKind::Substitute(names)
-                    }
-                    _ => RuleKind::SubstituteExpr(first),
-                }
+                self.substitute_rule()?
             }
             "multiply" | "divide" => {
                 let multiply = word == "multiply";
@@ -961,36 +949,7 @@ impl<'a> Parser<'a> {
             }
             "evaluate" => {
                 self.advance();
-                let tolerance = if self.at_keyword("within") {
-                    self.advance();
-                    let token = self.peek().clone();
-                    let TokenKind::Number(q) = token.kind else {
-                        return Err(self.expected(
-                            "a relative tolerance after `within`, such as `1e-3`",
-                            None,
-                        ));
-                    };
-                    self.advance();
-                    if q <= 0 || q >= 1 {
-                        self.error(
-                            Diagnostic::error(
-                                "tolerance-range",
-                                token.span,
-                                "a relative tolerance lies strictly between 0 and 1",
-                            )
-                            .with_label("not in (0, 1)")
-                            .with_hint(
-                                "write the relative error allowed as a fraction, not a \
-                                 percentage: `1e-3` for 0.1 %, `0.05` for 5 %",
-                            ),
-                        );
-                        return Err(Recover);
-                    }
-                    Some(Spanned::new(q, token.span))
-                } else {
-                    None
-                };
-                RuleKind::Evaluate(tolerance)
+                RuleKind::Evaluate(self.evaluate_tolerance()?)
             }
             "combine" => {
                 self.advance();
@@ -1005,55 +964,115 @@ impl<'a> Parser<'a> {
                 self.advance();
                 self.keyword("coefficients", "`coefficients of X` after `compare`")?;
                 self.keyword("of", "`of X` after `compare coefficients`")?;
-                let token = self.peek().clone();
-                let TokenKind::Ident(name) = &token.kind else {
-                    return Err(self.expected(
-                        "the symbol after `compare coefficients of`",
-                        Some("write `compare coefficients of x`".into()),
-                    ));
-                };
-                self.advance();
-                RuleKind::CompareCoefficients(Spanned::new(name.clone(), token.span))
+                RuleKind::CompareCoefficients(self.compared_symbol()?)
             }
             "worst" => {
                 self.advance();
                 self.keyword("case", "`case X = V` after `worst`")?;
-                let token = self.peek().clone();
-                let TokenKind::Ident(name) = &token.kind else {
-                    return Err(self.expected(
-                        "the bound symbol after `worst case`",
-                        Some("write `worst case theta = pi`".into()),
-                    ));
-                };
-                self.advance();
-                let variable = Spanned::new(name.clone(), token.span);
-                if self.eat(&TokenKind::Eq).is_none() {
-                    return Err(self.expected(
-                        "`=` after the bound symbol",
-                        Some("write `worst case theta = pi`".into()),
-                    ));
-                }
-                let (value, _) = self.expr(0)?;
-                RuleKind::WorstCase { variable, value }
+                self.worst_case_rule()?
             }
-            other => {
-                let mut d = Diagnostic::error(
-                    "unknown-rule",
-                    token.span,
-                    format!("unknown rule `{}`", shorten(other)),
-                )
-                .with_label("not a rule");
-                if let Some(near) = nearest(other, RULE_WORDS.iter().copied()) {
-                    d = d.with_hint(format!("did you mean `{near}`?"));
-                }
-                self.error(d.with_hint(rule_hint));
-                return Err(Recover);
-            }
+            other => return Err(self.unknown_rule(other, token.span)),
         };
         Ok(Rule {
             kind,
             span: token.span.to(self.prev_span()),
         })
+    }
+
+    /// Report a word after `by` that names no rule, with the nearest rule
+    /// name if one is close.
+    fn unknown_rule(&mut self, word: &str, span: Span) -> Recover {
+        let mut d = Diagnostic::error(
+            "unknown-rule",
+            span,
+            format!("unknown rule `{}`", shorten(word)),
+        )
+        .with_label("not a rule");
+        if let Some(near) = nearest(word, RULE_WORDS.iter().copied()) {
+            d = d.with_hint(format!("did you mean `{near}`?"));
+        }
+        self.error(d.with_hint(RULE_HINT));
+        Recover
+    }
+
+    /// After `substitute`: `X, Y` names symbols; any other expression is a
+    /// compound substitution.
+    fn substitute_rule(&mut self) -> PResult<RuleKind> {
+        let (first, _) = self.expr(0)?;
+        Ok(match first.kind {
+            ExprKind::Symbol(name) => {
+                let mut names = vec![Spanned::new(name, first.span)];
+                while self.eat(&TokenKind::Comma).is_some() {
+                    names.push(self.ident("the name of a symbol to substitute after `,`", None)?);
+                }
+                RuleKind::Substitute(names)
+            }
+            _ => RuleKind::SubstituteExpr(first),
+        })
+    }
+
+    /// After `evaluate`: `within TOL`, a relative tolerance strictly
+    /// between 0 and 1, if given.
+    fn evaluate_tolerance(&mut self) -> PResult<Option<Spanned<rug::Rational>>> {
+        if !self.at_keyword("within") {
+            return Ok(None);
+        }
+        self.advance();
+        let token = self.peek().clone();
+        let TokenKind::Number(q) = token.kind else {
+            return Err(self.expected("a relative tolerance after `within`, such as `1e-3`", None));
+        };
+        self.advance();
+        if q <= 0 || q >= 1 {
+            self.error(
+                Diagnostic::error(
+                    "tolerance-range",
+                    token.span,
+                    "a relative tolerance lies strictly between 0 and 1",
+                )
+                .with_label("not in (0, 1)")
+                .with_hint(
+                    "write the relative error allowed as a fraction, not a \
+                     percentage: `1e-3` for 0.1 %, `0.05` for 5 %",
+                ),
+            );
+            return Err(Recover);
+        }
+        Ok(Some(Spanned::new(q, token.span)))
+    }
+
+    /// After `compare coefficients of`: the symbol.
+    fn compared_symbol(&mut self) -> PResult<Spanned<String>> {
+        let token = self.peek().clone();
+        let TokenKind::Ident(name) = &token.kind else {
+            return Err(self.expected(
+                "the symbol after `compare coefficients of`",
+                Some("write `compare coefficients of x`".into()),
+            ));
+        };
+        self.advance();
+        Ok(Spanned::new(name.clone(), token.span))
+    }
+
+    /// After `worst case`: `X = V`, the bound symbol and its value.
+    fn worst_case_rule(&mut self) -> PResult<RuleKind> {
+        let token = self.peek().clone();
+        let TokenKind::Ident(name) = &token.kind else {
+            return Err(self.expected(
+                "the bound symbol after `worst case`",
+                Some("write `worst case theta = pi`".into()),
+            ));
+        };
+        self.advance();
+        let variable = Spanned::new(name.clone(), token.span);
+        if self.eat(&TokenKind::Eq).is_none() {
+            return Err(self.expected(
+                "`=` after the bound symbol",
+                Some("write `worst case theta = pi`".into()),
+            ));
+        }
+        let (value, _) = self.expr(0)?;
+        Ok(RuleKind::WorstCase { variable, value })
     }
 
     /// The exponent of `raise to power N`: a nonzero integer, bare or in
