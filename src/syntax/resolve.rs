@@ -257,25 +257,7 @@ fn check_uses(
 
 /// Duplicate ids, missing premises, rule arity, premise cycles, limits.
 fn check_steps(derivation: &Derivation, broken: &HashSet<String>, errors: &mut Vec<Diagnostic>) {
-    let mut index: HashMap<&str, usize> = HashMap::new();
-    for (i, step) in derivation.steps.iter().enumerate() {
-        let id = step.id.value.as_str();
-        match index.get(id) {
-            Some(&first) => errors.push(
-                Diagnostic::error(
-                    "duplicate-step",
-                    step.id.span,
-                    format!("step id `{id}` is used twice"),
-                )
-                .with_label("used again here")
-                .with_related(derivation.steps[first].id.span, "first used here")
-                .with_hint("give every step its own id, e.g. by appending `.1`, `.2`"),
-            ),
-            None => {
-                index.insert(id, i);
-            }
-        }
-    }
+    let index = step_index(derivation, errors);
     let exists = |id: &str| index.contains_key(id) || broken.contains(id);
     let mut ids: Vec<&str> = index.keys().copied().collect();
     ids.sort_unstable();
@@ -324,7 +306,72 @@ fn check_steps(derivation: &Derivation, broken: &HashSet<String>, errors: &mut V
         }
     }
 
-    // Edges from each (first-declared) step to the steps it rests on.
+    report_cycles(derivation, &index, errors);
+    check_one_relation(derivation, errors);
+    if let Some(result) = &derivation.result {
+        if !exists(&result.step.value) {
+            errors.push(missing(
+                &result.step.value,
+                result.step.span,
+                "missing-step",
+                format!(
+                    "the result is taken of step `{}`, which does not exist",
+                    result.step.value
+                ),
+            ));
+        }
+    }
+    for limit in &derivation.limits {
+        if !exists(&limit.step.value) {
+            errors.push(missing(
+                &limit.step.value,
+                limit.step.span,
+                "missing-step",
+                format!(
+                    "limit \"{}\" is taken of step `{}`, which does not exist",
+                    limit.name.value, limit.step.value
+                ),
+            ));
+        }
+    }
+}
+
+/// Each step id with the index of the step that declares it first; a
+/// duplicate id is an error.
+fn step_index<'d>(
+    derivation: &'d Derivation,
+    errors: &mut Vec<Diagnostic>,
+) -> HashMap<&'d str, usize> {
+    let mut index: HashMap<&str, usize> = HashMap::new();
+    for (i, step) in derivation.steps.iter().enumerate() {
+        let id = step.id.value.as_str();
+        match index.get(id) {
+            Some(&first) => errors.push(
+                Diagnostic::error(
+                    "duplicate-step",
+                    step.id.span,
+                    format!("step id `{id}` is used twice"),
+                )
+                .with_label("used again here")
+                .with_related(derivation.steps[first].id.span, "first used here")
+                .with_hint("give every step its own id, e.g. by appending `.1`, `.2`"),
+            ),
+            None => {
+                index.insert(id, i);
+            }
+        }
+    }
+    index
+}
+
+/// Premise cycles among the (first-declared) steps: each one an error
+/// naming its path.
+fn report_cycles(
+    derivation: &Derivation,
+    index: &HashMap<&str, usize>,
+    errors: &mut Vec<Diagnostic>,
+) {
+    // Edges from each step to the steps it rests on.
     let edges: Vec<Vec<(usize, Span)>> = derivation
         .steps
         .iter()
@@ -372,9 +419,12 @@ fn check_steps(derivation: &Derivation, broken: &HashSet<String>, errors: &mut V
         d = d.with_hint("a step cannot rest, directly or through other steps, on itself; remove one of these premises");
         errors.push(d);
     }
+}
 
-    // A side of a step with several results, or of an approximation, is
-    // no one expression to evaluate or expand.
+/// A side of a step with several results, or of an approximation, is no
+/// one expression to evaluate or expand: the result and limits must name
+/// a step of one exact relation.
+fn check_one_relation(derivation: &Derivation, errors: &mut Vec<Diagnostic>) {
     let several = |id: &str, span: Span, what: &str, errors: &mut Vec<Diagnostic>| {
         let Some(step) = derivation.steps.iter().find(|s| s.id.value == id) else {
             return;
@@ -401,32 +451,6 @@ fn check_steps(derivation: &Derivation, broken: &HashSet<String>, errors: &mut V
     }
     for limit in &derivation.limits {
         several(&limit.step.value, limit.step.span, "a limit", errors);
-    }
-    if let Some(result) = &derivation.result {
-        if !exists(&result.step.value) {
-            errors.push(missing(
-                &result.step.value,
-                result.step.span,
-                "missing-step",
-                format!(
-                    "the result is taken of step `{}`, which does not exist",
-                    result.step.value
-                ),
-            ));
-        }
-    }
-    for limit in &derivation.limits {
-        if !exists(&limit.step.value) {
-            errors.push(missing(
-                &limit.step.value,
-                limit.step.span,
-                "missing-step",
-                format!(
-                    "limit \"{}\" is taken of step `{}`, which does not exist",
-                    limit.name.value, limit.step.value
-                ),
-            ));
-        }
     }
 }
 

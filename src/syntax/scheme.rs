@@ -140,146 +140,196 @@ pub(crate) fn resolve(derivation: &Derivation) -> Vec<Diagnostic> {
                 .with_hint("give each scheme its own name"),
             );
         }
-        let must_be_symbol = |name: &Spanned<String>, what: &str, errors: &mut Vec<Diagnostic>| {
-            if !symbols.contains(name.value.as_str()) {
-                errors.push(
-                    Diagnostic::error(
-                        "unknown-symbol",
-                        name.span,
-                        format!("the {what} `{}` is not a declared symbol", name.value),
-                    )
-                    .with_label("not declared")
-                    .with_hint(format!(
-                        "declare it with `symbol {} \"…\" sign … dim …`",
-                        name.value
-                    )),
-                );
-            }
-        };
-        must_be_symbol(&scheme.bound, "bound variable", &mut errors);
+        must_be_symbol(&symbols, &scheme.bound, "bound variable", &mut errors);
         for s in &scheme.state {
-            must_be_symbol(&s.old, "state variable", &mut errors);
+            must_be_symbol(&symbols, &s.old, "state variable", &mut errors);
         }
         if let Some(n) = &scheme.neighbours {
-            must_be_symbol(&n.mode, "mode variable", &mut errors);
-            if !scheme.state.iter().any(|s| s.old.value == n.of.value) {
-                errors.push(
-                    Diagnostic::error(
-                        "unknown-state",
-                        n.of.span,
-                        format!("`{}` is not a state variable of this scheme", n.of.value),
-                    )
-                    .with_label("not in `state`")
-                    .with_hint(
-                        match scheme.state.iter().find(|s| s.new.value == n.of.value) {
-                            Some(s) => format!(
-                                "`{}` is the new value of `{}`: neighbours are of the old value, `{}`",
-                                s.new.value, s.old.value, s.old.value
-                            ),
-                            None => "neighbours are values of a state variable: name it in `state`"
-                                .to_string(),
-                        },
-                    ),
-                );
-            }
+            check_neighbours(scheme, n, &symbols, &mut errors);
         }
-        let mut local: HashMap<&str, Span> = HashMap::new();
-        for name in scheme.local_names() {
-            if symbols.contains(name.value.as_str()) {
-                errors.push(
-                    Diagnostic::error(
-                        "scheme-name-is-symbol",
-                        name.span,
-                        format!("`{}` is already a declared symbol", name.value),
-                    )
-                    .with_label("a scheme's new names must be fresh")
-                    .with_hint("name the value after the step differently, e.g. `D1` for `D`"),
-                );
-            } else if let Some(first) = local.insert(&name.value, name.span) {
-                errors.push(
-                    Diagnostic::error(
-                        "duplicate-name",
-                        name.span,
-                        format!("`{}` is named twice in this scheme", name.value),
-                    )
-                    .with_label("named again here")
-                    .with_related(first, "first named here"),
-                );
-            }
-        }
-        if scheme.state.is_empty() {
-            errors.push(
-                Diagnostic::error("empty-scheme", scheme.name.span, "the scheme has no state")
-                    .with_label("no `state` clause")
-                    .with_hint("write `state D -> D1, V -> V1`"),
-            );
-        }
-        if scheme.updates.len() != scheme.state.len() {
-            errors.push(
-                Diagnostic::error(
-                    "scheme-arity",
-                    scheme.name.span,
-                    format!(
-                        "the scheme has {} and {}",
-                        counted(scheme.state.len(), "state variable"),
-                        counted(scheme.updates.len(), "update")
-                    ),
-                )
-                .with_label("one update per state variable")
-                .with_hint("each `update` determines one new value of the state"),
-            );
-        }
+        let local = local_names(scheme, &symbols, &mut errors);
+        check_shape(scheme, &mut errors);
         for u in &scheme.updates {
-            let mut uses = Vec::new();
-            expr_names(&u.relation.lhs, &mut uses);
-            expr_names(&u.relation.rhs, &mut uses);
-            for (name, span) in uses {
-                if !symbols.contains(name) && !local.contains_key(name) {
-                    errors.push(
-                        Diagnostic::error(
-                            "unknown-symbol",
-                            span,
-                            format!("unknown symbol `{name}` in the scheme's update"),
-                        )
-                        .with_label("not declared")
-                        .with_hint(
-                            "an update uses declared symbols and the scheme's new names \
-                             (`state OLD -> NEW`)",
-                        ),
-                    );
-                }
-            }
-            for id in &u.with {
-                if !steps.contains(id.value.as_str()) {
-                    errors.push(
-                        Diagnostic::error(
-                            "missing-premise",
-                            id.span,
-                            format!("no step `{}` to substitute", id.value),
-                        )
-                        .with_label("no such step")
-                        .with_hint("`with` names steps whose relation reads `X = …`"),
-                    );
-                }
-            }
+            check_update(u, (&symbols, &local), &steps, &mut errors);
         }
-        let mut seen: HashMap<&str, Span> = HashMap::new();
-        for (name, _) in &scheme.at {
-            must_be_symbol(name, "parameter", &mut errors);
-            if let Some(first) = seen.insert(&name.value, name.span) {
-                errors.push(
-                    Diagnostic::error(
-                        "duplicate-name",
-                        name.span,
-                        format!("`{}` is given twice in `at`", name.value),
-                    )
-                    .with_label("given again here")
-                    .with_related(first, "first given here"),
-                );
-            }
-        }
+        check_at(scheme, &symbols, &mut errors);
     }
     errors
+}
+
+/// An error unless `name` (the scheme's `what`) is a declared symbol.
+fn must_be_symbol(
+    symbols: &HashSet<&str>,
+    name: &Spanned<String>,
+    what: &str,
+    errors: &mut Vec<Diagnostic>,
+) {
+    if !symbols.contains(name.value.as_str()) {
+        errors.push(
+            Diagnostic::error(
+                "unknown-symbol",
+                name.span,
+                format!("the {what} `{}` is not a declared symbol", name.value),
+            )
+            .with_label("not declared")
+            .with_hint(format!(
+                "declare it with `symbol {} \"…\" sign … dim …`",
+                name.value
+            )),
+        );
+    }
+}
+
+/// `neighbours L, R of U mode S`: `S` a declared symbol, `U` an old state
+/// variable of this scheme.
+fn check_neighbours(
+    scheme: &SchemeDecl,
+    n: &Neighbours,
+    symbols: &HashSet<&str>,
+    errors: &mut Vec<Diagnostic>,
+) {
+    must_be_symbol(symbols, &n.mode, "mode variable", errors);
+    if scheme.state.iter().any(|s| s.old.value == n.of.value) {
+        return;
+    }
+    errors.push(
+        Diagnostic::error(
+            "unknown-state",
+            n.of.span,
+            format!("`{}` is not a state variable of this scheme", n.of.value),
+        )
+        .with_label("not in `state`")
+        .with_hint(
+            match scheme.state.iter().find(|s| s.new.value == n.of.value) {
+                Some(s) => format!(
+                    "`{}` is the new value of `{}`: neighbours are of the old value, `{}`",
+                    s.new.value, s.old.value, s.old.value
+                ),
+                None => "neighbours are values of a state variable: name it in `state`".to_string(),
+            },
+        ),
+    );
+}
+
+/// The scheme's own names (new state values and neighbours), each fresh
+/// (no declared symbol) and named once.
+fn local_names<'s>(
+    scheme: &'s SchemeDecl,
+    symbols: &HashSet<&str>,
+    errors: &mut Vec<Diagnostic>,
+) -> HashMap<&'s str, Span> {
+    let mut local: HashMap<&str, Span> = HashMap::new();
+    for name in scheme.local_names() {
+        if symbols.contains(name.value.as_str()) {
+            errors.push(
+                Diagnostic::error(
+                    "scheme-name-is-symbol",
+                    name.span,
+                    format!("`{}` is already a declared symbol", name.value),
+                )
+                .with_label("a scheme's new names must be fresh")
+                .with_hint("name the value after the step differently, e.g. `D1` for `D`"),
+            );
+        } else if let Some(first) = local.insert(&name.value, name.span) {
+            errors.push(
+                Diagnostic::error(
+                    "duplicate-name",
+                    name.span,
+                    format!("`{}` is named twice in this scheme", name.value),
+                )
+                .with_label("named again here")
+                .with_related(first, "first named here"),
+            );
+        }
+    }
+    local
+}
+
+/// A scheme has state, and one update per state variable.
+fn check_shape(scheme: &SchemeDecl, errors: &mut Vec<Diagnostic>) {
+    if scheme.state.is_empty() {
+        errors.push(
+            Diagnostic::error("empty-scheme", scheme.name.span, "the scheme has no state")
+                .with_label("no `state` clause")
+                .with_hint("write `state D -> D1, V -> V1`"),
+        );
+    }
+    if scheme.updates.len() != scheme.state.len() {
+        errors.push(
+            Diagnostic::error(
+                "scheme-arity",
+                scheme.name.span,
+                format!(
+                    "the scheme has {} and {}",
+                    counted(scheme.state.len(), "state variable"),
+                    counted(scheme.updates.len(), "update")
+                ),
+            )
+            .with_label("one update per state variable")
+            .with_hint("each `update` determines one new value of the state"),
+        );
+    }
+}
+
+/// An update uses declared symbols and the scheme's own names (`local`),
+/// and its `with` names existing steps.
+fn check_update(
+    u: &Update,
+    (symbols, local): (&HashSet<&str>, &HashMap<&str, Span>),
+    steps: &HashSet<&str>,
+    errors: &mut Vec<Diagnostic>,
+) {
+    let mut uses = Vec::new();
+    expr_names(&u.relation.lhs, &mut uses);
+    expr_names(&u.relation.rhs, &mut uses);
+    for (name, span) in uses {
+        if !symbols.contains(name) && !local.contains_key(name) {
+            errors.push(
+                Diagnostic::error(
+                    "unknown-symbol",
+                    span,
+                    format!("unknown symbol `{name}` in the scheme's update"),
+                )
+                .with_label("not declared")
+                .with_hint(
+                    "an update uses declared symbols and the scheme's new names \
+                     (`state OLD -> NEW`)",
+                ),
+            );
+        }
+    }
+    for id in &u.with {
+        if !steps.contains(id.value.as_str()) {
+            errors.push(
+                Diagnostic::error(
+                    "missing-premise",
+                    id.span,
+                    format!("no step `{}` to substitute", id.value),
+                )
+                .with_label("no such step")
+                .with_hint("`with` names steps whose relation reads `X = …`"),
+            );
+        }
+    }
+}
+
+/// `at` names declared symbols, each once.
+fn check_at(scheme: &SchemeDecl, symbols: &HashSet<&str>, errors: &mut Vec<Diagnostic>) {
+    let mut seen: HashMap<&str, Span> = HashMap::new();
+    for (name, _) in &scheme.at {
+        must_be_symbol(symbols, name, "parameter", errors);
+        if let Some(first) = seen.insert(&name.value, name.span) {
+            errors.push(
+                Diagnostic::error(
+                    "duplicate-name",
+                    name.span,
+                    format!("`{}` is given twice in `at`", name.value),
+                )
+                .with_label("given again here")
+                .with_related(first, "first given here"),
+            );
+        }
+    }
 }
 
 /// `n` and the noun, in the plural unless `n` is 1.
