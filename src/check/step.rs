@@ -641,7 +641,7 @@ fn decide(
             o.identity_fails = true;
             return o;
         }
-        Err(o) => return o,
+        Err(e) => return lower_failed(e),
     };
     let km = if k == 1 { m.clone() } else { setup.cx.neg(m) };
     let sign = setup.cx.sign(&km);
@@ -698,15 +698,15 @@ fn decide(
 }
 
 /// The sign `k = ±1` with `d_S = k·m·d_P`, `None` when neither holds; an
-/// outcome when the product grows too large to decide.
+/// error when the product grows too large to decide.
 fn orientation(
     setup: &mut Setup<'_>,
     premise: &Normal,
     conclusion: &Normal,
     m: &RatFun,
-) -> Result<Option<i8>, Outcome> {
-    let too_large = || lower_failed(LowerError::TooLarge(Default::default()));
-    let product = setup.cx.mul(m, &premise.d).map_err(|_| too_large())?;
+) -> Result<Option<i8>, LowerError> {
+    let too_large = |_| LowerError::TooLarge(Default::default());
+    let product = setup.cx.mul(m, &premise.d).map_err(too_large)?;
     for k in [1i8, -1] {
         let candidate = if k == 1 {
             product.clone()
@@ -716,7 +716,7 @@ fn orientation(
         if setup
             .cx
             .equal(&conclusion.d, &candidate)
-            .map_err(|_| too_large())?
+            .map_err(too_large)?
         {
             return Ok(Some(k));
         }

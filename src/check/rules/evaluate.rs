@@ -128,38 +128,63 @@ fn enclose(
     Ok(PointEvaluator::strict(&setup.cx, &point).ratfun(&r))
 }
 
+/// Why an `evaluate` step stops before its value is compared.
+enum Stop {
+    /// The step is unproved, for this reason.
+    Unproved(String),
+    /// An expression could not be lowered.
+    Lower(LowerError),
+}
+
+impl From<LowerError> for Stop {
+    fn from(e: LowerError) -> Self {
+        Stop::Lower(e)
+    }
+}
+
+impl Stop {
+    fn outcome(self) -> Outcome {
+        match self {
+            Stop::Unproved(reason) => Outcome::unproved(reason),
+            Stop::Lower(e) => lower_failed(e),
+        }
+    }
+}
+
 /// The step's sides `(X, c)`: the one with symbols, the number it is
 /// compared with; an unproved outcome when the relation or its tolerance
 /// does not fit `evaluate`.
 fn evaluated_sides<'s>(
     step: &'s Step,
     tolerance: Option<&Spanned<Rational>>,
-) -> Result<(&'s Expr, &'s Expr), Outcome> {
+) -> Result<(&'s Expr, &'s Expr), Stop> {
     let r = &step.relation;
     match (r.op.value, tolerance) {
         (RelOp::Approx, None) => {
-            return Err(Outcome::unproved(
-                "a `≈` step declares its relative tolerance: write `by evaluate within 1e-3`",
+            return Err(Stop::Unproved(
+                "a `≈` step declares its relative tolerance: write `by evaluate within 1e-3`"
+                    .into(),
             ))
         }
         (RelOp::Eq, Some(_)) => {
-            return Err(Outcome::unproved(
-                "a step evaluated within a tolerance states `≈` (or `~=`), not `=`",
+            return Err(Stop::Unproved(
+                "a step evaluated within a tolerance states `≈` (or `~=`), not `=`".into(),
             ))
         }
         (RelOp::Eq | RelOp::Approx, _) => {}
         _ => {
-            return Err(Outcome::unproved(
-                "`evaluate` gives an equation `X = c` or an approximation `X ≈ c`",
+            return Err(Stop::Unproved(
+                "`evaluate` gives an equation `X = c` or an approximation `X ≈ c`".into(),
             ))
         }
     }
     match (has_symbols(&r.lhs), has_symbols(&r.rhs)) {
         (true, false) => Ok((&r.lhs, &r.rhs)),
         (false, true) => Ok((&r.rhs, &r.lhs)),
-        _ => Err(Outcome::unproved(
+        _ => Err(Stop::Unproved(
             "`evaluate` needs one side with symbols and the other a number, as in \
-             `M ~= 5.97e24 kg`",
+             `M ~= 5.97e24 kg`"
+                .into(),
         )),
     }
 }
@@ -181,22 +206,22 @@ fn read_givens<'s>(
     setup: &mut Setup<'_>,
     premises: &[&'s Step],
     conditions: &mut Vec<Condition>,
-) -> Result<Givens<'s>, Outcome> {
+) -> Result<Givens<'s>, Stop> {
     let mut values: HashMap<String, Rational> = HashMap::new();
     let mut value_exprs: HashMap<&str, &Expr> = HashMap::new();
     let mut formulas = Vec::new();
     for p in premises {
         if let Some((name, value)) = value_premise(p) {
-            let v = super::lower(setup, value, conditions).map_err(lower_failed)?;
+            let v = super::lower(setup, value, conditions)?;
             let Some(q) = v.as_constant() else {
-                return Err(Outcome::unproved(format!(
+                return Err(Stop::Unproved(format!(
                     "({}) gives `{name}` the value {value}, which is not a rational number: \
                      write the value as a decimal",
                     p.id.value
                 )));
             };
             if values.insert(name.to_string(), q).is_some() {
-                return Err(Outcome::unproved(format!(
+                return Err(Stop::Unproved(format!(
                     "two premises give `{name}` a value"
                 )));
             }
@@ -204,16 +229,17 @@ fn read_givens<'s>(
         } else if p.relation.op.value == RelOp::Eq {
             formulas.push(*p);
         } else {
-            return Err(Outcome::unproved(format!(
+            return Err(Stop::Unproved(format!(
                 "({}) is neither a value `x = NUMBER` nor an equation for the step's side",
                 p.id.value
             )));
         }
     }
     if formulas.len() > 1 {
-        return Err(Outcome::unproved(
+        return Err(Stop::Unproved(
             "`evaluate` takes values and at most one formula: derive the formula for the \
-             step's side first",
+             step's side first"
+                .into(),
         ));
     }
     Ok(Givens {
@@ -238,9 +264,9 @@ fn evaluate_side<'s>(
     x: &'s Expr,
     givens: &Givens<'s>,
     conditions: &mut Vec<Condition>,
-) -> Result<Evaluated<'s>, Outcome> {
+) -> Result<Evaluated<'s>, Stop> {
     let values = &givens.values;
-    let direct = enclose(setup, x, values, conditions).map_err(lower_failed)?;
+    let direct = enclose(setup, x, values, conditions)?;
     match (direct, givens.formula) {
         (Some(enclosure), _) => Ok(Evaluated {
             expr: x,
@@ -248,7 +274,7 @@ fn evaluate_side<'s>(
             enclosure,
         }),
         (None, Some(f)) => {
-            let xv = super::lower(setup, x, conditions).map_err(lower_failed)?;
+            let xv = super::lower(setup, x, conditions)?;
             let side = |setup: &mut Setup<'_>, e: &Expr, cs: &mut Vec<_>| {
                 super::lower(setup, e, cs)
                     .ok()
@@ -259,7 +285,7 @@ fn evaluate_side<'s>(
             } else if side(setup, &f.relation.rhs, conditions) {
                 &f.relation.lhs
             } else {
-                return Err(Outcome::unproved(format!(
+                return Err(Stop::Unproved(format!(
                     "neither side of ({}) is the step's `{x}`: write the formula as `{x} = …`",
                     f.id.value
                 )));
@@ -270,14 +296,14 @@ fn evaluate_side<'s>(
                     via: Some(f.id.value.as_str()),
                     enclosure,
                 }),
-                Ok(None) => Err(Outcome::unproved(format!(
+                Ok(None) => Err(Stop::Unproved(format!(
                     "`{other}` has a symbol no premise gives a value, or is undefined at \
                      the values: each of its symbols needs a premise `x = NUMBER`"
                 ))),
-                Err(e) => Err(lower_failed(e)),
+                Err(e) => Err(Stop::Lower(e)),
             }
         }
-        (None, None) => Err(Outcome::unproved(format!(
+        (None, None) => Err(Stop::Unproved(format!(
             "`{x}` has a symbol no premise gives a value, and no formula premise gives \
              it: each symbol needs a premise `x = NUMBER`"
         ))),
@@ -329,14 +355,14 @@ fn compared_value(
     setup: &mut Setup<'_>,
     c: &Expr,
     conditions: &mut Vec<Condition>,
-) -> Result<Rational, Outcome> {
+) -> Result<Rational, Stop> {
     match super::lower(setup, c, conditions).map(|v| v.as_constant()) {
         Ok(Some(q)) => Ok(q),
-        Ok(None) => Err(Outcome::unproved(format!(
+        Ok(None) => Err(Stop::Unproved(format!(
             "`{c}` is not a rational number: the value an evaluation is compared with is \
              written as a number"
         ))),
-        Err(e) => Err(lower_failed(e)),
+        Err(e) => Err(Stop::Lower(e)),
     }
 }
 
@@ -349,20 +375,20 @@ pub fn check(
 ) -> Outcome {
     let (x, c) = match evaluated_sides(step, tolerance) {
         Ok(sides) => sides,
-        Err(o) => return o,
+        Err(stop) => return stop.outcome(),
     };
     let mut conditions = Vec::new();
     let givens = match read_givens(setup, premises, &mut conditions) {
         Ok(g) => g,
-        Err(o) => return o,
+        Err(stop) => return stop.outcome(),
     };
     let evaluated = match evaluate_side(setup, x, &givens, &mut conditions) {
         Ok(e) => e,
-        Err(o) => return o,
+        Err(stop) => return stop.outcome(),
     };
     let target = match compared_value(setup, c, &mut conditions) {
         Ok(q) => Target::new(q, tolerance),
-        Err(o) => return o,
+        Err(stop) => return stop.outcome(),
     };
     let enclosure = &evaluated.enclosure;
     let inside = enclosure.lo >= target.lo && enclosure.hi <= target.hi;
