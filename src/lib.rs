@@ -51,6 +51,8 @@ pub mod scene;
 pub mod syntax;
 #[cfg(feature = "criterion")]
 pub mod timestep;
+#[cfg(feature = "checker")]
+pub mod units;
 
 #[cfg(feature = "criterion")]
 pub use criterion::Arithmetic;

@@ -24,13 +24,13 @@
 //! dimension. The file is read here; the derivation is read, certified and
 //! compiled by the caller, which passes its [`Formula`].
 
-use super::units::{parse_quantity, Dimension as UnitDimension};
 use crate::algebra::dimension::Dimension;
 use crate::criterion::{Arithmetic, Decimal, Precision};
 use crate::formula::{Evaluation, Formula};
 use crate::physics::fluid;
 use crate::syntax::ast::{Derivation, UnitFactor};
 use crate::syntax::span::Span;
+use crate::units::{parse_quantity, Dimension as UnitDimension};
 use rug::Float;
 use serde::Serialize;
 

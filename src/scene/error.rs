@@ -3,8 +3,8 @@
 //! points at; [`SceneError::hint`] suggests the fix. Rendering with
 //! file:line:column lives in [`super::diagnostic`].
 
-use super::units::{Dimension, UnitError};
 use crate::criterion::DecimalProblem;
+use crate::units::{Dimension, UnitError};
 use std::ops::Range;
 
 /// One error in a scene file.

@@ -30,9 +30,9 @@
 use super::error::{nearest, SceneError, SceneErrorKind};
 use super::schema::{DEFAULT_TOLERANCE, MAX_COUNT};
 use super::stability::PositionUpdate;
-use super::units::{parse_quantity, Dimension};
 use crate::criterion::{Decimal, TypedParams};
 use crate::physics::{fluid, Fluid, Scheme, FLUIDS};
+use crate::units::{parse_quantity, Dimension};
 use serde::de::{self, Deserializer, MapAccess, Visitor};
 use serde::{Deserialize, Serialize};
 use std::fmt;

@@ -36,8 +36,8 @@ mod schema;
 mod stability;
 mod terms;
 mod text;
-pub(crate) mod units;
 
+pub use crate::units::{parse_quantity, parse_unit, shifted, Dimension, Quantity, UnitError};
 pub use cost::ns_per_eval;
 pub use derived::{
     evaluate_derived, names_a_derivation, parse_derived_scene, render_derived_text, Binding,
@@ -60,7 +60,6 @@ pub use terms::{
     viscous_only_difference, TermCheck,
 };
 pub use text::render_text;
-pub use units::{parse_quantity, parse_unit, shifted, Dimension, Quantity, UnitError};
 
 /// Parses and evaluates one scene source: what the report calls for each
 /// example or user file (`Err` holds every error, for [`render_errors`]).

@@ -1461,7 +1461,7 @@ impl<'a> Parser<'a> {
         let text = self.text(span).to_string();
         // A word that is no unit is left to the relation's own errors (a
         // missing `*`, most likely).
-        let Ok((shift, dimension)) = crate::scene::units::parse_unit(&text) else {
+        let Ok((shift, dimension)) = crate::units::parse_unit(&text) else {
             self.pos = saved;
             return Ok(None);
         };

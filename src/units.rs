@@ -1,6 +1,6 @@
-//! Quantities with units, as a scene writes them (`0.0728 N/m`,
-//! `1 mPa s`, `998.2 kg/m^3`, `1e-3 Pa*s`), converted to SI and checked
-//! against the dimension their symbol must have.
+//! Quantities with units, as scenes, CSV headers and derivations write
+//! them (`0.0728 N/m`, `1 mPa s`, `998.2 kg/m^3`, `1e-3 Pa*s`), converted
+//! to SI and checked against the dimension their symbol must have.
 //!
 //! ```text
 //! quantity ::= number unit?
