@@ -7,7 +7,8 @@
 use dtcheck::criterion::Params;
 use dtcheck::figures::{
     binary64_extremes, binary64_sweep, dt_against_spacing, dt_against_viscosity, log_space,
-    published_comparison, render_png, render_png_with, render_svg, render_svg_with, speed_accuracy,
+    published_comparison, render_pdf, render_pdf_with, render_png, render_png_with, render_svg,
+    render_svg_with, speed_accuracy,
     universal_curve, universal_ratio, Axis, Captioned, Figure, FigureError, Options, Style,
     TradePoint, PALETTE, TRADE_FLOOR,
 };
@@ -238,6 +239,49 @@ fn every_figure_renders_to_a_png_of_slide_size() {
         assert_eq!((w, h), (1600, 1000), "{name}");
         if let Ok(dir) = std::env::var("DTCHECK_FIGURE_DIR") {
             std::fs::write(format!("{dir}/{name}.png"), &png).unwrap();
+        }
+    }
+}
+
+/// The values of every `/Key [a b c d]` array of a PDF's object headers
+/// (which svg2pdf writes uncompressed).
+fn pdf_arrays(pdf: &[u8], key: &str) -> Vec<Vec<f64>> {
+    let text = String::from_utf8_lossy(pdf);
+    text.split(&format!("/{key} ["))
+        .skip(1)
+        .filter_map(|s| s.split(']').next())
+        .map(|a| a.split_whitespace().filter_map(|n| n.parse().ok()).collect())
+        .collect()
+}
+
+fn count(pdf: &[u8], needle: &str) -> usize {
+    String::from_utf8_lossy(pdf).matches(needle).count()
+}
+
+#[test]
+fn every_figure_renders_to_a_one_page_vector_pdf_with_its_font_embedded() {
+    for (name, c) in all_figures() {
+        for pdf in [
+            render_pdf(&c.figure).unwrap(),
+            render_pdf_with(&c.figure, Options { title: false }).unwrap(),
+        ] {
+            assert!(pdf.starts_with(b"%PDF-"), "{name}");
+            assert!(pdf.ends_with(b"%%EOF") || pdf.ends_with(b"%%EOF\n"), "{name}");
+            assert_eq!(count(&pdf, "/Type /Page\n"), 1, "{name}: one page");
+            // 800 × 500 CSS pixels at 96 per inch.
+            assert_eq!(
+                pdf_arrays(&pdf, "MediaBox"),
+                [vec![0.0, 0.0, 600.0, 375.0]],
+                "{name}"
+            );
+            // Text stays text, in DejaVu Sans, with the font's glyphs in the
+            // file; nothing is rasterised.
+            assert!(count(&pdf, "/FontFile2") >= 1, "{name}: no embedded font");
+            assert!(count(&pdf, "DejaVuSans") >= 1, "{name}: not DejaVu Sans");
+            assert_eq!(count(&pdf, "/Subtype /Image"), 0, "{name}: raster image");
+        }
+        if let Ok(dir) = std::env::var("DTCHECK_FIGURE_DIR") {
+            std::fs::write(format!("{dir}/{name}.pdf"), render_pdf(&c.figure).unwrap()).unwrap();
         }
     }
 }

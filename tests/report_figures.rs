@@ -1,6 +1,7 @@
 //! The report's figures: in the page each figure has a numbered caption
 //! that carries its title, so the images leave the title out; `--titles`
-//! draws it into the SVG and PNG for figures used on their own.
+//! draws it into the SVG and PNG for figures used on their own. Every figure
+//! is written as SVG, PNG and PDF, and the page links all three.
 
 use std::path::Path;
 use std::process::Command;
@@ -62,6 +63,30 @@ fn figures_in_the_page_are_numbered_and_captioned_and_drawn_without_titles() {
             "figure {} has no numbered caption",
             i + 1
         );
+    }
+}
+
+#[test]
+fn every_figure_is_written_and_linked_as_svg_png_and_pdf() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("out");
+    report(&out, &[]);
+    let html = read(out.join("index.html"));
+    let json: serde_json::Value =
+        serde_json::from_str(&read(out.join("report.json"))).expect("json");
+    let figures = json["figures"].as_array().expect("figures");
+    assert!(figures.len() >= 10);
+    for f in figures {
+        for (format, magic) in [("svg", &b"<svg"[..]), ("png", b"\x89PNG"), ("pdf", b"%PDF-")] {
+            let path = f[format].as_str().expect("a path");
+            assert!(path.ends_with(&format!(".{format}")), "{path}");
+            let bytes = std::fs::read(out.join(path)).expect("the file is written");
+            assert!(bytes.starts_with(magic), "{path} is not {format}");
+            assert!(
+                html.contains(&format!("<a href=\"{path}\">{}</a>", format.to_uppercase())),
+                "the page does not link {path}"
+            );
+        }
     }
 }
 

@@ -1,11 +1,12 @@
 //! Documentation figures: a small declarative [`Figure`] type, one renderer
-//! to SVG and PNG, and a builder for each figure of the report.
+//! to SVG and PNG (and PDF made from the SVG), and a builder for each
+//! figure of the report.
 //!
 //! Builders are pure functions from numbers to a [`Captioned`] figure, so
 //! the report decides what data to feed them (a bench run, a sweep) and
 //! tests can check the numbers that are drawn. Rendering embeds its font
 //! (DejaVu Sans) and does no I/O: [`render_svg`] returns the document and
-//! [`render_png`] the encoded bytes.
+//! [`render_png`] the encoded bytes, [`render_pdf`] a vector PDF.
 
 mod convergence;
 mod derived;
@@ -13,6 +14,7 @@ mod eval;
 mod extremes;
 mod figure;
 mod font;
+mod pdf;
 mod published;
 mod render;
 mod scenes;
@@ -32,6 +34,7 @@ pub use figure::{
     log_space, Align, Annotation, Axis, Captioned, Corner, Figure, Line, Marker, Rgb, Scale,
     Series, Shape, Style, GREY, PALETTE, SHAPES,
 };
+pub use pdf::{render_pdf, render_pdf_with};
 pub use published::published_comparison;
 pub use render::{render_png, render_png_with, render_svg, render_svg_with, Options};
 pub use scenes::{scenes_against_spacing, ScenePoints};
@@ -54,6 +57,9 @@ pub enum FigureError {
     /// The drawing backend failed.
     #[error("drawing the figure failed: {0}")]
     Drawing(String),
+    /// The SVG could not be converted to PDF.
+    #[error("making the PDF failed: {0}")]
+    Pdf(String),
     /// The PNG encoder failed.
     #[error("encoding the PNG failed: {0}")]
     Png(String),

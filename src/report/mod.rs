@@ -62,6 +62,8 @@ pub struct FigureRef {
     pub svg: String,
     /// Path of the PNG relative to the page.
     pub png: String,
+    /// Path of the vector PDF (fonts embedded) relative to the page.
+    pub pdf: String,
 }
 
 /// How long one part of the run took.

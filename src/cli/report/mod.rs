@@ -179,7 +179,7 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
                 })
             });
             bar.inc(1);
-            let drawn = timed(&mut timings, "figures (SVG and PNG)", || {
+            let drawn = timed(&mut timings, "figures (SVG, PNG and PDF)", || {
                 derivation_figures(&derivation, formula, &trade, args.titles)
             });
             bar.inc(1);
@@ -218,7 +218,7 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
                 .map(|s| evaluate(s, EvalOptions::default()))
                 .collect()
         });
-        let drawn = timed(&mut timings, "figures (SVG and PNG)", || {
+        let drawn = timed(&mut timings, "figures (SVG, PNG and PDF)", || {
             figures(&trade, args.bench_points as usize, &scenes, args.titles)
         });
         bar.inc(1);
@@ -291,8 +291,8 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
     Ok(Output { files, certified })
 }
 
-/// The report's figures, built from this run's numbers and rendered to SVG
-/// and PNG (rendered in parallel: PNG rasterisation is the slow part).
+/// The report's figures, built from this run's numbers and rendered to
+/// SVG, PNG and PDF (in parallel: PNG rasterisation is the slow part).
 fn figures(
     trade: &[TradeRow],
     bench_points: usize,
@@ -400,23 +400,24 @@ fn figures(
     render_figures(&built, titles)
 }
 
-/// Figures rendered to SVG and PNG in parallel (PNG rasterisation is the
-/// slow part), with their references for the page.
+/// Figures rendered to SVG, PNG and PDF in parallel (PNG rasterisation is
+/// the slow part), with their references for the page.
 fn render_figures(
     built: &[(impl AsRef<str> + Sync, dtcheck::figures::Captioned)],
     titles: bool,
 ) -> Result<(Vec<FigureRef>, Vec<OutputFile>), CliError> {
     use dtcheck::figures as f;
-    let rendered: Vec<Result<(String, Vec<u8>), f::FigureError>> = std::thread::scope(|scope| {
+    type Rendered = (String, Vec<u8>, Vec<u8>);
+    let rendered: Vec<Result<Rendered, f::FigureError>> = std::thread::scope(|scope| {
         let handles: Vec<_> = built
             .iter()
             .map(|(_, c)| {
                 let options = f::Options { title: titles };
                 scope.spawn(move || {
-                    Ok((
-                        f::render_svg_with(&c.figure, options)?,
-                        f::render_png_with(&c.figure, options)?,
-                    ))
+                    let svg = f::render_svg_with(&c.figure, options)?;
+                    let png = f::render_png_with(&c.figure, options)?;
+                    let pdf = f::render_pdf_with(&c.figure, options)?;
+                    Ok((svg, png, pdf))
                 })
             })
             .collect();
@@ -429,20 +430,23 @@ fn render_figures(
     let mut files = Vec::new();
     for ((id, captioned), result) in built.iter().zip(rendered) {
         let id = id.as_ref();
-        let (svg, png) = result.map_err(|e| CliError::BadInput {
+        let (svg, png, pdf) = result.map_err(|e| CliError::BadInput {
             path: format!("figure {id}"),
             message: e.to_string(),
         })?;
         let svg_path = format!("figures/{id}.svg");
         let png_path = format!("figures/{id}.png");
+        let pdf_path = format!("figures/{id}.pdf");
         files.push((PathBuf::from(&svg_path), svg.into_bytes()));
         files.push((PathBuf::from(&png_path), png));
+        files.push((PathBuf::from(&pdf_path), pdf));
         refs.push(FigureRef {
             id: id.to_string(),
             title: captioned.figure.title.clone(),
             caption: captioned.caption.clone(),
             svg: svg_path,
             png: png_path,
+            pdf: pdf_path,
         });
     }
     Ok((refs, files))
