@@ -6,11 +6,14 @@
 
 use dtcheck::criterion::Params;
 use dtcheck::figures::{
+    approach_at_precisions, correction_precision, scenes_against_spacing, CorrectionPoint,
+    ScenePoints,
+};
+use dtcheck::figures::{
     binary64_extremes, binary64_sweep, dt_against_spacing, dt_against_viscosity, log_space,
     published_comparison, render_pdf, render_pdf_with, render_png, render_png_with, render_svg,
-    render_svg_with, speed_accuracy,
-    universal_curve, universal_ratio, Axis, Captioned, Figure, FigureError, Options, Style,
-    TradePoint, PALETTE, TRADE_FLOOR,
+    render_svg_with, speed_accuracy, text_layout, universal_curve, universal_ratio, Axis,
+    Captioned, Figure, FigureError, Options, Style, TextRole, TradePoint, PALETTE, TRADE_FLOOR,
 };
 use dtcheck::physics::{fluid, Criterion, Fluid, Scheme};
 
@@ -85,6 +88,95 @@ fn trade_points() -> Vec<TradePoint> {
 fn sweep_base() -> Params {
     let glycerol = fluid("glycerol").unwrap();
     Scheme::default().params(glycerol, 1e-2).unwrap()
+}
+
+/// Points shaped like the report's water-like approach to a limit: the
+/// correction `corr(η)` of Δt = `dt(η)`, as arithmetics with unit
+/// round-offs 2⁻⁵³, 2⁻⁵³, 2⁻¹⁰⁶, 2⁻¹²⁸ and 2⁻²⁵⁶ resolve it.
+fn approach_points(
+    etas: &[f64],
+    dt: impl Fn(f64) -> f64,
+    corr: impl Fn(f64) -> f64,
+) -> Vec<CorrectionPoint> {
+    let units = [
+        ("f64-naive", 2f64.powi(-53)),
+        ("f64", 2f64.powi(-53)),
+        ("dd", 2f64.powi(-106)),
+        ("mpfr:128", 2f64.powi(-128)),
+        ("mpfr:256", 2f64.powi(-256)),
+    ];
+    etas.iter()
+        .map(|&eta| {
+            let noise = |u: f64| u * dt(eta);
+            CorrectionPoint {
+                eta,
+                errors: units
+                    .iter()
+                    .map(|(a, u)| (a.to_string(), noise(*u) / corr(eta)))
+                    .collect(),
+                exact: corr(eta),
+                computed: units
+                    .iter()
+                    .map(|(a, u)| (a.to_string(), corr(eta).max(noise(*u))))
+                    .collect(),
+            }
+        })
+        .collect()
+}
+
+/// The report's figures of the approaches to η → 0 and η → ∞.
+fn approach_figures() -> Vec<(&'static str, Captioned)> {
+    let small: Vec<f64> = (0..=12).map(|k| 10f64.powi(-2 - 4 * k)).collect();
+    let large: Vec<f64> = (0..=8).map(|k| 10f64.powi(2 + 4 * k)).collect();
+    let (b, root_c) = (6.9e-3, 1.3e-3);
+    let zero = approach_points(&small, |_| root_c, |eta| b * eta / 2.0);
+    let infinity = approach_points(&large, |eta| b * eta, |eta| root_c * root_c / (b * eta));
+    vec![
+        (
+            "approach-eta-to-zero",
+            approach_at_precisions(&zero, "η → 0", "Δt − √c"),
+        ),
+        (
+            "approach-eta-to-infinity",
+            approach_at_precisions(&infinity, "η → ∞", "Δt − b"),
+        ),
+        (
+            "limit-eta-to-zero",
+            correction_precision(&zero, "η → 0", "Δt − √c"),
+        ),
+        (
+            "limit-eta-to-infinity",
+            correction_precision(&infinity, "η → ∞", "Δt − b"),
+        ),
+    ]
+}
+
+/// The scenes figure for the example scenes' spacings.
+fn scenes_figure() -> Captioned {
+    // Capillary-regime steps, Δt ∝ H^{3/2}, a factor apart per scene.
+    let scenes: Vec<ScenePoints> = [
+        ("water droplet", 1.0),
+        ("glycerol film", 3.0),
+        ("mercury", 0.5),
+    ]
+    .iter()
+    .map(|(name, k)| ScenePoints {
+        name: name.to_string(),
+        points: log_space(1e-6, 1e-2, 5)
+            .into_iter()
+            .map(|h| (h, k * 1e-3 * (h / 1e-3f64).powf(1.5)))
+            .collect(),
+    })
+    .collect();
+    scenes_against_spacing(&scenes)
+}
+
+/// Every figure of the report, with data shaped like the report's.
+fn report_figures() -> Vec<(&'static str, Captioned)> {
+    let mut all = all_figures();
+    all.extend(approach_figures());
+    all.push(("scenes", scenes_figure()));
+    all
 }
 
 /// Every builder with the report's defaults, by file name.
@@ -250,7 +342,11 @@ fn pdf_arrays(pdf: &[u8], key: &str) -> Vec<Vec<f64>> {
     text.split(&format!("/{key} ["))
         .skip(1)
         .filter_map(|s| s.split(']').next())
-        .map(|a| a.split_whitespace().filter_map(|n| n.parse().ok()).collect())
+        .map(|a| {
+            a.split_whitespace()
+                .filter_map(|n| n.parse().ok())
+                .collect()
+        })
         .collect()
 }
 
@@ -266,7 +362,10 @@ fn every_figure_renders_to_a_one_page_vector_pdf_with_its_font_embedded() {
             render_pdf_with(&c.figure, Options { title: false }).unwrap(),
         ] {
             assert!(pdf.starts_with(b"%PDF-"), "{name}");
-            assert!(pdf.ends_with(b"%%EOF") || pdf.ends_with(b"%%EOF\n"), "{name}");
+            assert!(
+                pdf.ends_with(b"%%EOF") || pdf.ends_with(b"%%EOF\n"),
+                "{name}"
+            );
             assert_eq!(count(&pdf, "/Type /Page\n"), 1, "{name}: one page");
             // 800 × 500 CSS pixels at 96 per inch.
             assert_eq!(
@@ -282,6 +381,53 @@ fn every_figure_renders_to_a_one_page_vector_pdf_with_its_font_embedded() {
         }
         if let Ok(dir) = std::env::var("DTCHECK_FIGURE_DIR") {
             std::fs::write(format!("{dir}/{name}.pdf"), render_pdf(&c.figure).unwrap()).unwrap();
+        }
+    }
+}
+
+fn overlap(a: &[f64; 4], b: &[f64; 4]) -> bool {
+    a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]
+}
+
+fn inside(a: &[f64; 4], r: &[f64; 4]) -> bool {
+    a[0] >= r[0] && a[2] <= r[2] && a[1] >= r[1] && a[3] <= r[3]
+}
+
+#[test]
+fn no_two_texts_of_a_figure_overlap_and_labels_on_the_data_stay_in_the_plot() {
+    for (name, c) in report_figures() {
+        for title in [false, true] {
+            let layout = text_layout(&c.figure, Options { title }).unwrap();
+            let canvas = [0.0, 0.0, layout.canvas[0], layout.canvas[1]];
+            let texts: Vec<_> = layout.texts.iter().filter(|t| !t.text.is_empty()).collect();
+            assert!(texts.len() > 10, "{name}: only {} texts", texts.len());
+            for (i, a) in texts.iter().enumerate() {
+                assert!(
+                    inside(&a.bounds, &canvas),
+                    "{name}: {:?} {:?} leaves the canvas",
+                    a.text,
+                    a.bounds
+                );
+                if matches!(a.role, TextRole::Annotation | TextRole::Legend) {
+                    assert!(
+                        inside(&a.bounds, &layout.plot) || a.role == TextRole::Legend,
+                        "{name}: label {:?} {:?} is outside the plot {:?}",
+                        a.text,
+                        a.bounds,
+                        layout.plot
+                    );
+                }
+                for b in &texts[i + 1..] {
+                    assert!(
+                        !overlap(&a.bounds, &b.bounds),
+                        "{name} (title {title}): {:?} {:?} overlaps {:?} {:?}",
+                        a.text,
+                        a.bounds,
+                        b.text,
+                        b.bounds
+                    );
+                }
+            }
         }
     }
 }

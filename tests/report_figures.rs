@@ -77,7 +77,11 @@ fn every_figure_is_written_and_linked_as_svg_png_and_pdf() {
     let figures = json["figures"].as_array().expect("figures");
     assert!(figures.len() >= 10);
     for f in figures {
-        for (format, magic) in [("svg", &b"<svg"[..]), ("png", b"\x89PNG"), ("pdf", b"%PDF-")] {
+        for (format, magic) in [
+            ("svg", &b"<svg"[..]),
+            ("png", b"\x89PNG"),
+            ("pdf", b"%PDF-"),
+        ] {
             let path = f[format].as_str().expect("a path");
             assert!(path.ends_with(&format!(".{format}")), "{path}");
             let bytes = std::fs::read(out.join(path)).expect("the file is written");

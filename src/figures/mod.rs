@@ -36,7 +36,10 @@ pub use figure::{
 };
 pub use pdf::{render_pdf, render_pdf_with};
 pub use published::published_comparison;
-pub use render::{render_png, render_png_with, render_svg, render_svg_with, Options};
+pub use render::{
+    render_png, render_png_with, render_svg, render_svg_with, text_layout, Options, PlacedText,
+    TextLayout, TextRole,
+};
 pub use scenes::{scenes_against_spacing, ScenePoints};
 pub use spacing::dt_against_spacing;
 pub use trade::{speed_accuracy, TradePoint, TRADE_FLOOR};

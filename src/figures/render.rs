@@ -23,7 +23,7 @@ use super::FigureError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 
 /// Width of the logical canvas.
 const WIDTH: u32 = 800;
@@ -62,10 +62,7 @@ pub fn render_svg_with(figure: &Figure, options: Options) -> Result<String, Figu
     let (w, h) = (WIDTH * SVG_SCALE, HEIGHT * SVG_SCALE);
     {
         let root = SVGBackend::with_string(&mut out, (w, h)).into_drawing_area();
-        let canvas = Canvas {
-            root: &root,
-            deferred: None,
-        };
+        let canvas = Canvas::new(&root, None);
         draw(&canvas, figure, f64::from(SVG_SCALE), options)?;
         root.present().map_err(drawing)?;
     }
@@ -97,10 +94,7 @@ pub fn render_png_with(figure: &Figure, options: Options) -> Result<Vec<u8>, Fig
     let texts = RefCell::new(Vec::new());
     {
         let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
-        let canvas = Canvas {
-            root: &root,
-            deferred: Some(&texts),
-        };
+        let canvas = Canvas::new(&root, Some(&texts));
         draw(&canvas, figure, f64::from(PNG_SCALE), options)?;
         root.present().map_err(drawing)?;
     }
@@ -191,6 +185,79 @@ struct Canvas<'a, DB: DrawingBackend> {
     /// `Some` for PNG: texts are collected and rasterised with the embedded
     /// font after plotters is done; `None` for SVG, which keeps `<text>`.
     deferred: Option<&'a RefCell<Vec<TextJob>>>,
+    /// Every text drawn, with its box: what [`text_layout`] reports.
+    placed: RefCell<Vec<PlacedText>>,
+    /// The role of the texts being drawn now.
+    role: Cell<TextRole>,
+}
+
+impl<'a, DB: DrawingBackend> Canvas<'a, DB> {
+    fn new(root: &'a DrawingArea<DB, Shift>, deferred: Option<&'a RefCell<Vec<TextJob>>>) -> Self {
+        Canvas {
+            root,
+            deferred,
+            placed: RefCell::new(Vec::new()),
+            role: Cell::new(TextRole::Tick),
+        }
+    }
+}
+
+/// What a text of a figure is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TextRole {
+    /// The title (standalone figures only).
+    Title,
+    /// An axis's label.
+    AxisLabel,
+    /// A tick's number.
+    Tick,
+    /// A legend entry.
+    Legend,
+    /// A label on the data: a point's name, a note, a slope.
+    Annotation,
+}
+
+/// A text of a figure and the box it occupies, in logical pixels of the
+/// 800 × 500 canvas (y downwards), one em high.
+#[derive(Clone, Debug)]
+pub struct PlacedText {
+    /// The text.
+    pub text: String,
+    /// What it is.
+    pub role: TextRole,
+    /// Left, top, right, bottom.
+    pub bounds: [f64; 4],
+}
+
+/// Where every text of a figure lands, and the plot area (left, top,
+/// right, bottom): for checking that labels neither collide nor leave the
+/// plot.
+#[derive(Clone, Debug)]
+pub struct TextLayout {
+    /// The plot area inside the axes.
+    pub plot: [f64; 4],
+    /// Width and height of the canvas.
+    pub canvas: [f64; 2],
+    /// Every text drawn, in drawing order.
+    pub texts: Vec<PlacedText>,
+}
+
+/// Lays `figure` out as [`render_svg_with`] draws it and reports the box
+/// of every text.
+pub fn text_layout(figure: &Figure, options: Options) -> Result<TextLayout, FigureError> {
+    if !available() {
+        return Err(FigureError::Font);
+    }
+    let mut out = String::new();
+    let root = SVGBackend::with_string(&mut out, (WIDTH, HEIGHT)).into_drawing_area();
+    let canvas = Canvas::new(&root, None);
+    let drawn = draw(&canvas, figure, 1.0, options)?;
+    let a = drawn.plot;
+    Ok(TextLayout {
+        plot: [a.x0, a.y0, a.x1, a.y1],
+        canvas: [f64::from(WIDTH), f64::from(HEIGHT)],
+        texts: canvas.placed.into_inner(),
+    })
 }
 
 /// Width and height of `text` at em size `size`.
@@ -218,6 +285,25 @@ fn place_text<DB: DrawingBackend>(
     pos: Pos,
     upward: bool,
 ) -> Result<(), FigureError> {
+    let (w, h) = text_size(text, size);
+    let (along, across) = if upward { (h, w) } else { (w, h) };
+    let x0 = match (upward, pos.h_pos) {
+        // Turned upwards, the text's top faces left: `Top` is its left edge.
+        (true, _) => at.0,
+        (false, HPos::Left) => at.0,
+        (false, HPos::Center) => at.0 - along / 2.0,
+        (false, HPos::Right) => at.0 - along,
+    };
+    let y0 = match (upward, pos.v_pos) {
+        (true, _) => at.1 - across / 2.0,
+        (false, VPos::Top) => at.1,
+        (false, _) => at.1 - across / 2.0,
+    };
+    c.placed.borrow_mut().push(PlacedText {
+        text: text.to_string(),
+        role: c.role.get(),
+        bounds: [x0, y0, x0 + along, y0 + across],
+    });
     if let Some(deferred) = c.deferred {
         deferred.borrow_mut().push(TextJob {
             text: text.to_string(),
@@ -368,14 +454,19 @@ fn draw<DB: DrawingBackend>(
         }
     }
     let data = data_samples(fig, &frame);
+    c.role.set(TextRole::Legend);
     let legend = match legend {
         Some((b, columns)) => Some(draw_legend(c, fig, &fonts, k, b, columns)?),
         None => None,
     };
     let legend_covers = legend.map_or(0, |b| covered(&b, &data, 3.0 * k));
     obstacles.extend(legend);
+    c.role.set(TextRole::Annotation);
     draw_annotations(c, fig, &frame, &fonts, k, obstacles)?;
-    Ok(Drawn { legend_covers })
+    Ok(Drawn {
+        legend_covers,
+        plot: area,
+    })
 }
 
 /// The data samples within `margin` of `b`.
@@ -397,6 +488,7 @@ fn draw_axes<DB: DrawingBackend>(
     options: Options,
 ) -> Result<(), FigureError> {
     let a = f.area;
+    c.role.set(TextRole::Tick);
     let grid = RGBColor(225, 225, 225).stroke_width(k.round() as u32);
     let axis = BLACK.stroke_width((1.2 * k).round() as u32);
     let line = |p: (f64, f64), q: (f64, f64), style: ShapeStyle| {
@@ -413,10 +505,12 @@ fn draw_axes<DB: DrawingBackend>(
     for (u, t) in &f.x.major {
         let px = f.px(*u);
         line((px, a.y1), (px, a.y1 - 7.0 * k), axis)?;
+        // Far enough below the axis that the first label clears the
+        // lowest y tick label, centred on the corner.
         draw_text(
             c,
             t,
-            (px, a.y1 + 6.0 * k),
+            (px, a.y1 + 8.0 * k),
             fonts.tick,
             BLACK,
             Pos::new(HPos::Center, VPos::Top),
@@ -446,10 +540,11 @@ fn draw_axes<DB: DrawingBackend>(
 
     let (w, _) = c.root.dim_in_pixel();
     let (_, tick_h) = text_size("10⁰", fonts.tick);
+    c.role.set(TextRole::AxisLabel);
     draw_text(
         c,
         &fig.x.label,
-        ((a.x0 + a.x1) / 2.0, a.y1 + 6.0 * k + tick_h + 10.0 * k),
+        ((a.x0 + a.x1) / 2.0, a.y1 + 8.0 * k + tick_h + 8.0 * k),
         fonts.label,
         BLACK,
         Pos::new(HPos::Center, VPos::Top),
@@ -467,6 +562,7 @@ fn draw_axes<DB: DrawingBackend>(
     if !options.title {
         return Ok(());
     }
+    c.role.set(TextRole::Title);
     draw_text(
         c,
         &fig.title,
@@ -881,11 +977,13 @@ fn legend_box(
 
 /// What drawing a figure decided, for tests: how many data samples lie
 /// under the legend (0 when it is off the data).
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy)]
 struct Drawn {
     /// Data samples within a few pixels of the legend box.
     #[cfg_attr(not(test), allow(dead_code))]
     legend_covers: usize,
+    /// The plot area.
+    plot: Rect,
 }
 
 /// Lays `figure` out (drawing it into an SVG that is thrown away).
@@ -893,10 +991,7 @@ struct Drawn {
 fn layout(figure: &Figure, options: Options) -> Result<Drawn, FigureError> {
     let mut out = String::new();
     let root = SVGBackend::with_string(&mut out, (WIDTH, HEIGHT)).into_drawing_area();
-    let canvas = Canvas {
-        root: &root,
-        deferred: None,
-    };
+    let canvas = Canvas::new(&root, None);
     draw(&canvas, figure, 1.0, options)
 }
 
