@@ -432,6 +432,73 @@ fn no_two_texts_of_a_figure_overlap_and_labels_on_the_data_stay_in_the_plot() {
     }
 }
 
+/// WCAG 2.1 relative luminance of an sRGB colour.
+fn luminance((r, g, b): (u8, u8, u8)) -> f64 {
+    let linear = |c: u8| {
+        let c = f64::from(c) / 255.0;
+        if c <= 0.04045 {
+            c / 12.92
+        } else {
+            ((c + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    0.2126 * linear(r) + 0.7152 * linear(g) + 0.0722 * linear(b)
+}
+
+fn contrast(a: (u8, u8, u8), b: (u8, u8, u8)) -> f64 {
+    let (la, lb) = (luminance(a), luminance(b));
+    (la.max(lb) + 0.05) / (la.min(lb) + 0.05)
+}
+
+fn hex(text: &str) -> (u8, u8, u8) {
+    let byte = |i: usize| u8::from_str_radix(&text[i..i + 2], 16).expect("a hex colour");
+    (byte(1), byte(3), byte(5))
+}
+
+#[test]
+fn every_series_colour_has_a_contrast_of_three_to_one_against_the_figure_paper() {
+    // The paper each figure is drawn on: its SVG's first, full-size fill.
+    let svg = render_svg(&all_figures()[0].1.figure).unwrap();
+    let paper = svg
+        .split("<rect x=\"0\" y=\"0\" width=\"8000\" height=\"5000\" opacity=\"1\" fill=\"")
+        .nth(1)
+        .map(|s| hex(&s[..7]))
+        .expect("a full-size background");
+    // The page's dark mode keeps that paper behind every figure.
+    let css = dtcheck::report::STYLE_SHEET;
+    let dark = css
+        .split("@media (prefers-color-scheme: dark)")
+        .nth(1)
+        .expect("a dark mode");
+    let dark_paper = dark
+        .split("figure img { background: ")
+        .nth(1)
+        .map(|s| hex(&s[..7]))
+        .expect("the dark mode gives figures a background");
+    for background in [paper, dark_paper] {
+        for (i, c) in PALETTE.iter().enumerate() {
+            let ratio = contrast((c.0, c.1, c.2), background);
+            assert!(
+                ratio >= 3.0,
+                "palette colour {i} {c:?} has contrast {ratio:.2} against {background:?}"
+            );
+        }
+        let grey = dtcheck::figures::GREY;
+        assert!(contrast((grey.0, grey.1, grey.2), background) >= 3.0);
+    }
+    // And every colour a series is drawn in is a palette colour or grey.
+    for (name, c) in report_figures() {
+        for s in &c.figure.series {
+            assert!(
+                PALETTE.contains(&s.style.color) || s.style.color == dtcheck::figures::GREY,
+                "{name}: {:?} draws in {:?}",
+                s.label,
+                s.style.color
+            );
+        }
+    }
+}
+
 #[test]
 fn every_axis_label_has_a_unit() {
     for (name, c) in all_figures() {

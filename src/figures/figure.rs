@@ -10,14 +10,18 @@
 pub struct Rgb(pub u8, pub u8, pub u8);
 
 /// The Okabe–Ito palette (distinguishable with the common colour-vision
-/// deficiencies), without its yellow, which is unreadable on white.
+/// deficiencies), without its yellow, and with its orange, sky blue and
+/// reddish purple darkened (to ochre, olive and a deeper purple) so that
+/// every colour has a contrast of at least 3:1 against the figures' white
+/// paper, which they keep in the page's dark mode too (WCAG 2.1's rule for
+/// graphics).
 pub const PALETTE: [Rgb; 7] = [
     Rgb(0, 114, 178),   // blue
     Rgb(213, 94, 0),    // vermillion
     Rgb(0, 158, 115),   // bluish green
-    Rgb(204, 121, 167), // reddish purple
-    Rgb(230, 159, 0),   // orange
-    Rgb(86, 180, 233),  // sky blue
+    Rgb(190, 100, 150), // reddish purple
+    Rgb(170, 110, 0),   // ochre
+    Rgb(136, 136, 0),   // olive
     Rgb(0, 0, 0),       // black
 ];
 
