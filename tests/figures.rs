@@ -13,7 +13,7 @@ use dtcheck::figures::{
     binary64_extremes, binary64_sweep, dt_against_spacing, dt_against_viscosity, log_space,
     published_comparison, render_pdf, render_pdf_with, render_png, render_png_with, render_svg,
     render_svg_with, speed_accuracy, text_layout, universal_curve, universal_ratio, Axis,
-    Captioned, Figure, FigureError, Options, Style, TextRole, TradePoint, PALETTE, TRADE_FLOOR,
+    Captioned, Figure, FigureError, Options, Style, TextRole, TradePoint, PALETTE, TRADE_RANGE,
 };
 use dtcheck::physics::{fluid, Criterion, Fluid, Scheme};
 
@@ -79,6 +79,8 @@ fn trade_points() -> Vec<TradePoint> {
     .map(|(a, ns, max, mean)| TradePoint {
         arith: a.to_string(),
         ns_per_eval: ns,
+        // Chunks a fifth faster and half slower than the median.
+        ns_spread: Some((ns * 0.8, ns * 1.5)),
         max_ulp: max,
         mean_ulp: mean,
     })
@@ -597,33 +599,68 @@ fn published_figure_values_match_the_hand_checked_ones() {
 }
 
 #[test]
-fn trade_figure_clamps_tiny_and_zero_errors_to_a_floor_and_says_so() {
+fn trade_figure_shows_the_errors_that_matter_and_puts_the_rest_on_its_edges() {
     let c = speed_accuracy(&trade_points(), Some(4096));
-    let floor = c
+    let (lo, hi) = TRADE_RANGE;
+    // The competing errors are drawn at their own height, in a range of a
+    // few decades where 0.45 and 0.5 ulp are apart.
+    let max = c.figure.series_named("largest error").unwrap();
+    for (ns, ulp) in [
+        (81.43, 0.45378889949630935),
+        (87.15, 0.4997569536095557),
+        (386.25, 2.6973865159587516),
+        (555.81, 7.032133031422586),
+    ] {
+        assert!(max.points.contains(&(ns, ulp)), "{ns} ns, {ulp} ulp");
+    }
+    let range = c.figure.y.range.expect("a fixed error range");
+    assert!(range.0 < lo && range.1 > hi && (range.1 / range.0).log10() < 4.0);
+    // f32 and f64-naive are far above; mpfr:128 and beyond far below.
+    let above = c
         .figure
         .series
         .iter()
-        .find(|s| s.label.contains("drawn at"))
+        .find(|s| s.label.contains("drawn at the top"))
         .unwrap();
-    // mpfr:256, mpfr:1024 and mpfr:4096 (0 ulp) are below 10⁻³⁰ ulp.
     assert_eq!(
-        floor.points,
-        vec![
-            (740.76, TRADE_FLOOR),
-            (1325.02, TRADE_FLOOR),
-            (4358.63, TRADE_FLOOR)
-        ]
+        above.points,
+        vec![(14.85, hi), (14.85, hi), (11.67, hi), (11.67, hi)]
     );
-    assert!(floor.label.contains("10⁻³⁰"), "{}", floor.label);
-    assert!(c.caption.contains("4096 sample points") && c.caption.contains("floor"));
-    // Everything else is drawn at its own value.
-    let max = c.figure.series_named("max error").unwrap();
-    assert!(max.points.contains(&(29.42, 1.7439771604028487)));
-    assert_eq!(max.points.len(), 11);
-    let mut small = trade_points();
-    small.truncate(3);
-    let c = speed_accuracy(&small, None);
-    assert!(c.caption.contains("(none here)"));
+    let below = c
+        .figure
+        .series
+        .iter()
+        .find(|s| s.label.contains("drawn at the bottom"))
+        .unwrap();
+    assert!(below.points.contains(&(4358.63, lo)) && below.points.contains(&(740.76, lo)));
+    assert!(below.points.iter().all(|p| p.1 == lo));
+    assert!(c.caption.contains("4096 sample points"));
+    assert!(c.caption.contains("f32 (largest 9.00e15"), "{}", c.caption);
+    assert!(
+        c.caption.contains("mpfr:4096 (largest 0, mean 0)"),
+        "{}",
+        c.caption
+    );
+    // Each timing spread is drawn: a bar from the fastest to the slowest.
+    for p in trade_points() {
+        let (fast, slow) = p.ns_spread.unwrap();
+        assert!(
+            c.figure.series.iter().any(|s| s.points.len() == 2
+                && s.points[0].0 == fast
+                && s.points[1].0 == slow
+                && s.points[0].1 == s.points[1].1),
+            "{}: no spread bar",
+            p.arith
+        );
+    }
+    assert!(c.caption.contains("fastest to the slowest"));
+    let mut untimed = trade_points();
+    for p in &mut untimed {
+        p.ns_spread = None;
+    }
+    assert!(!speed_accuracy(&untimed, None)
+        .caption
+        .contains("fastest to the slowest"));
 }
 
 #[test]

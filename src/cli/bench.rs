@@ -59,6 +59,9 @@ const MAX_REFERENCE_BITS_TOTAL: u64 = 2_048_000_000;
 pub(crate) struct Row {
     pub(crate) arith: String,
     pub(crate) ns_per_eval: f64,
+    /// The fastest and slowest of the timed chunks, ns per evaluation.
+    pub(crate) ns_min: f64,
+    pub(crate) ns_max: f64,
     pub(crate) max_ulp: Option<f64>,
     pub(crate) mean_ulp: Option<f64>,
     pub(crate) failures: u64,
@@ -233,9 +236,19 @@ fn build_sample(
     (sample, reference)
 }
 
+/// ns per evaluation over the timed chunks of one arithmetic: their median
+/// (the figure reported) and the fastest and slowest chunk (its spread).
+#[derive(Clone, Copy, Debug)]
+struct Spread {
+    median: f64,
+    min: f64,
+    max: f64,
+}
+
 /// Times `kernel` over consecutive chunks of `0..n`, stopping when the
-/// budget is spent; returns (median ns per evaluation, number of points run).
-fn time_chunks(n: usize, mut kernel: impl FnMut(Range<usize>)) -> (f64, usize) {
+/// budget is spent; returns (ns per evaluation over the chunks, number of
+/// points run).
+fn time_chunks(n: usize, mut kernel: impl FnMut(Range<usize>)) -> (Spread, usize) {
     let mut per_eval = Vec::new();
     let mut spent = 0.0;
     let mut done = 0;
@@ -253,7 +266,12 @@ fn time_chunks(n: usize, mut kernel: impl FnMut(Range<usize>)) -> (f64, usize) {
         }
     }
     per_eval.sort_by(f64::total_cmp);
-    (per_eval[per_eval.len() / 2], done)
+    let spread = Spread {
+        median: per_eval[per_eval.len() / 2],
+        min: per_eval[0],
+        max: per_eval[per_eval.len() - 1],
+    };
+    (spread, done)
 }
 
 /// Median ns per call of `evaluate` on each point of the sample, one point
@@ -265,6 +283,7 @@ fn per_point_ns(sample: &[Params], mut evaluate: impl FnMut(&Params)) -> f64 {
         }
     })
     .0
+    .median
 }
 
 /// An output buffer whose pages are already mapped: `vec![0.0; n]` would
@@ -276,7 +295,10 @@ fn prefaulted(n: usize) -> Vec<f64> {
 
 /// Times a batch kernel over the sample in columns, chunk by chunk like
 /// the per-point kernels, after one untimed warm-up chunk.
-fn batch_kernel(columns: &ParamColumns, kernel: fn(ParamSlice<'_>, &mut [f64])) -> (f64, Vec<f64>) {
+fn batch_kernel(
+    columns: &ParamColumns,
+    kernel: fn(ParamSlice<'_>, &mut [f64]),
+) -> (Spread, Vec<f64>) {
     let mut out = prefaulted(columns.len());
     let warm = CHUNK.min(columns.len());
     kernel(columns.range(0..warm), &mut out[..warm]);
@@ -287,7 +309,7 @@ fn batch_kernel(columns: &ParamColumns, kernel: fn(ParamSlice<'_>, &mut [f64])) 
     (ns, out)
 }
 
-fn generic_kernel<T: Arith>(precision: T::Precision, points: &[Params]) -> (f64, usize, Vec<T>) {
+fn generic_kernel<T: Arith>(precision: T::Precision, points: &[Params]) -> (Spread, usize, Vec<T>) {
     let mut ws = Workspace::<T>::new(precision);
     let mut out: Vec<T> = (0..points.len()).map(|_| T::zero(precision)).collect();
     // One untimed pass warms caches and branch predictors.
@@ -309,7 +331,7 @@ fn measure(
     columns: &ParamColumns,
     reference: &[Mpfr],
 ) -> Row {
-    let (ns, values, note): (f64, Vec<Value>, String) = match arithmetic {
+    let (ns, values, note): (Spread, Vec<Value>, String) = match arithmetic {
         Arithmetic::F32 => {
             let (ns, _, out) = generic_kernel::<Naive<f32>>((), sample);
             (
@@ -321,6 +343,7 @@ fn measure(
         Arithmetic::F64Naive => {
             let (ns, out) = batch_kernel(columns, dt_batch_naive_f64);
             let (scalar_ns, _, _) = generic_kernel::<Naive<f64>>((), sample);
+            let scalar_ns = scalar_ns.median;
             let note = format!(
                 "batch kernel dt_batch_naive_f64; the per-point Naive<f64> path: {scalar_ns:.1} ns"
             );
@@ -336,6 +359,7 @@ fn measure(
                 black_box(point.dt(p));
             });
             let (scalar_ns, _, scalar) = generic_kernel::<Scaled<f64>>((), sample);
+            let scalar_ns = scalar_ns.median;
             let worst = scalar
                 .iter()
                 .zip(reference)
@@ -422,7 +446,7 @@ fn measure_straightforward_rug(sample: &[Params], reference: &[Mpfr]) -> Row {
     )
 }
 
-fn score(arith: String, ns: f64, values: &[Value], reference: &[Mpfr], note: String) -> Row {
+fn score(arith: String, ns: Spread, values: &[Value], reference: &[Mpfr], note: String) -> Row {
     let mut max_ulp: f64 = 0.0;
     let mut sum_ulp = 0.0;
     let mut counted = 0u64;
@@ -466,7 +490,9 @@ fn score(arith: String, ns: f64, values: &[Value], reference: &[Mpfr], note: Str
     }
     Row {
         arith,
-        ns_per_eval: ns,
+        ns_per_eval: ns.median,
+        ns_min: ns.min,
+        ns_max: ns.max,
         max_ulp: (counted > 0).then_some(max_ulp),
         mean_ulp: (counted > 0).then(|| sum_ulp / counted as f64),
         failures,

@@ -495,6 +495,7 @@ pub(crate) fn trade(formula: &Formula, points: usize, seed: u64) -> Vec<dtcheck:
         rows.push(dtcheck::report::TradeRow {
             arith: arith.to_string(),
             ns_per_eval: ns,
+            ns_spread: None,
             max_ulp: Some(max),
             mean_ulp: Some(mean),
             failures,
@@ -521,6 +522,7 @@ pub(crate) fn trade(formula: &Formula, points: usize, seed: u64) -> Vec<dtcheck:
         rows.push(dtcheck::report::TradeRow {
             arith: arith.to_string(),
             ns_per_eval: ns,
+            ns_spread: None,
             max_ulp: Some(max),
             mean_ulp: Some(mean),
             failures,

@@ -42,7 +42,7 @@ pub use render::{
 };
 pub use scenes::{scenes_against_spacing, ScenePoints};
 pub use spacing::dt_against_spacing;
-pub use trade::{speed_accuracy, TradePoint, TRADE_FLOOR};
+pub use trade::{speed_accuracy, TradePoint, TRADE_RANGE};
 pub use universal::{universal_curve, universal_ratio};
 pub use viscosity::dt_against_viscosity;
 

@@ -37,6 +37,9 @@ pub struct TradeRow {
     pub arith: String,
     /// Median nanoseconds per evaluation.
     pub ns_per_eval: f64,
+    /// The fastest and slowest of the repeated timings (ns per
+    /// evaluation), when the arithmetic was timed more than once.
+    pub ns_spread: Option<[f64; 2]>,
     /// Largest error in ulp (`None` for intervals, measured by width).
     pub max_ulp: Option<f64>,
     /// Mean error in ulp.

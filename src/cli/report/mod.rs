@@ -205,6 +205,7 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
             .map(|r| TradeRow {
                 arith: r.arith,
                 ns_per_eval: r.ns_per_eval,
+                ns_spread: Some([r.ns_min, r.ns_max]),
                 max_ulp: r.max_ulp,
                 mean_ulp: r.mean_ulp,
                 failures: r.failures,
@@ -315,6 +316,7 @@ fn figures(
             Some(f::TradePoint {
                 arith: r.arith.clone(),
                 ns_per_eval: r.ns_per_eval,
+                ns_spread: r.ns_spread.map(|[lo, hi]| (lo, hi)),
                 max_ulp: r.max_ulp?,
                 mean_ulp: r.mean_ulp?,
             })
@@ -496,6 +498,7 @@ fn derivation_figures(
             Some(f::TradePoint {
                 arith: r.arith.clone(),
                 ns_per_eval: r.ns_per_eval,
+                ns_spread: r.ns_spread.map(|[lo, hi]| (lo, hi)),
                 max_ulp: r.max_ulp?,
                 mean_ulp: r.mean_ulp?,
             })
