@@ -245,6 +245,16 @@ fn report_json_matches_its_snapshot() {
     insta::assert_json_snapshot!(json, {
         ".timings[].ms" => "[ms]",
         ".trade[].ns_per_eval" => "[ns]",
+        ".trade[].ns_spread" => "[ns]",
+        // Where, when and by what build the run was made.
+        ".provenance.date" => "[date]",
+        ".provenance.commit" => "[commit]",
+        ".provenance.rustc" => "[rustc]",
+        ".provenance.cpu" => "[cpu]",
+        ".provenance.command_line" => "[command line]",
+        // Its own test checks the hash; here it would change with every
+        // edit of the derivation file.
+        ".provenance.derivation_sha256" => "[sha256]",
         ".scenes[].arithmetic.candidates[].ns_per_eval" => "[ns]",
         // The trade figure's caption quotes a measured time.
         ".figures[].caption" => insta::dynamic_redaction(|value, _| {
@@ -257,4 +267,62 @@ fn report_json_matches_its_snapshot() {
             if text.contains(" ns") { "[note with timings]".into() } else { value }
         }),
     });
+}
+
+#[test]
+fn the_page_says_when_with_what_and_from_which_file_it_was_made() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("out");
+    assert!(quick_report(&out, &[]).status.success());
+    let html = read(out.join("index.html"));
+    let json: serde_json::Value =
+        serde_json::from_str(&read(out.join("report.json"))).expect("parses");
+    let p = &json["provenance"];
+    // The built-in note is the repository's derivation file.
+    let note = read(Path::new(env!("CARGO_MANIFEST_DIR")).join("derivation/surface-tension.deriv"));
+    let hash = dtcheck::report::provenance::sha256_hex(note.as_bytes());
+    assert_eq!(p["derivation_sha256"], hash.as_str());
+    assert!(html.contains(&hash), "the page lacks the file's hash");
+    for key in [
+        "date",
+        "commit",
+        "rustc",
+        "gmp",
+        "mpfr",
+        "cpu",
+        "command_line",
+    ] {
+        let value = p[key].as_str().unwrap_or_default();
+        assert!(!value.is_empty(), "{key} is empty");
+        let shown = value.replace('\'', "&#x27;");
+        assert!(html.contains(&shown), "the page lacks {key} {value:?}");
+    }
+    assert!(p["date"].as_str().unwrap().ends_with(" UTC"));
+    assert!(p["rustc"].as_str().unwrap().starts_with("rustc "));
+    assert!(p["command_line"].as_str().unwrap().contains("report --out"));
+    let dotted = |v: &serde_json::Value| {
+        v.as_str()
+            .unwrap()
+            .split('.')
+            .all(|n| n.parse::<u32>().is_ok())
+    };
+    assert!(dotted(&p["gmp"]) && dotted(&p["mpfr"]));
+    // Each step names its line, and that line of the file declares it.
+    let lines: Vec<&str> = note.lines().collect();
+    let steps = p["step_lines"].as_array().expect("step lines");
+    assert_eq!(
+        steps.len(),
+        json["verify"]["steps"].as_array().unwrap().len()
+    );
+    for s in steps {
+        let (id, line) = (s[0].as_str().unwrap(), s[1].as_u64().unwrap() as usize);
+        assert!(
+            lines[line - 1].split_whitespace().take(2).eq(["step", id]),
+            "line {line} is {:?}, not step {id}",
+            lines[line - 1]
+        );
+        assert!(html.contains(&format!("<dt>source</dt><dd>line {line} of <code>")));
+    }
+    // The note is cited.
+    assert!(html.contains("<cite>Time step criterion for surface tension applications</cite>"));
 }

@@ -80,6 +80,13 @@ pub(crate) fn not_utf8(name: &str, bytes: &[u8], valid_up_to: usize) -> CliError
 pub fn load(
     file: &Option<PathBuf>,
 ) -> Result<(String, dtcheck::syntax::ast::Derivation), CliError> {
+    load_with_source(file).map(|(name, _, derivation)| (name, derivation))
+}
+
+/// [`load`], also returning the text the derivation was parsed from.
+pub fn load_with_source(
+    file: &Option<PathBuf>,
+) -> Result<(String, String, dtcheck::syntax::ast::Derivation), CliError> {
     let (name, source) = read_source(file)?;
     let derivation = dtcheck::syntax::parse(&source).map_err(|diags| {
         let color = std::io::stderr().is_terminal();
@@ -96,7 +103,7 @@ pub fn load(
             ),
         });
     }
-    Ok((name, derivation))
+    Ok((name, source, derivation))
 }
 
 /// Run `dtcheck verify`; returns whether every step and limit is certified.

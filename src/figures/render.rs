@@ -1022,7 +1022,8 @@ fn draw_annotations<DB: DrawingBackend>(
                 };
                 let (tw, th) = text_size(text, fonts.small);
                 let gap = 7.0 * k;
-                // Right, left, above, below, then the diagonals.
+                // Right, left, above, below, then the diagonals, then a
+                // row further out.
                 let candidates = [
                     (px + gap, py - th / 2.0),
                     (px - gap - tw, py - th / 2.0),
@@ -1032,6 +1033,11 @@ fn draw_annotations<DB: DrawingBackend>(
                     (px + gap, py + gap),
                     (px - gap - tw, py - gap - th),
                     (px - gap - tw, py + gap),
+                    // Where points crowd, a row further up or down.
+                    (px - tw / 2.0, py - gap - 2.0 * th),
+                    (px - tw / 2.0, py + gap + th),
+                    (px + gap, py - gap - 2.0 * th),
+                    (px - gap - tw, py - gap - 2.0 * th),
                 ];
                 let boxes: Vec<Rect> = candidates
                     .iter()

@@ -16,6 +16,7 @@
 pub mod guard;
 
 mod math_font;
+pub mod provenance;
 pub mod views;
 
 use crate::check::Report;
@@ -118,6 +119,8 @@ pub struct Page {
     pub scenes: Vec<crate::scene::SceneReport>,
     /// Settings.
     pub settings: Settings,
+    /// When, with what and from what the report was made.
+    pub provenance: provenance::Provenance,
     /// Time per part.
     pub timings: Vec<Timing>,
     /// Whether the page is about the note (its own figures, scenes and

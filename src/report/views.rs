@@ -48,6 +48,8 @@ pub struct StepView {
     pub dimension: String,
     /// The uncertified steps this one rests on, in words (escaped HTML).
     pub rests_on: String,
+    /// The line of the derivation file the step is declared on.
+    pub source_line: Option<usize>,
 }
 
 /// A finding as the page shows it.
@@ -317,6 +319,7 @@ impl StepView {
             dimension,
             rests_on: crate::render::uncertified_premises_text(report)
                 .map_or(String::new(), |t| linked(prose, &t, ids)),
+            source_line: None,
         }
     }
 }
@@ -399,7 +402,10 @@ pub fn typeset(page: &super::Page, derivation: &Derivation) -> Typeset {
         .steps
         .iter()
         .zip(&report.steps)
-        .map(|(s, r)| StepView::new(r, &s.relation, &math, &prose, &ids))
+        .map(|(s, r)| StepView {
+            source_line: page.provenance.line_of_step(&r.id),
+            ..StepView::new(r, &s.relation, &math, &prose, &ids)
+        })
         .collect();
     let findings = report
         .findings

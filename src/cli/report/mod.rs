@@ -9,7 +9,7 @@
 mod directory;
 
 use super::bench::measure_all;
-use super::verify::load;
+use super::verify::load_with_source;
 use super::{progress, CliError};
 use directory::{Destination, OutputFile};
 use dtcheck::check::{check, Options};
@@ -136,7 +136,7 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
     let mut timings = Vec::new();
     let templates = read_templates(&args.templates)?;
     // The same reading as `verify`: a derivation it refuses is refused here.
-    let (name, derivation) = load(&args.derivation)?;
+    let (name, source, derivation) = load_with_source(&args.derivation)?;
     let scenes = read_scenes(&args.scenes)?;
     let bar = progress(4, "report");
     let options = Options {
@@ -246,6 +246,17 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
         trade,
         figures,
         scenes,
+        provenance: dtcheck::report::provenance::Provenance::new(
+            &source,
+            &derivation,
+            dtcheck::report::provenance::Run {
+                unix_seconds: std::time::SystemTime::now()
+                    .duration_since(std::time::UNIX_EPOCH)
+                    .map_or(0, |d| d.as_secs()),
+                cpu: &cpu_name(),
+                args: &std::env::args().collect::<Vec<_>>(),
+            },
+        ),
         settings: Settings {
             version: env!("CARGO_PKG_VERSION").to_string(),
             derivation: name,
@@ -290,6 +301,18 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
     ];
     files.extend(files_figures);
     Ok(Output { files, certified })
+}
+
+/// The processor's name as Linux gives it, or the architecture elsewhere.
+fn cpu_name() -> String {
+    std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|info| {
+            info.lines()
+                .find_map(|l| l.strip_prefix("model name")?.split_once(':'))
+                .map(|(_, name)| name.trim().to_string())
+        })
+        .unwrap_or_else(|| std::env::consts::ARCH.to_string())
 }
 
 /// The report's figures, built from this run's numbers and rendered to
