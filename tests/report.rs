@@ -43,7 +43,8 @@ fn references(html: &str) -> Vec<String> {
             rest = &rest[i + attr.len()..];
             let end = rest.find('"').expect("closed attribute");
             let target = &rest[..end];
-            if !target.starts_with('#') {
+            // In-page anchors, and links a reader may follow to a DOI.
+            if !target.starts_with('#') && !target.starts_with("https://doi.org/") {
                 out.push(target.to_string());
             }
             rest = &rest[end..];
@@ -62,7 +63,13 @@ fn the_report_is_complete_and_self_contained() {
     // Self-contained: CSS embedded, no scripts, no network.
     assert!(html.contains("<style>"));
     assert!(!html.contains("<script"));
-    assert!(!html.contains("http://") && !html.contains("https://"));
+    // The only addresses on the network are DOI links, which load nothing.
+    assert!(!html.contains("http://"));
+    assert_eq!(
+        html.matches("https://").count(),
+        html.matches("<a href=\"https://doi.org/10.").count(),
+        "a network address other than a DOI link"
+    );
     assert!(!html.contains("<link rel=\"stylesheet\""));
     // Equations are MathML, one per step at least.
     let steps = read(out.join("report.json"));
@@ -325,4 +332,94 @@ fn the_page_says_when_with_what_and_from_which_file_it_was_made() {
     }
     // The note is cited.
     assert!(html.contains("<cite>Time step criterion for surface tension applications</cite>"));
+}
+
+/// The text a reader sees: tags, and the copyable `annotation`s of
+/// formulas, left out.
+fn visible_text(html: &str) -> String {
+    let body = &html[html.find("<body").unwrap_or(0)..];
+    let mut out = String::new();
+    let mut rest = body;
+    while let Some(i) = rest.find('<') {
+        out.push_str(&rest[..i]);
+        rest = &rest[i..];
+        if rest.starts_with("<annotation") {
+            let end = rest.find("</annotation>").expect("closed annotation");
+            rest = &rest[end + "</annotation>".len()..];
+        } else {
+            let end = rest.find('>').expect("closed tag");
+            rest = &rest[end + 1..];
+        }
+    }
+    out.push_str(rest);
+    out.replace("&lt;", "<")
+        .replace("&gt;", ">")
+        .replace("&amp;", "&")
+}
+
+#[test]
+fn the_page_speaks_to_a_teacher() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("out");
+    assert!(quick_report(&out, &[]).status.success());
+    let html = read(out.join("index.html"));
+    let text = visible_text(&html);
+    // A glossary of the words and signs the page uses.
+    let glossary = &html[html.find("<dl class=\"glossary\">").expect("a glossary")..];
+    let glossary = &glossary[..glossary.find("</dl>").expect("closed")];
+    for word in [
+        "⋈",
+        "one-way",
+        "unconstrained",
+        "certificate",
+        "ulp",
+        "given",
+    ] {
+        assert!(glossary.contains(word), "the glossary lacks {word}");
+        assert!(text.contains(word), "{word} is explained but not used");
+    }
+    // No internal names of the program.
+    for name in [
+        "::",
+        "<f64>",
+        "<f32>",
+        "dt_batch",
+        "Workspace",
+        "Naive",
+        "Scaled",
+    ] {
+        assert!(!text.contains(name), "the page shows {name}");
+    }
+    // A finding says each reason once.
+    for finding in html.split("<div class=\"finding ").skip(1) {
+        let finding = visible_text(&finding[..finding.find("</div>\n").unwrap_or(finding.len())]);
+        let reasons: Vec<&str> = finding.split("; ").collect();
+        for (i, r) in reasons.iter().enumerate() {
+            let r = r.trim_start_matches(|c: char| c == '(' || c.is_ascii_digit() || c == '.');
+            assert!(
+                r.len() < 20 || !reasons[i + 1..].iter().any(|s| s.ends_with(r)),
+                "a finding repeats {r:?}"
+            );
+        }
+        assert!(
+            finding.matches("cannot show that").count() <= 2,
+            "{finding}"
+        );
+    }
+    // DOIs are links to themselves.
+    let dois = html.matches("doi <a href=\"https://doi.org/10.").count();
+    assert!(dois >= 2, "{dois} DOI links");
+    assert!(!text.contains("doi 10.") || html.matches("doi 10.").count() == 0);
+    // A sketch of the set-up, with its quantities named.
+    let sketch = &html[html.find("<figure class=\"sketch\"").expect("a sketch")..];
+    let sketch = &sketch[..sketch.find("</figure>").expect("closed")];
+    assert!(sketch.contains("<svg"));
+    for label in [
+        ">D<",
+        ">H<",
+        "·<tspan font-style=\"italic\">H<",
+        "flat free surface",
+    ] {
+        assert!(sketch.contains(label), "the sketch lacks {label}");
+    }
 }

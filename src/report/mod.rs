@@ -277,7 +277,7 @@ fn scene_views(scenes: &[crate::scene::SceneReport]) -> Vec<serde_json::Value> {
             serde_json::json!({
                 "name": r.scene.name,
                 "fluid": r.scene.fluid.label,
-                "source": r.scene.fluid.source,
+                "source": views::doi_links(&crate::render::mathml::escape(&r.scene.fluid.source)),
                 "dimensions": r.nu + 1,
                 "tolerance": scientific_html(r.scene.tolerance, 1),
                 "no_limit": r.no_limit.as_deref().map(numbers_in_text_html),

@@ -55,6 +55,8 @@ pub struct StepView {
 /// A finding as the page shows it.
 #[derive(Serialize)]
 pub struct FindingView {
+    /// Its kind in words: `unstated`, `one-way`, …
+    pub kind: &'static str,
     /// What it is about.
     pub subject: String,
     /// What it says.
@@ -123,6 +125,136 @@ pub struct Typeset {
     pub trade_notes: Vec<String>,
     /// The settings' description of the limits' numbers.
     pub limits_settings: String,
+}
+
+/// A finding's kind as a reader says it.
+fn finding_kind(kind: crate::check::FindingKind) -> &'static str {
+    use crate::check::FindingKind as K;
+    match kind {
+        K::Unstated => "unstated",
+        K::Dimension => "dimensions",
+        K::OneWay => "one-way",
+        K::Unused => "unused",
+        K::Internal => "checker error",
+        K::Inputs => "inputs",
+        K::Stability => "stability",
+    }
+}
+
+/// A finding's `(without it: 1.8.4: R; 1.8.5: R; 1.9: S)` with each
+/// reason said once and the steps it holds for listed after it:
+/// `(without it: R — at 1.8.4, 1.8.5; S — at 1.9)`. The JSON report keeps
+/// the per-step list.
+fn said_once(message: &str) -> String {
+    const OPEN: &str = "(without it: ";
+    let Some(start) = message.find(OPEN) else {
+        return message.to_string();
+    };
+    let body_start = start + OPEN.len();
+    // The list ends at the parenthesis that closes the one opened above.
+    let mut depth = 1;
+    let mut end = None;
+    for (i, c) in message[body_start..].char_indices() {
+        match c {
+            '(' => depth += 1,
+            ')' => {
+                depth -= 1;
+                if depth == 0 {
+                    end = Some(body_start + i);
+                    break;
+                }
+            }
+            _ => {}
+        }
+    }
+    let Some(end) = end else {
+        return message.to_string();
+    };
+    // Entries are `ID: reason`, separated by `; `.
+    let body = &message[body_start..end];
+    let mut entries: Vec<(&str, &str)> = Vec::new();
+    for entry in body.split("; ") {
+        match entry.split_once(": ") {
+            Some((id, reason)) if !id.is_empty() && !id.contains(' ') => entries.push((id, reason)),
+            // Not the list this is made for: leave the message as it is.
+            _ => return message.to_string(),
+        }
+    }
+    let mut grouped: Vec<(&str, Vec<&str>)> = Vec::new();
+    for &(id, reason) in &entries {
+        match grouped.iter_mut().find(|(r, _)| *r == reason) {
+            Some((_, ids)) => ids.push(id),
+            None => grouped.push((reason, vec![id])),
+        }
+    }
+    if grouped.len() == entries.len() {
+        // Nothing repeats.
+        return message.to_string();
+    }
+    let said: Vec<String> = grouped
+        .iter()
+        .map(|(reason, ids)| format!("{reason} — at {}", ids.join(", ")))
+        .collect();
+    format!(
+        "{}{OPEN}{}{}",
+        &message[..start],
+        said.join("; "),
+        &message[end..]
+    )
+}
+
+/// A speed/accuracy note with the evaluator's internal names replaced by
+/// what they are (the terminal's `bench` keeps the names, for developers).
+fn in_words(note: &str) -> String {
+    const WORDS: [(&str, &str); 6] = [
+        (
+            "batch kernel dt_batch_naive_f64",
+            "the formula as written, timed over columns of inputs",
+        ),
+        ("the per-point Naive<f64> path", "one point at a time"),
+        (
+            "batch kernel dt_batch_f64",
+            "the stable binary64 evaluation, timed over columns of inputs",
+        ),
+        (
+            "the generic Scaled<f64> path",
+            "the general binary64 evaluation with power-of-two scaling (which also gives b, c and Z)",
+        ),
+        (
+            "batch kernel CorrectWorkspace::dt_batch",
+            "the correctly rounded evaluation, timed over columns of inputs",
+        ),
+        ("general evaluator, batch over columns", "general evaluator, timed over columns of inputs"),
+    ];
+    WORDS.iter().fold(note.to_string(), |text, (name, words)| {
+        text.replace(name, words)
+    })
+}
+
+/// `html` with every `doi 10.…` made a link to the DOI resolver. A DOI
+/// runs to the next space; a final `.`, `,`, `;` or `)` is punctuation.
+pub fn doi_links(html: &str) -> String {
+    const MARK: &str = "doi 10.";
+    let mut out = String::new();
+    let mut rest = html;
+    while let Some(at) = rest.find(MARK) {
+        let (before, from) = rest.split_at(at);
+        out.push_str(before);
+        let doi_start = "doi ".len();
+        let tail = &from[doi_start..];
+        let mut len = tail
+            .find(|c: char| c.is_whitespace() || c == '<')
+            .unwrap_or(tail.len());
+        while len > 0 && tail[..len].ends_with(['.', ',', ';', ')']) {
+            len -= 1;
+        }
+        let doi = &tail[..len];
+        // `escape` has already made `&` and quotes safe in `html`.
+        out.push_str(&format!("doi <a href=\"https://doi.org/{doi}\">{doi}</a>"));
+        rest = &tail[len..];
+    }
+    out.push_str(rest);
+    out
 }
 
 /// A link to a step: `(1.8.4)`.
@@ -411,8 +543,9 @@ pub fn typeset(page: &super::Page, derivation: &Derivation) -> Typeset {
         .findings
         .iter()
         .map(|f| FindingView {
+            kind: finding_kind(f.kind),
             subject: linked(&prose, &f.subject, &ids),
-            message: linked(&prose, &f.message, &ids),
+            message: linked(&prose, &said_once(&f.message), &ids),
         })
         .collect();
     let inputs = if report.inputs.witness.is_empty() {
@@ -472,9 +605,47 @@ pub fn typeset(page: &super::Page, derivation: &Derivation) -> Typeset {
         captions: page
             .figures
             .iter()
-            .map(|f| linked(&prose, &f.caption, &ids))
+            .map(|f| doi_links(&linked(&prose, &f.caption, &ids)))
             .collect(),
-        trade_notes: page.trade.iter().map(|r| prose.html(&r.note)).collect(),
+        trade_notes: page
+            .trade
+            .iter()
+            .map(|r| prose.html(&in_words(&r.note)))
+            .collect(),
         limits_settings: prose.html(&page.settings.limits),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_reason_repeated_for_several_steps_is_said_once() {
+        let m = "needs σ > 0 (without it: 1.8.4: cannot show X; 1.9: cannot show X; \
+                 1.7: the rule fails: here). At σ = 0 …";
+        assert_eq!(
+            said_once(m),
+            "needs σ > 0 (without it: cannot show X — at 1.8.4, 1.9; the rule fails: here — \
+             at 1.7). At σ = 0 …"
+        );
+        // Nothing repeated, or not such a list: unchanged.
+        for m in [
+            "a (without it: 1.1: A; 1.2: B) b",
+            "no list here",
+            "(without it: broken",
+        ] {
+            assert_eq!(said_once(m), m);
+        }
+    }
+
+    #[test]
+    fn dois_become_links_without_their_punctuation() {
+        assert_eq!(
+            doi_links("J. (2022), doi 10.1016/j.jcp.2022.111128; next"),
+            "J. (2022), doi <a href=\"https://doi.org/10.1016/j.jcp.2022.111128\">\
+             10.1016/j.jcp.2022.111128</a>; next"
+        );
+        assert_eq!(doi_links("no identifier"), "no identifier");
     }
 }
