@@ -316,7 +316,7 @@ fn read_marker(dir: &Path) -> io::Result<Option<Vec<PathBuf>>> {
 }
 
 /// Reports written before the marker existed hold `index.html` made by
-/// dtcheck, `report.json` and `figures/*.svg|png`, and nothing else. Such a
+/// dtcheck, `report.json` and `figures/*.svg|png|pdf`, and nothing else. Such a
 /// directory is given the marker it lacks (listing exactly what it holds),
 /// so that it is replaced like any other report; returns whether it was one.
 fn adopt_unmarked_report(dir: &Path) -> io::Result<bool> {
@@ -348,7 +348,7 @@ fn adopt_unmarked_report(dir: &Path) -> io::Result<bool> {
                     let path = Path::new("figures").join(figure.file_name());
                     let is_figure = matches!(
                         path.extension().and_then(|e| e.to_str()),
-                        Some("svg" | "png")
+                        Some("svg" | "png" | "pdf")
                     );
                     if !(figure.file_type()?.is_file() && is_figure) {
                         return Ok(false);
