@@ -106,3 +106,34 @@ fn titles_puts_the_titles_into_the_images() {
         );
     }
 }
+
+#[test]
+fn the_speed_table_and_figure_show_the_spread_of_the_timings() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("out");
+    report(&out, &[]);
+    let json: serde_json::Value =
+        serde_json::from_str(&read(out.join("report.json"))).expect("json");
+    let html = read(out.join("index.html"));
+    for row in json["trade"].as_array().expect("trade rows") {
+        let median = row["ns_per_eval"].as_f64().expect("a median");
+        let spread = row["ns_spread"].as_array().expect("a spread");
+        let (lo, hi) = (spread[0].as_f64().unwrap(), spread[1].as_f64().unwrap());
+        assert!(lo <= median && median <= hi, "{row}");
+        assert!(
+            html.contains(&format!("<span class=\"spread\">{lo:.1}–{hi:.1}</span>")),
+            "the table lacks {}'s spread",
+            row["arith"]
+        );
+    }
+    let trade = json["figures"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|f| f["id"] == "speed-accuracy")
+        .expect("the trade figure");
+    assert!(trade["caption"]
+        .as_str()
+        .unwrap()
+        .contains("fastest to the slowest"));
+}

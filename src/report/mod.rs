@@ -304,6 +304,11 @@ fn trade_rows(rows: &[TradeRow]) -> Vec<HashMap<&'static str, String>> {
             HashMap::from([
                 ("arith", r.arith.clone()),
                 ("ns", format!("{:.1}", r.ns_per_eval)),
+                (
+                    "ns_spread",
+                    r.ns_spread
+                        .map_or(String::new(), |[lo, hi]| format!("{lo:.1}–{hi:.1}")),
+                ),
                 ("max_ulp", ulp(r.max_ulp)),
                 ("mean_ulp", ulp(r.mean_ulp)),
                 ("failures", r.failures.to_string()),
