@@ -11,6 +11,10 @@
 //! pixel of resolution (plotters writes whole units) and lines do not
 //! stair-step.
 //!
+//! Every text drawn is recorded with its box, so [`text_layout`] can tell
+//! a test where each label of a figure landed (no two may overlap, and
+//! labels on the data stay inside the plot).
+//!
 //! The title is drawn for a standalone figure; a figure placed in a page
 //! under a numbered caption leaves it out ([`Options::title`]). The legend
 //! goes in the corner of the plot that covers the least data, the figure's
