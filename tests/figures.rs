@@ -6,10 +6,14 @@
 
 use dtcheck::criterion::Params;
 use dtcheck::figures::{
+    approach_at_precisions, correction_precision, scenes_against_spacing, CorrectionPoint,
+    ScenePoints,
+};
+use dtcheck::figures::{
     binary64_extremes, binary64_sweep, dt_against_spacing, dt_against_viscosity, log_space,
-    published_comparison, render_png, render_png_with, render_svg, render_svg_with, speed_accuracy,
-    universal_curve, universal_ratio, Axis, Captioned, Figure, FigureError, Options, Style,
-    TradePoint, PALETTE, TRADE_FLOOR,
+    published_comparison, render_pdf, render_pdf_with, render_png, render_png_with, render_svg,
+    render_svg_with, speed_accuracy, text_layout, universal_curve, universal_ratio, Axis,
+    Captioned, Figure, FigureError, Options, Style, TextRole, TradePoint, PALETTE, TRADE_RANGE,
 };
 use dtcheck::physics::{fluid, Criterion, Fluid, Scheme};
 
@@ -75,6 +79,8 @@ fn trade_points() -> Vec<TradePoint> {
     .map(|(a, ns, max, mean)| TradePoint {
         arith: a.to_string(),
         ns_per_eval: ns,
+        // Chunks a fifth faster and half slower than the median.
+        ns_spread: Some((ns * 0.8, ns * 1.5)),
         max_ulp: max,
         mean_ulp: mean,
     })
@@ -84,6 +90,95 @@ fn trade_points() -> Vec<TradePoint> {
 fn sweep_base() -> Params {
     let glycerol = fluid("glycerol").unwrap();
     Scheme::default().params(glycerol, 1e-2).unwrap()
+}
+
+/// Points shaped like the report's water-like approach to a limit: the
+/// correction `corr(η)` of Δt = `dt(η)`, as arithmetics with unit
+/// round-offs 2⁻⁵³, 2⁻⁵³, 2⁻¹⁰⁶, 2⁻¹²⁸ and 2⁻²⁵⁶ resolve it.
+fn approach_points(
+    etas: &[f64],
+    dt: impl Fn(f64) -> f64,
+    corr: impl Fn(f64) -> f64,
+) -> Vec<CorrectionPoint> {
+    let units = [
+        ("f64-naive", 2f64.powi(-53)),
+        ("f64", 2f64.powi(-53)),
+        ("dd", 2f64.powi(-106)),
+        ("mpfr:128", 2f64.powi(-128)),
+        ("mpfr:256", 2f64.powi(-256)),
+    ];
+    etas.iter()
+        .map(|&eta| {
+            let noise = |u: f64| u * dt(eta);
+            CorrectionPoint {
+                eta,
+                errors: units
+                    .iter()
+                    .map(|(a, u)| (a.to_string(), noise(*u) / corr(eta)))
+                    .collect(),
+                exact: corr(eta),
+                computed: units
+                    .iter()
+                    .map(|(a, u)| (a.to_string(), corr(eta).max(noise(*u))))
+                    .collect(),
+            }
+        })
+        .collect()
+}
+
+/// The report's figures of the approaches to η → 0 and η → ∞.
+fn approach_figures() -> Vec<(&'static str, Captioned)> {
+    let small: Vec<f64> = (0..=12).map(|k| 10f64.powi(-2 - 4 * k)).collect();
+    let large: Vec<f64> = (0..=8).map(|k| 10f64.powi(2 + 4 * k)).collect();
+    let (b, root_c) = (6.9e-3, 1.3e-3);
+    let zero = approach_points(&small, |_| root_c, |eta| b * eta / 2.0);
+    let infinity = approach_points(&large, |eta| b * eta, |eta| root_c * root_c / (b * eta));
+    vec![
+        (
+            "approach-eta-to-zero",
+            approach_at_precisions(&zero, "η → 0", "Δt − √c"),
+        ),
+        (
+            "approach-eta-to-infinity",
+            approach_at_precisions(&infinity, "η → ∞", "Δt − b"),
+        ),
+        (
+            "limit-eta-to-zero",
+            correction_precision(&zero, "η → 0", "Δt − √c"),
+        ),
+        (
+            "limit-eta-to-infinity",
+            correction_precision(&infinity, "η → ∞", "Δt − b"),
+        ),
+    ]
+}
+
+/// The scenes figure for the example scenes' spacings.
+fn scenes_figure() -> Captioned {
+    // Capillary-regime steps, Δt ∝ H^{3/2}, a factor apart per scene.
+    let scenes: Vec<ScenePoints> = [
+        ("water droplet", 1.0),
+        ("glycerol film", 3.0),
+        ("mercury", 0.5),
+    ]
+    .iter()
+    .map(|(name, k)| ScenePoints {
+        name: name.to_string(),
+        points: log_space(1e-6, 1e-2, 5)
+            .into_iter()
+            .map(|h| (h, k * 1e-3 * (h / 1e-3f64).powf(1.5)))
+            .collect(),
+    })
+    .collect();
+    scenes_against_spacing(&scenes)
+}
+
+/// Every figure of the report, with data shaped like the report's.
+fn report_figures() -> Vec<(&'static str, Captioned)> {
+    let mut all = all_figures();
+    all.extend(approach_figures());
+    all.push(("scenes", scenes_figure()));
+    all
 }
 
 /// Every builder with the report's defaults, by file name.
@@ -242,6 +337,170 @@ fn every_figure_renders_to_a_png_of_slide_size() {
     }
 }
 
+/// The values of every `/Key [a b c d]` array of a PDF's object headers
+/// (which svg2pdf writes uncompressed).
+fn pdf_arrays(pdf: &[u8], key: &str) -> Vec<Vec<f64>> {
+    let text = String::from_utf8_lossy(pdf);
+    text.split(&format!("/{key} ["))
+        .skip(1)
+        .filter_map(|s| s.split(']').next())
+        .map(|a| {
+            a.split_whitespace()
+                .filter_map(|n| n.parse().ok())
+                .collect()
+        })
+        .collect()
+}
+
+fn count(pdf: &[u8], needle: &str) -> usize {
+    String::from_utf8_lossy(pdf).matches(needle).count()
+}
+
+#[test]
+fn every_figure_renders_to_a_one_page_vector_pdf_with_its_font_embedded() {
+    for (name, c) in all_figures() {
+        for pdf in [
+            render_pdf(&c.figure).unwrap(),
+            render_pdf_with(&c.figure, Options { title: false }).unwrap(),
+        ] {
+            assert!(pdf.starts_with(b"%PDF-"), "{name}");
+            assert!(
+                pdf.ends_with(b"%%EOF") || pdf.ends_with(b"%%EOF\n"),
+                "{name}"
+            );
+            assert_eq!(count(&pdf, "/Type /Page\n"), 1, "{name}: one page");
+            // 800 × 500 CSS pixels at 96 per inch.
+            assert_eq!(
+                pdf_arrays(&pdf, "MediaBox"),
+                [vec![0.0, 0.0, 600.0, 375.0]],
+                "{name}"
+            );
+            // Text stays text, in DejaVu Sans, with the font's glyphs in the
+            // file; nothing is rasterised.
+            assert!(count(&pdf, "/FontFile2") >= 1, "{name}: no embedded font");
+            assert!(count(&pdf, "DejaVuSans") >= 1, "{name}: not DejaVu Sans");
+            assert_eq!(count(&pdf, "/Subtype /Image"), 0, "{name}: raster image");
+        }
+        if let Ok(dir) = std::env::var("DTCHECK_FIGURE_DIR") {
+            std::fs::write(format!("{dir}/{name}.pdf"), render_pdf(&c.figure).unwrap()).unwrap();
+        }
+    }
+}
+
+fn overlap(a: &[f64; 4], b: &[f64; 4]) -> bool {
+    a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]
+}
+
+fn inside(a: &[f64; 4], r: &[f64; 4]) -> bool {
+    a[0] >= r[0] && a[2] <= r[2] && a[1] >= r[1] && a[3] <= r[3]
+}
+
+#[test]
+fn no_two_texts_of_a_figure_overlap_and_labels_on_the_data_stay_in_the_plot() {
+    for (name, c) in report_figures() {
+        for title in [false, true] {
+            let layout = text_layout(&c.figure, Options { title }).unwrap();
+            let canvas = [0.0, 0.0, layout.canvas[0], layout.canvas[1]];
+            let texts: Vec<_> = layout.texts.iter().filter(|t| !t.text.is_empty()).collect();
+            assert!(texts.len() > 10, "{name}: only {} texts", texts.len());
+            for (i, a) in texts.iter().enumerate() {
+                assert!(
+                    inside(&a.bounds, &canvas),
+                    "{name}: {:?} {:?} leaves the canvas",
+                    a.text,
+                    a.bounds
+                );
+                if matches!(a.role, TextRole::Annotation | TextRole::Legend) {
+                    assert!(
+                        inside(&a.bounds, &layout.plot) || a.role == TextRole::Legend,
+                        "{name}: label {:?} {:?} is outside the plot {:?}",
+                        a.text,
+                        a.bounds,
+                        layout.plot
+                    );
+                }
+                for b in &texts[i + 1..] {
+                    assert!(
+                        !overlap(&a.bounds, &b.bounds),
+                        "{name} (title {title}): {:?} {:?} overlaps {:?} {:?}",
+                        a.text,
+                        a.bounds,
+                        b.text,
+                        b.bounds
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// WCAG 2.1 relative luminance of an sRGB colour.
+fn luminance((r, g, b): (u8, u8, u8)) -> f64 {
+    let linear = |c: u8| {
+        let c = f64::from(c) / 255.0;
+        if c <= 0.04045 {
+            c / 12.92
+        } else {
+            ((c + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    0.2126 * linear(r) + 0.7152 * linear(g) + 0.0722 * linear(b)
+}
+
+fn contrast(a: (u8, u8, u8), b: (u8, u8, u8)) -> f64 {
+    let (la, lb) = (luminance(a), luminance(b));
+    (la.max(lb) + 0.05) / (la.min(lb) + 0.05)
+}
+
+fn hex(text: &str) -> (u8, u8, u8) {
+    let byte = |i: usize| u8::from_str_radix(&text[i..i + 2], 16).expect("a hex colour");
+    (byte(1), byte(3), byte(5))
+}
+
+#[test]
+fn every_series_colour_has_a_contrast_of_three_to_one_against_the_figure_paper() {
+    // The paper each figure is drawn on: its SVG's first, full-size fill.
+    let svg = render_svg(&all_figures()[0].1.figure).unwrap();
+    let paper = svg
+        .split("<rect x=\"0\" y=\"0\" width=\"8000\" height=\"5000\" opacity=\"1\" fill=\"")
+        .nth(1)
+        .map(|s| hex(&s[..7]))
+        .expect("a full-size background");
+    // The page's dark mode keeps that paper behind every figure.
+    let css = dtcheck::report::STYLE_SHEET;
+    let dark = css
+        .split("@media (prefers-color-scheme: dark)")
+        .nth(1)
+        .expect("a dark mode");
+    let dark_paper = dark
+        .split("figure img { background: ")
+        .nth(1)
+        .map(|s| hex(&s[..7]))
+        .expect("the dark mode gives figures a background");
+    for background in [paper, dark_paper] {
+        for (i, c) in PALETTE.iter().enumerate() {
+            let ratio = contrast((c.0, c.1, c.2), background);
+            assert!(
+                ratio >= 3.0,
+                "palette colour {i} {c:?} has contrast {ratio:.2} against {background:?}"
+            );
+        }
+        let grey = dtcheck::figures::GREY;
+        assert!(contrast((grey.0, grey.1, grey.2), background) >= 3.0);
+    }
+    // And every colour a series is drawn in is a palette colour or grey.
+    for (name, c) in report_figures() {
+        for s in &c.figure.series {
+            assert!(
+                PALETTE.contains(&s.style.color) || s.style.color == dtcheck::figures::GREY,
+                "{name}: {:?} draws in {:?}",
+                s.label,
+                s.style.color
+            );
+        }
+    }
+}
+
 #[test]
 fn every_axis_label_has_a_unit() {
     for (name, c) in all_figures() {
@@ -340,33 +599,68 @@ fn published_figure_values_match_the_hand_checked_ones() {
 }
 
 #[test]
-fn trade_figure_clamps_tiny_and_zero_errors_to_a_floor_and_says_so() {
+fn trade_figure_shows_the_errors_that_matter_and_puts_the_rest_on_its_edges() {
     let c = speed_accuracy(&trade_points(), Some(4096));
-    let floor = c
+    let (lo, hi) = TRADE_RANGE;
+    // The competing errors are drawn at their own height, in a range of a
+    // few decades where 0.45 and 0.5 ulp are apart.
+    let max = c.figure.series_named("largest error").unwrap();
+    for (ns, ulp) in [
+        (81.43, 0.45378889949630935),
+        (87.15, 0.4997569536095557),
+        (386.25, 2.6973865159587516),
+        (555.81, 7.032133031422586),
+    ] {
+        assert!(max.points.contains(&(ns, ulp)), "{ns} ns, {ulp} ulp");
+    }
+    let range = c.figure.y.range.expect("a fixed error range");
+    assert!(range.0 < lo && range.1 > hi && (range.1 / range.0).log10() < 4.0);
+    // f32 and f64-naive are far above; mpfr:128 and beyond far below.
+    let above = c
         .figure
         .series
         .iter()
-        .find(|s| s.label.contains("drawn at"))
+        .find(|s| s.label.contains("drawn at the top"))
         .unwrap();
-    // mpfr:256, mpfr:1024 and mpfr:4096 (0 ulp) are below 10⁻³⁰ ulp.
     assert_eq!(
-        floor.points,
-        vec![
-            (740.76, TRADE_FLOOR),
-            (1325.02, TRADE_FLOOR),
-            (4358.63, TRADE_FLOOR)
-        ]
+        above.points,
+        vec![(14.85, hi), (14.85, hi), (11.67, hi), (11.67, hi)]
     );
-    assert!(floor.label.contains("10⁻³⁰"), "{}", floor.label);
-    assert!(c.caption.contains("4096 sample points") && c.caption.contains("floor"));
-    // Everything else is drawn at its own value.
-    let max = c.figure.series_named("max error").unwrap();
-    assert!(max.points.contains(&(29.42, 1.7439771604028487)));
-    assert_eq!(max.points.len(), 11);
-    let mut small = trade_points();
-    small.truncate(3);
-    let c = speed_accuracy(&small, None);
-    assert!(c.caption.contains("(none here)"));
+    let below = c
+        .figure
+        .series
+        .iter()
+        .find(|s| s.label.contains("drawn at the bottom"))
+        .unwrap();
+    assert!(below.points.contains(&(4358.63, lo)) && below.points.contains(&(740.76, lo)));
+    assert!(below.points.iter().all(|p| p.1 == lo));
+    assert!(c.caption.contains("4096 sample points"));
+    assert!(c.caption.contains("f32 (largest 9.00e15"), "{}", c.caption);
+    assert!(
+        c.caption.contains("mpfr:4096 (largest 0, mean 0)"),
+        "{}",
+        c.caption
+    );
+    // Each timing spread is drawn: a bar from the fastest to the slowest.
+    for p in trade_points() {
+        let (fast, slow) = p.ns_spread.unwrap();
+        assert!(
+            c.figure.series.iter().any(|s| s.points.len() == 2
+                && s.points[0].0 == fast
+                && s.points[1].0 == slow
+                && s.points[0].1 == s.points[1].1),
+            "{}: no spread bar",
+            p.arith
+        );
+    }
+    assert!(c.caption.contains("fastest to the slowest"));
+    let mut untimed = trade_points();
+    for p in &mut untimed {
+        p.ns_spread = None;
+    }
+    assert!(!speed_accuracy(&untimed, None)
+        .caption
+        .contains("fastest to the slowest"));
 }
 
 #[test]

@@ -43,7 +43,8 @@ fn references(html: &str) -> Vec<String> {
             rest = &rest[i + attr.len()..];
             let end = rest.find('"').expect("closed attribute");
             let target = &rest[..end];
-            if !target.starts_with('#') {
+            // In-page anchors, and links a reader may follow to a DOI.
+            if !target.starts_with('#') && !target.starts_with("https://doi.org/") {
                 out.push(target.to_string());
             }
             rest = &rest[end..];
@@ -62,7 +63,13 @@ fn the_report_is_complete_and_self_contained() {
     // Self-contained: CSS embedded, no scripts, no network.
     assert!(html.contains("<style>"));
     assert!(!html.contains("<script"));
-    assert!(!html.contains("http://") && !html.contains("https://"));
+    // The only addresses on the network are DOI links, which load nothing.
+    assert!(!html.contains("http://"));
+    assert_eq!(
+        html.matches("https://").count(),
+        html.matches("<a href=\"https://doi.org/10.").count(),
+        "a network address other than a DOI link"
+    );
     assert!(!html.contains("<link rel=\"stylesheet\""));
     // Equations are MathML, one per step at least.
     let steps = read(out.join("report.json"));
@@ -245,6 +252,16 @@ fn report_json_matches_its_snapshot() {
     insta::assert_json_snapshot!(json, {
         ".timings[].ms" => "[ms]",
         ".trade[].ns_per_eval" => "[ns]",
+        ".trade[].ns_spread" => "[ns]",
+        // Where, when and by what build the run was made.
+        ".provenance.date" => "[date]",
+        ".provenance.commit" => "[commit]",
+        ".provenance.rustc" => "[rustc]",
+        ".provenance.cpu" => "[cpu]",
+        ".provenance.command_line" => "[command line]",
+        // Its own test checks the hash; here it would change with every
+        // edit of the derivation file.
+        ".provenance.derivation_sha256" => "[sha256]",
         ".scenes[].arithmetic.candidates[].ns_per_eval" => "[ns]",
         // The trade figure's caption quotes a measured time.
         ".figures[].caption" => insta::dynamic_redaction(|value, _| {
@@ -257,4 +274,152 @@ fn report_json_matches_its_snapshot() {
             if text.contains(" ns") { "[note with timings]".into() } else { value }
         }),
     });
+}
+
+#[test]
+fn the_page_says_when_with_what_and_from_which_file_it_was_made() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("out");
+    assert!(quick_report(&out, &[]).status.success());
+    let html = read(out.join("index.html"));
+    let json: serde_json::Value =
+        serde_json::from_str(&read(out.join("report.json"))).expect("parses");
+    let p = &json["provenance"];
+    // The built-in note is the repository's derivation file.
+    let note = read(Path::new(env!("CARGO_MANIFEST_DIR")).join("derivation/surface-tension.deriv"));
+    let hash = dtcheck::report::provenance::sha256_hex(note.as_bytes());
+    assert_eq!(p["derivation_sha256"], hash.as_str());
+    assert!(html.contains(&hash), "the page lacks the file's hash");
+    for key in [
+        "date",
+        "commit",
+        "rustc",
+        "gmp",
+        "mpfr",
+        "cpu",
+        "command_line",
+    ] {
+        let value = p[key].as_str().unwrap_or_default();
+        assert!(!value.is_empty(), "{key} is empty");
+        let shown = value.replace('\'', "&#x27;");
+        assert!(html.contains(&shown), "the page lacks {key} {value:?}");
+    }
+    assert!(p["date"].as_str().unwrap().ends_with(" UTC"));
+    assert!(p["rustc"].as_str().unwrap().starts_with("rustc "));
+    assert!(p["command_line"].as_str().unwrap().contains("report --out"));
+    let dotted = |v: &serde_json::Value| {
+        v.as_str()
+            .unwrap()
+            .split('.')
+            .all(|n| n.parse::<u32>().is_ok())
+    };
+    assert!(dotted(&p["gmp"]) && dotted(&p["mpfr"]));
+    // Each step names its line, and that line of the file declares it.
+    let lines: Vec<&str> = note.lines().collect();
+    let steps = p["step_lines"].as_array().expect("step lines");
+    assert_eq!(
+        steps.len(),
+        json["verify"]["steps"].as_array().unwrap().len()
+    );
+    for s in steps {
+        let (id, line) = (s[0].as_str().unwrap(), s[1].as_u64().unwrap() as usize);
+        assert!(
+            lines[line - 1].split_whitespace().take(2).eq(["step", id]),
+            "line {line} is {:?}, not step {id}",
+            lines[line - 1]
+        );
+        assert!(html.contains(&format!("<dt>source</dt><dd>line {line} of <code>")));
+    }
+    // The note is cited.
+    assert!(html.contains("<cite>Time step criterion for surface tension applications</cite>"));
+}
+
+/// The text a reader sees: tags, and the copyable `annotation`s of
+/// formulas, left out.
+fn visible_text(html: &str) -> String {
+    let body = &html[html.find("<body").unwrap_or(0)..];
+    let mut out = String::new();
+    let mut rest = body;
+    while let Some(i) = rest.find('<') {
+        out.push_str(&rest[..i]);
+        rest = &rest[i..];
+        if rest.starts_with("<annotation") {
+            let end = rest.find("</annotation>").expect("closed annotation");
+            rest = &rest[end + "</annotation>".len()..];
+        } else {
+            let end = rest.find('>').expect("closed tag");
+            rest = &rest[end + 1..];
+        }
+    }
+    out.push_str(rest);
+    out.replace("&lt;", "<")
+        .replace("&gt;", ">")
+        .replace("&amp;", "&")
+}
+
+#[test]
+fn the_page_speaks_to_a_teacher() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("out");
+    assert!(quick_report(&out, &[]).status.success());
+    let html = read(out.join("index.html"));
+    let text = visible_text(&html);
+    // A glossary of the words and signs the page uses.
+    let glossary = &html[html.find("<dl class=\"glossary\">").expect("a glossary")..];
+    let glossary = &glossary[..glossary.find("</dl>").expect("closed")];
+    for word in [
+        "⋈",
+        "one-way",
+        "unconstrained",
+        "certificate",
+        "ulp",
+        "given",
+    ] {
+        assert!(glossary.contains(word), "the glossary lacks {word}");
+        assert!(text.contains(word), "{word} is explained but not used");
+    }
+    // No internal names of the program.
+    for name in [
+        "::",
+        "<f64>",
+        "<f32>",
+        "dt_batch",
+        "Workspace",
+        "Naive",
+        "Scaled",
+    ] {
+        assert!(!text.contains(name), "the page shows {name}");
+    }
+    // A finding says each reason once.
+    for finding in html.split("<div class=\"finding ").skip(1) {
+        let finding = visible_text(&finding[..finding.find("</div>\n").unwrap_or(finding.len())]);
+        let reasons: Vec<&str> = finding.split("; ").collect();
+        for (i, r) in reasons.iter().enumerate() {
+            let r = r.trim_start_matches(|c: char| c == '(' || c.is_ascii_digit() || c == '.');
+            assert!(
+                r.len() < 20 || !reasons[i + 1..].iter().any(|s| s.ends_with(r)),
+                "a finding repeats {r:?}"
+            );
+        }
+        assert!(
+            finding.matches("cannot show that").count() <= 2,
+            "{finding}"
+        );
+    }
+    // DOIs are links to themselves.
+    let dois = html.matches("doi <a href=\"https://doi.org/10.").count();
+    assert!(dois >= 2, "{dois} DOI links");
+    assert!(!text.contains("doi 10.") || html.matches("doi 10.").count() == 0);
+    // A sketch of the set-up, with its quantities named.
+    let sketch = &html[html.find("<figure class=\"sketch\"").expect("a sketch")..];
+    let sketch = &sketch[..sketch.find("</figure>").expect("closed")];
+    assert!(sketch.contains("<svg"));
+    for label in [
+        ">D<",
+        ">H<",
+        "·<tspan font-style=\"italic\">H<",
+        "flat free surface",
+    ] {
+        assert!(sketch.contains(label), "the sketch lacks {label}");
+    }
 }

@@ -16,6 +16,7 @@
 pub mod guard;
 
 mod math_font;
+pub mod provenance;
 pub mod stability;
 pub mod views;
 
@@ -38,6 +39,9 @@ pub struct TradeRow {
     pub arith: String,
     /// Median nanoseconds per evaluation.
     pub ns_per_eval: f64,
+    /// The fastest and slowest of the repeated timings (ns per
+    /// evaluation), when the arithmetic was timed more than once.
+    pub ns_spread: Option<[f64; 2]>,
     /// Largest error in ulp (`None` for intervals, measured by width).
     pub max_ulp: Option<f64>,
     /// Mean error in ulp.
@@ -63,6 +67,8 @@ pub struct FigureRef {
     pub svg: String,
     /// Path of the PNG relative to the page.
     pub png: String,
+    /// Path of the vector PDF (fonts embedded) relative to the page.
+    pub pdf: String,
 }
 
 /// How long one part of the run took.
@@ -114,6 +120,8 @@ pub struct Page {
     pub scenes: Vec<crate::scene::SceneReport>,
     /// Settings.
     pub settings: Settings,
+    /// When, with what and from what the report was made.
+    pub provenance: provenance::Provenance,
     /// Time per part.
     pub timings: Vec<Timing>,
     /// Whether the page is about the note (its own figures, scenes and
@@ -282,7 +290,7 @@ fn scene_views(scenes: &[crate::scene::SceneReport]) -> Vec<serde_json::Value> {
             serde_json::json!({
                 "name": r.scene.name,
                 "fluid": r.scene.fluid.label,
-                "source": r.scene.fluid.source,
+                "source": views::doi_links(&crate::render::mathml::escape(&r.scene.fluid.source)),
                 "dimensions": r.nu + 1,
                 "tolerance": scientific_html(r.scene.tolerance, 1),
                 "no_limit": r.no_limit.as_deref().map(numbers_in_text_html),
@@ -309,6 +317,11 @@ fn trade_rows(rows: &[TradeRow]) -> Vec<HashMap<&'static str, String>> {
             HashMap::from([
                 ("arith", r.arith.clone()),
                 ("ns", format!("{:.1}", r.ns_per_eval)),
+                (
+                    "ns_spread",
+                    r.ns_spread
+                        .map_or(String::new(), |[lo, hi]| format!("{lo:.1}–{hi:.1}")),
+                ),
                 ("max_ulp", ulp(r.max_ulp)),
                 ("mean_ulp", ulp(r.mean_ulp)),
                 ("failures", r.failures.to_string()),

@@ -9,7 +9,7 @@
 mod directory;
 
 use super::bench::measure_all;
-use super::verify::load;
+use super::verify::load_with_source;
 use super::{progress, CliError};
 use directory::{Destination, OutputFile};
 use dtcheck::check::{check, Options};
@@ -136,7 +136,7 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
     let mut timings = Vec::new();
     let templates = read_templates(&args.templates)?;
     // The same reading as `verify`: a derivation it refuses is refused here.
-    let (name, derivation) = load(&args.derivation)?;
+    let (name, source, derivation) = load_with_source(&args.derivation)?;
     let scenes = read_scenes(&args.scenes)?;
     let bar = progress(4, "report");
     let options = Options {
@@ -179,7 +179,7 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
                 })
             });
             bar.inc(1);
-            let drawn = timed(&mut timings, "figures (SVG and PNG)", || {
+            let drawn = timed(&mut timings, "figures (SVG, PNG and PDF)", || {
                 derivation_figures(&derivation, formula, &trade, args.titles)
             });
             bar.inc(1);
@@ -205,6 +205,7 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
             .map(|r| TradeRow {
                 arith: r.arith,
                 ns_per_eval: r.ns_per_eval,
+                ns_spread: Some([r.ns_min, r.ns_max]),
                 max_ulp: r.max_ulp,
                 mean_ulp: r.mean_ulp,
                 failures: r.failures,
@@ -218,7 +219,7 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
                 .map(|s| evaluate(s, EvalOptions::default()))
                 .collect()
         });
-        let drawn = timed(&mut timings, "figures (SVG and PNG)", || {
+        let drawn = timed(&mut timings, "figures (SVG, PNG and PDF)", || {
             figures(&trade, args.bench_points as usize, &scenes, args.titles)
         });
         bar.inc(1);
@@ -255,6 +256,17 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
         trade,
         figures,
         scenes,
+        provenance: dtcheck::report::provenance::Provenance::new(
+            &source,
+            &derivation,
+            dtcheck::report::provenance::Run {
+                unix_seconds: std::time::SystemTime::now()
+                    .duration_since(std::time::UNIX_EPOCH)
+                    .map_or(0, |d| d.as_secs()),
+                cpu: &cpu_name(),
+                args: &std::env::args().collect::<Vec<_>>(),
+            },
+        ),
         settings: Settings {
             version: env!("CARGO_PKG_VERSION").to_string(),
             derivation: name,
@@ -302,8 +314,20 @@ fn build(args: &ReportArgs) -> Result<Output, CliError> {
     Ok(Output { files, certified })
 }
 
-/// The report's figures, built from this run's numbers and rendered to SVG
-/// and PNG (rendered in parallel: PNG rasterisation is the slow part).
+/// The processor's name as Linux gives it, or the architecture elsewhere.
+fn cpu_name() -> String {
+    std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|info| {
+            info.lines()
+                .find_map(|l| l.strip_prefix("model name")?.split_once(':'))
+                .map(|(_, name)| name.trim().to_string())
+        })
+        .unwrap_or_else(|| std::env::consts::ARCH.to_string())
+}
+
+/// The report's figures, built from this run's numbers and rendered to
+/// SVG, PNG and PDF (in parallel: PNG rasterisation is the slow part).
 fn figures(
     trade: &[TradeRow],
     bench_points: usize,
@@ -326,6 +350,7 @@ fn figures(
             Some(f::TradePoint {
                 arith: r.arith.clone(),
                 ns_per_eval: r.ns_per_eval,
+                ns_spread: r.ns_spread.map(|[lo, hi]| (lo, hi)),
                 max_ulp: r.max_ulp?,
                 mean_ulp: r.mean_ulp?,
             })
@@ -411,23 +436,24 @@ fn figures(
     render_figures(&built, titles)
 }
 
-/// Figures rendered to SVG and PNG in parallel (PNG rasterisation is the
-/// slow part), with their references for the page.
+/// Figures rendered to SVG, PNG and PDF in parallel (PNG rasterisation is
+/// the slow part), with their references for the page.
 fn render_figures(
     built: &[(impl AsRef<str> + Sync, dtcheck::figures::Captioned)],
     titles: bool,
 ) -> Result<(Vec<FigureRef>, Vec<OutputFile>), CliError> {
     use dtcheck::figures as f;
-    let rendered: Vec<Result<(String, Vec<u8>), f::FigureError>> = std::thread::scope(|scope| {
+    type Rendered = (String, Vec<u8>, Vec<u8>);
+    let rendered: Vec<Result<Rendered, f::FigureError>> = std::thread::scope(|scope| {
         let handles: Vec<_> = built
             .iter()
             .map(|(_, c)| {
                 let options = f::Options { title: titles };
                 scope.spawn(move || {
-                    Ok((
-                        f::render_svg_with(&c.figure, options)?,
-                        f::render_png_with(&c.figure, options)?,
-                    ))
+                    let svg = f::render_svg_with(&c.figure, options)?;
+                    let png = f::render_png_with(&c.figure, options)?;
+                    let pdf = f::render_pdf_with(&c.figure, options)?;
+                    Ok((svg, png, pdf))
                 })
             })
             .collect();
@@ -440,20 +466,23 @@ fn render_figures(
     let mut files = Vec::new();
     for ((id, captioned), result) in built.iter().zip(rendered) {
         let id = id.as_ref();
-        let (svg, png) = result.map_err(|e| CliError::BadInput {
+        let (svg, png, pdf) = result.map_err(|e| CliError::BadInput {
             path: format!("figure {id}"),
             message: e.to_string(),
         })?;
         let svg_path = format!("figures/{id}.svg");
         let png_path = format!("figures/{id}.png");
+        let pdf_path = format!("figures/{id}.pdf");
         files.push((PathBuf::from(&svg_path), svg.into_bytes()));
         files.push((PathBuf::from(&png_path), png));
+        files.push((PathBuf::from(&pdf_path), pdf));
         refs.push(FigureRef {
             id: id.to_string(),
             title: captioned.figure.title.clone(),
             caption: captioned.caption.clone(),
             svg: svg_path,
             png: png_path,
+            pdf: pdf_path,
         });
     }
     Ok((refs, files))
@@ -503,6 +532,7 @@ fn derivation_figures(
             Some(f::TradePoint {
                 arith: r.arith.clone(),
                 ns_per_eval: r.ns_per_eval,
+                ns_spread: r.ns_spread.map(|[lo, hi]| (lo, hi)),
                 max_ulp: r.max_ulp?,
                 mean_ulp: r.mean_ulp?,
             })
