@@ -178,7 +178,26 @@ fn report_figures() -> Vec<(&'static str, Captioned)> {
     let mut all = all_figures();
     all.extend(approach_figures());
     all.push(("scenes", scenes_figure()));
+    all.extend(stability_figures());
     all
+}
+
+/// The two figures of the stability section, from the note's schemes.
+fn stability_figures() -> Vec<(&'static str, Captioned)> {
+    let source = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/derivation/surface-tension.deriv"
+    ))
+    .unwrap();
+    let derivation = dtcheck::syntax::parse(&source).unwrap();
+    let report = dtcheck::model::analyse(&derivation, &dtcheck::check::Options::default())
+        .expect("the note declares schemes");
+    let figures = dtcheck::report::stability::figures(&report);
+    assert_eq!(figures.len(), 2);
+    figures
+        .into_iter()
+        .map(|(name, c)| (&*Box::leak(name.into_boxed_str()), c))
+        .collect()
 }
 
 /// Every builder with the report's defaults, by file name.
