@@ -730,3 +730,44 @@ fn an_axis_with_nothing_to_draw_is_an_error() {
     ));
     assert_eq!(log_space(1.0, 100.0, 3), vec![1.0, 10.0, 100.0]);
 }
+
+/// The note's b² and c marks belong to the note's figure only: the same
+/// figure for another derivation's result has none, over the same sweep.
+#[test]
+fn the_extremes_figure_of_another_result_has_no_marks_of_the_note() {
+    let sweep: Vec<dtcheck::figures::SweepPoint> = log_space(1e-300, 1e300, 61)
+        .into_iter()
+        .map(|x| dtcheck::figures::SweepPoint {
+            x,
+            naive_ulp: 0.5,
+            stable_ulp: 0.25,
+        })
+        .collect();
+    let texts = |c: &Captioned| -> Vec<String> {
+        text_layout(&c.figure, Options { title: false })
+            .unwrap()
+            .texts
+            .into_iter()
+            .map(|t| t.text)
+            .collect()
+    };
+    let note = texts(&binary64_extremes(&sweep));
+    assert!(
+        note.iter().any(|t| t.contains("b², c overflow")),
+        "{note:?}"
+    );
+    let source = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/derivation/examples/geostationary-orbit.deriv"
+    ))
+    .unwrap();
+    let derivation = dtcheck::syntax::parse(&source).unwrap();
+    let other = texts(&dtcheck::figures::formula_binary64_extremes(
+        &derivation,
+        &sweep,
+    ));
+    assert!(
+        !other.iter().any(|t| t.contains("b²") || t.contains("note")),
+        "{other:?}"
+    );
+}

@@ -7,7 +7,7 @@
 //! symbols' typeset names and dimensions, its limits' expressions).
 
 use super::convergence::{approach_at_precisions, CorrectionPoint};
-use super::extremes::{binary64_extremes, SweepPoint};
+use super::extremes::{extremes_figure, SweepPoint};
 use super::figure::{log_space, Axis, Captioned, Corner, Figure, Style, PALETTE};
 use crate::criterion::{round_to_f64, ulp_error_f64, Arithmetic, Decimal, Mpfr, Precision};
 use crate::formula::{Approach, Formula, Path};
@@ -295,10 +295,11 @@ pub fn formula_binary64_sweep(formula: &Formula, base: &[f64], points: usize) ->
     out
 }
 
-/// [`binary64_extremes`] for any result, relabelled.
+/// [`binary64_extremes`](super::binary64_extremes) for any result,
+/// relabelled, without the note's b² and c marks.
 pub fn formula_binary64_extremes(derivation: &Derivation, sweep: &[SweepPoint]) -> Captioned {
     let what = result_label(derivation);
-    let mut c = binary64_extremes(sweep);
+    let mut c = extremes_figure(sweep, false);
     for series in &mut c.figure.series {
         series.label = series.label.replace("the note's formula", "the formula");
     }

@@ -79,6 +79,12 @@ pub fn binary64_sweep(base: &Params, low: f64, high: f64, points: usize) -> Vec<
 /// (∞ or NaN) are drawn at a ceiling two decades above the largest finite
 /// error, with crosses; an error of 0 ulp at a floor of 10⁻³ ulp.
 pub fn binary64_extremes(sweep: &[SweepPoint]) -> Captioned {
+    extremes_figure(sweep, true)
+}
+
+/// The figure of [`binary64_extremes`]; `note_hazards` marks where the
+/// note's b² and c leave the normal range (only the note has them).
+pub(super) fn extremes_figure(sweep: &[SweepPoint], note_hazards: bool) -> Captioned {
     let largest = sweep
         .iter()
         .flat_map(|p| [p.naive_ulp, p.stable_ulp])
@@ -158,12 +164,13 @@ pub fn binary64_extremes(sweep: &[SweepPoint]) -> Captioned {
             vec![(x_lo, 0.5), (x_hi, 0.5)],
             Style::dashed(GREY),
         );
-        // Where the hazards sit: b² and c leave the normal range at
-        // Δt near √(largest) and √(smallest normal) binary64.
-        for (x, text, align) in [
+        // Where the note's hazards sit: b² and c leave the normal range
+        // at Δt near √(largest) and √(smallest normal) binary64.
+        let hazards = [
             (f64::MAX.sqrt(), "b², c overflow ", Align::Right),
             (f64::MIN_POSITIVE.sqrt(), " c, b² underflow", Align::Left),
-        ] {
+        ];
+        for (x, text, align) in hazards.into_iter().filter(|_| note_hazards) {
             if x > x_lo && x < x_hi {
                 fig.push(
                     "",
