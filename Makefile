@@ -62,6 +62,7 @@ lint: deps
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --all-targets -- -D warnings
 	$(CARGO) clippy -p dtcheck-capi -p dtcheck-python --all-targets -- -D warnings
+	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --no-deps
 
 ## Benchmarks (criterion) and the measured speed/accuracy table.
 bench: deps

@@ -70,7 +70,7 @@ impl Default for Options {
 /// thread computes the limits, which do not need them. Then the numeric
 /// cross-checks and the unstated-condition searches, which do, are shared
 /// out among all threads from one queue, heaviest first, so that the cores
-/// stay balanced whatever the derivation ([`schedule`]).
+/// stay balanced whatever the derivation (`schedule`).
 pub fn check(derivation: &Derivation, options: &Options) -> Report {
     let mut setup = Setup::new(derivation);
     setup.search_counterexamples = options.counterexamples;

@@ -29,7 +29,7 @@
 //!   rounded roots and functions with directed rounding; sin and cos also
 //!   take in the extrema ±1 their argument's interval may hold);
 //! - `correct`: the correctly rounded binary64 of the exact value at the
-//!   binary64 inputs, by a Ziv loop over enclosures (see [`correct`]).
+//!   binary64 inputs, by a Ziv loop over enclosures (see `formula::correct`).
 //!
 //! Inputs are checked against the symbols' declared domains first: the
 //! result is certified only there. Nothing of the note is known here; the

@@ -66,7 +66,7 @@ const ALLOWED_TAGS: [&str; 11] = [
     "if", "elif", "else", "endif", "for", "endfor", "set", "break", "continue", "raw", "endraw",
 ];
 
-/// Refuse a template that uses a tag outside [`ALLOWED_TAGS`], or `set`
+/// Refuse a template that uses a tag outside `ALLOWED_TAGS`, or `set`
 /// in its capturing form (`{% set x %}…{% endset %}`), at the line where it
 /// is written.
 pub fn screen(name: &str, source: &str) -> Result<(), RenderError> {
