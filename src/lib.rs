@@ -26,7 +26,7 @@
 #![deny(missing_docs)]
 
 #[cfg(feature = "checker")]
-pub mod algebra;
+pub(crate) mod algebra;
 #[cfg(feature = "checker")]
 pub mod check;
 #[cfg(feature = "criterion")]

@@ -90,11 +90,6 @@ impl<'a> Expander<'a> {
         }
     }
 
-    /// The context (to print coefficients).
-    pub fn context(&self) -> &Context {
-        self.cx
-    }
-
     fn depends_on_x(&self, v: Var) -> bool {
         if v == self.x {
             return true;

@@ -172,11 +172,6 @@ const AS_WRITTEN: Style<'static> = Style {
     name: &|_, name| name.to_string(),
 };
 
-/// A polynomial as text, highest total degree first.
-pub fn poly_text(cx: &Context, p: &Poly) -> String {
-    poly_styled(cx, &AS_WRITTEN, p)
-}
-
 /// A rational function as text.
 pub fn ratfun_text(cx: &Context, r: &RatFun) -> String {
     ratfun_styled(cx, &AS_WRITTEN, r)

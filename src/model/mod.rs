@@ -28,6 +28,9 @@ pub mod reduce;
 pub mod report;
 pub mod sampler;
 
+#[cfg(test)]
+mod reference_tests;
+
 pub use analysis::analyse;
 pub use report::*;
 pub use sampler::{Sample, Sampler};

@@ -7,20 +7,20 @@
 //! cross-multiplied); the bounds, which SymPy writes with its own square
 //! roots, must agree at three fluids to 35 significant digits.
 
-use dtcheck::algebra::context::RatFun;
-use dtcheck::algebra::lower::Lowerer;
-use dtcheck::model::linear::{amplification, LinearModel};
-use dtcheck::model::numeric::Point;
-use dtcheck::model::{analyse, chain, jury};
-use dtcheck::syntax::ast::Derivation;
+use crate::algebra::context::RatFun;
+use crate::algebra::lower::Lowerer;
+use crate::model::linear::{amplification, LinearModel};
+use crate::model::numeric::Point;
+use crate::model::{analyse, chain, jury};
+use crate::syntax::ast::Derivation;
 use rug::{Float, Rational};
 use serde_json::Value;
 
-const NOTE: &str = include_str!("../derivation/surface-tension.deriv");
-const REFERENCE: &str = include_str!("data/stability-reference.json");
+const NOTE: &str = include_str!("../../derivation/surface-tension.deriv");
+const REFERENCE: &str = include_str!("../../tests/data/stability-reference.json");
 
 fn note() -> Derivation {
-    dtcheck::syntax::parse(NOTE).expect("the note parses")
+    crate::syntax::parse(NOTE).expect("the note parses")
 }
 
 /// SymPy's expression, lowered in the model's context.
@@ -29,7 +29,7 @@ fn lower(d: &Derivation, model: &mut LinearModel, text: &str) -> RatFun {
         "{}\nstep ref.1 {text} = 0 given\n",
         chain::preamble(d, "reference")
     );
-    let parsed = dtcheck::syntax::parse(&source)
+    let parsed = crate::syntax::parse(&source)
         .unwrap_or_else(|e| panic!("SymPy's `{text}` reads as an expression: {e:?}"));
     let lhs = &parsed.steps[0].relation.lhs;
     let mut l = Lowerer::new(&mut model.cx, &model.vars);
@@ -92,8 +92,8 @@ fn the_bounds_agree_with_sympy_at_three_fluids() {
             scenes[fluid]["eta"].as_str().unwrap()
         );
         let text = NOTE.replace("sigma = 0.07286, rho = 998.2, eta = 1.002e-3", &at);
-        let d = dtcheck::syntax::parse(&text).expect("parses");
-        let report = analyse(&d, &dtcheck::check::Options::default()).expect("schemes");
+        let d = crate::syntax::parse(&text).expect("parses");
+        let report = analyse(&d, &crate::check::Options::default()).expect("schemes");
         for (name, r) in reference["schemes"].as_object().unwrap() {
             let s = &report.schemes[scheme_index(name)];
             assert!(s.certified, "{fluid} {name}");
