@@ -771,3 +771,29 @@ fn the_extremes_figure_of_another_result_has_no_marks_of_the_note() {
         "{other:?}"
     );
 }
+
+/// "correction lost" names the dotted line at error 1: it sits above the
+/// line, not struck through by it.
+#[test]
+fn the_correction_lost_label_clears_its_line() {
+    for (name, c) in approach_figures()
+        .into_iter()
+        .filter(|(n, _)| n.starts_with("limit-"))
+    {
+        let layout = text_layout(&c.figure, Options { title: false }).unwrap();
+        let label = layout
+            .texts
+            .iter()
+            .find(|t| t.text == "correction lost")
+            .unwrap_or_else(|| panic!("{name}: no label"));
+        let (lo, hi) = c.figure.y.range.expect("a fixed error range");
+        let [_, top, _, bottom] = layout.plot;
+        // Pixel y of error 1 on the log axis (y grows downwards).
+        let y_line = bottom - (0.0 - lo.log10()) / (hi.log10() - lo.log10()) * (bottom - top);
+        let [_, label_top, _, label_bottom] = label.bounds;
+        assert!(
+            label_bottom < y_line,
+            "{name}: the label {label_top}..{label_bottom} reaches the line at {y_line}"
+        );
+    }
+}

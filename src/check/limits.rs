@@ -3,7 +3,7 @@
 //! A `limit` declaration names a side of a step, a variable, a point (0 or
 //! ∞) and the expected behaviour. Both the side and the expected expression
 //! are expanded in `t` (`t = x` at 0, `t = 1/x` at ∞) with exact coefficients
-//! ([`crate::algebra::series`]). A finite expected value must be approached
+//! (`algebra::series`). A finite expected value must be approached
 //! (side − expected → 0, faster than the expected expression's own leading
 //! term); a divergent one, and any limit at ∞, must be matched in ratio
 //! (side/expected → 1); `error N` asks the error to be O(t^N) in that

@@ -138,8 +138,11 @@ pub fn correction_precision(
             vec![(first, 1.0), (last, 1.0)],
             Style::dotted(GREY),
         );
+        // Clear of the line it names: some 4 % of the axis's decades above
+        // it, more than half a text's height at any figure size.
+        let decades = (CEILING * 1e5 / FLOOR).log10();
         fig.annotations.push(Annotation::Text {
-            at: (first, 2.0),
+            at: (first, 10f64.powf(0.04 * decades)),
             text: "correction lost".into(),
             align: Align::Left,
         });
