@@ -59,7 +59,8 @@ pub struct EvalArgs {
         json: {\"status\": \"limited\" or \"no_limit\", \"limited\": bool, \"dt\": decimal \
         string or null, \"dt_f64\": number or null (null also when Δt lies outside the binary64 \
         range), \"b\", \"c\", \"z\": decimal strings, null when outside the arithmetic's \
-        range, \"regime\"}.\n\
+        range, \"regime\", \"unit\": \"s\", \"defaults\": the defaults used, e.g. \
+        [\"A = 0.5\"]}.\n\
         A Δt that overflows or underflows in the chosen arithmetic is never printed as a \
         number: it is an error (exit 2) that suggests --arith mpfr:BITS. In CSV the dt column \
         holds `none` when there is no limit, and such a Δt makes the row bad (column `dt`)."
