@@ -47,7 +47,12 @@ python:
 		$(CARGO_TARGET_DIR)/wheels/dtcheck-*.whl
 
 ## The Python package's tests (pytest; includes the Dask sweep).
-python-test: python
+python-test:
+	rm -f $(CARGO_TARGET_DIR)/wheels-test/dtcheck-*.whl
+	$(PYTHON) -m maturin build --profile dev --manifest-path python/Cargo.toml \
+		--out $(CARGO_TARGET_DIR)/wheels-test --quiet
+	$(PYTHON) -m pip install --quiet --force-reinstall --no-deps \
+		$(CARGO_TARGET_DIR)/wheels-test/dtcheck-*.whl
 	$(PYTHON) -m pytest -q -p no:cacheprovider python/tests
 
 ## Regenerate the C header, or check that it is up to date (needs
