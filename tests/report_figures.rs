@@ -92,6 +92,25 @@ fn every_figure_is_written_and_linked_as_svg_png_and_pdf() {
             );
         }
     }
+    // Every figure written, the stability section's included, is linked
+    // in all three formats.
+    let mut stems = 0;
+    for entry in std::fs::read_dir(out.join("figures")).expect("figures").flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let Some(stem) = name.strip_suffix(".svg") else {
+            continue;
+        };
+        stems += 1;
+        for format in ["svg", "png", "pdf"] {
+            let path = format!("figures/{stem}.{format}");
+            assert!(out.join(&path).is_file(), "{path} is not written");
+            assert!(
+                html.contains(&format!("<a href=\"{path}\">{}</a>", format.to_uppercase())),
+                "the page does not link {path}"
+            );
+        }
+    }
+    assert!(stems > figures.len(), "the stability figures are among them");
 }
 
 #[test]
