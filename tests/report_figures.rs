@@ -95,7 +95,10 @@ fn every_figure_is_written_and_linked_as_svg_png_and_pdf() {
     // Every figure written, the stability section's included, is linked
     // in all three formats.
     let mut stems = 0;
-    for entry in std::fs::read_dir(out.join("figures")).expect("figures").flatten() {
+    for entry in std::fs::read_dir(out.join("figures"))
+        .expect("figures")
+        .flatten()
+    {
         let name = entry.file_name().to_string_lossy().into_owned();
         let Some(stem) = name.strip_suffix(".svg") else {
             continue;
@@ -110,7 +113,10 @@ fn every_figure_is_written_and_linked_as_svg_png_and_pdf() {
             );
         }
     }
-    assert!(stems > figures.len(), "the stability figures are among them");
+    assert!(
+        stems > figures.len(),
+        "the stability figures are among them"
+    );
 }
 
 #[test]
