@@ -344,18 +344,7 @@ fn figures(
         known("mercury"),
         known("liquid-steel"),
     ];
-    let points: Vec<f::TradePoint> = trade
-        .iter()
-        .filter_map(|r| {
-            Some(f::TradePoint {
-                arith: r.arith.clone(),
-                ns_per_eval: r.ns_per_eval,
-                ns_spread: r.ns_spread.map(|[lo, hi]| (lo, hi)),
-                max_ulp: r.max_ulp?,
-                mean_ulp: r.mean_ulp?,
-            })
-        })
-        .collect();
+    let points = trade_points(trade);
     let sweep_base = scheme
         .params(known("glycerol"), 1e-2)
         .expect("the glycerol scene is valid");
@@ -526,18 +515,7 @@ fn derivation_figures(
             f::formula_binary64_extremes(derivation, &sweep),
         ));
     }
-    let points: Vec<f::TradePoint> = trade
-        .iter()
-        .filter_map(|r| {
-            Some(f::TradePoint {
-                arith: r.arith.clone(),
-                ns_per_eval: r.ns_per_eval,
-                ns_spread: r.ns_spread.map(|[lo, hi]| (lo, hi)),
-                max_ulp: r.max_ulp?,
-                mean_ulp: r.mean_ulp?,
-            })
-        })
-        .collect();
+    let points = trade_points(trade);
     if !points.is_empty() {
         let n = trade.first().map(|r| r.points);
         let mut c = f::speed_accuracy(&points, n);
@@ -552,4 +530,20 @@ fn derivation_figures(
         built.push(("speed-accuracy".into(), c));
     }
     render_figures(&built, titles)
+}
+
+/// The speed/accuracy rows that have an error, as the trade figure draws them.
+fn trade_points(trade: &[TradeRow]) -> Vec<dtcheck::figures::TradePoint> {
+    trade
+        .iter()
+        .filter_map(|r| {
+            Some(dtcheck::figures::TradePoint {
+                arith: r.arith.clone(),
+                ns_per_eval: r.ns_per_eval,
+                ns_spread: r.ns_spread.map(|[lo, hi]| (lo, hi)),
+                max_ulp: r.max_ulp?,
+                mean_ulp: r.mean_ulp?,
+            })
+        })
+        .collect()
 }
